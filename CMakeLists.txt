@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(fishkit VERSION 0.1.0 DESCRIPTION "Swimming fish and fin-driven robots: multibody dynamics coupled to hydrodynamics" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(FISHKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FISHKIT_TESTS "Build the tests" ON)
+option(FISHKIT_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FISHKIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+
+# Versions reported by --version.
+execute_process(COMMAND pkg-config --modversion yaml-cpp OUTPUT_VARIABLE FISHKIT_YAMLCPP_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND dpkg-query -W "-f=\${Version}" libvalijson-dev OUTPUT_VARIABLE FISHKIT_VALIJSON_VERSION ERROR_QUIET)
+if(NOT FISHKIT_VALIJSON_VERSION)
+  set(FISHKIT_VALIJSON_VERSION "unknown")
+endif()
+execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD OUTPUT_VARIABLE FISHKIT_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT FISHKIT_GIT_HASH)
+  set(FISHKIT_GIT_HASH "unknown")
+endif()
+
+# Where plugins are found: the build folder, then the install folder (see libs/backend).
+set(FISHKIT_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/fishkit/plugins)
+set(FISHKIT_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/fishkit/plugins)
+set(FISHKIT_INSTALL_SCHEMA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/fishkit/schemas)
+set(FISHKIT_SOURCE_SCHEMA_DIR ${CMAKE_SOURCE_DIR}/schemas)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(FishkitPlugin)
+
+add_subdirectory(libs/backend)
+add_subdirectory(libs/case)
+add_subdirectory(plugins/vacuum)
+add_subdirectory(apps)
+
+if(FISHKIT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FISHKIT_BENCH)
+  add_subdirectory(bench)
+endif()
+
+install(DIRECTORY schemas/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fishkit/schemas)
+install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1")
+install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man5 FILES_MATCHING PATTERN "*.5")

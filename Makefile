@@ -1,0 +1,39 @@
+# Thin wrapper over CMake presets. Each target installs missing Debian packages first.
+PREFIX ?= /usr/local
+JOBS   ?= 2
+BUILD  ?= build
+
+.PHONY: all deps configure build test demo validate bench install regen-golden clean
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+configure: deps
+	@test -f $(BUILD)/CMakeCache.txt || cmake --preset default -B $(BUILD)
+
+build: configure
+	cmake --build $(BUILD) -j$(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD) -L 'unit|golden' --output-on-failure -j$(JOBS)
+
+demo: build
+	scripts/demo $(BUILD)
+
+validate: build
+	ctest --test-dir $(BUILD) -L validate --output-on-failure
+
+bench: build
+	scripts/bench $(BUILD)
+
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# Rewrite every golden expectation from the current binaries (review the diff before committing).
+regen-golden: build
+	FISHKIT_REGENERATE=1 ctest --test-dir $(BUILD) -L golden -j$(JOBS)
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,135 @@
+#include "cli.hpp"
+
+#include <muParser.h>
+#include <nlohmann/json.hpp>
+
+#include <sstream>
+
+namespace fish::cli {
+
+void add_common_options(CLI::App& app, CommonOptions& options) {
+  app.add_flag("-q,--quiet", options.quiet, "No progress or log messages on stderr (errors still)");
+  app.add_option("-s,--set", options.overrides,
+                 "Override a case value before validation: key.path=value (repeatable), e.g. -s time.dt=1e-3")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--plugin-path", options.plugin_paths,
+                 "Search DIR for backend plugins first (repeatable); then FISHKIT_PLUGIN_PATH, "
+                 "the build and the install folders")
+      ->type_name("DIR")
+      ->allow_extra_args(false);
+}
+
+std::string version_text(const std::string& command) {
+  std::ostringstream s;
+  s << command << " (fishkit) " << FISHKIT_VERSION << " (git " << FISHKIT_GIT_HASH << ")\n"
+    << "backend plugin ABI " << FISH_BACKEND_ABI_VERSION << "\n"
+    << "yaml-cpp " << FISHKIT_YAMLCPP_VERSION << ", nlohmann-json " << NLOHMANN_JSON_VERSION_MAJOR << '.'
+    << NLOHMANN_JSON_VERSION_MINOR << '.' << NLOHMANN_JSON_VERSION_PATCH << ", valijson "
+    << FISHKIT_VALIJSON_VERSION << ", muParser " << mu::ParserVersion << ", CLI11 " << CLI11_VERSION;
+  return s.str();
+}
+
+std::unique_ptr<CLI::App> make_app(const std::string& command, const std::string& description) {
+  auto app = std::make_unique<CLI::App>(description, command);
+  app->set_version_flag("--version", version_text(command), "Print the fishkit, plugin ABI and library versions");
+  app->get_formatter()->column_width(30);
+  return app;
+}
+
+void Log::info(const std::string& message) const {
+  if (!quiet_) err_ << command_ << ": " << message << '\n';
+}
+void Log::warning(const std::string& message) const {
+  if (!quiet_) err_ << command_ << ": warning: " << message << '\n';
+}
+void Log::error(const std::string& message) const { err_ << command_ << ": error: " << message << '\n'; }
+
+int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();
+    return exit_ok;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return exit_ok;
+  } catch (const CLI::CallForVersion& e) {
+    out << e.what() << '\n';
+    return exit_ok;
+  } catch (const CLI::ParseError& e) {
+    err << app.get_name() << ": error: " << e.what() << "\n(see " << app.get_name() << " --help)\n";
+    return exit_usage;
+  }
+  return -1;
+}
+
+int guarded(const Log& log, std::ostream& err, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const cases::InputError& e) {
+    for (const auto& d : e.diagnostics()) err << d.format() << '\n';
+    return exit_usage;
+  } catch (const backend::PluginError& e) {
+    log.error(e.what());
+    return exit_usage;
+  } catch (const backend::BackendError& e) {
+    log.error(e.what());
+    return exit_failure;
+  } catch (const std::exception& e) {
+    log.error(std::string("internal error: ") + e.what());
+    return exit_failure;
+  }
+}
+
+backend::Registry discover_plugins(const CommonOptions& options) {
+  return backend::Registry::discover(backend::plugin_search_path(options.plugin_paths));
+}
+
+cases::Case load_case(const std::string& file, const CommonOptions& options, const backend::Registry& registry,
+                      const std::optional<std::string>& backend) {
+  cases::LoadOptions lo;
+  for (const auto& o : options.overrides) lo.overrides.push_back(cases::parse_override(o));
+  lo.backend_schemas = registry.config_schemas();
+  lo.backend = backend;
+  // A refused plugin named by the case: say why, rather than "unknown backend".
+  try {
+    return cases::load_case(file, lo);
+  } catch (const cases::InputError& e) {
+    const auto& d = e.diagnostics().front();
+    if (d.key_path == "backend" && d.message.rfind("unknown backend", 0) == 0) {
+      const auto q1 = d.message.find('\''), q2 = d.message.find('\'', q1 + 1);
+      const std::string name = d.message.substr(q1 + 1, q2 - q1 - 1);
+      try {
+        registry.get(name);
+      } catch (const backend::PluginError& pe) {
+        throw cases::InputError(d.mark, d.key_path, pe.what());
+      }
+    }
+    throw;
+  }
+}
+
+backend::ModelDescription model_description(const cases::Case& c) {
+  backend::ModelDescription m;
+  m.dimension = c.dimension;
+  m.fluid_density = c.fluid.density;
+  m.fluid_viscosity = c.fluid.viscosity;
+  for (const auto& b : c.bodies) {
+    backend::ModelDescription::Body d;
+    d.name = b.name;
+    d.mass = b.mass.value_or(0.0);
+    std::copy(b.center_of_mass.begin(), b.center_of_mass.end(), d.center_of_mass);
+    if (b.inertia) {
+      const auto& I = *b.inertia;  // Ixx Iyy Izz Ixy Ixz Iyz
+      const double full[9] = {I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2]};
+      std::copy(std::begin(full), std::end(full), d.inertia);
+    }
+    m.bodies.push_back(std::move(d));
+  }
+  for (const auto& j : c.joints) m.bodies[c.body_index(j.child)].parent = c.body_index(j.parent);
+  return m;
+}
+
+}  // namespace fish::cli

@@ -1,0 +1,67 @@
+// What the four commands share: common options, --version text, logging, error reporting.
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fish/backend/loader.hpp"
+#include "fish/case/case.hpp"
+
+namespace fish::cli {
+
+// Exit codes of every command (DESIGN.md).
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_failure = 1;  // a failure while running
+inline constexpr int exit_usage = 2;    // bad input or usage
+
+struct CommonOptions {
+  bool quiet = false;
+  std::vector<std::string> overrides;     // -s key=value
+  std::vector<std::string> plugin_paths;  // --plugin-path DIR
+};
+
+// Adds -q, -s and --plugin-path; --help and --version are set up by make_app.
+void add_common_options(CLI::App& app, CommonOptions& options);
+
+// An App with the command's description and --version.
+std::unique_ptr<CLI::App> make_app(const std::string& command, const std::string& description);
+
+std::string version_text(const std::string& command);
+
+// Messages on stderr, silenced by -q (errors are never silenced).
+class Log {
+ public:
+  Log(std::string command, std::ostream& err, bool quiet) : command_(std::move(command)), err_(err), quiet_(quiet) {}
+  void info(const std::string& message) const;
+  void warning(const std::string& message) const;
+  void error(const std::string& message) const;
+  void set_quiet(bool q) { quiet_ = q; }
+
+ private:
+  std::string command_;
+  std::ostream& err_;
+  bool quiet_;
+};
+
+// Parses args (without the program name); returns -1 to go on, or the exit code to return
+// (0 after --help/--version, 2 after a usage error). Help and version go to out.
+int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+// Runs body, turning exceptions into messages and exit codes: input errors 2, run failures 1.
+int guarded(const Log& log, std::ostream& err, const std::function<int()>& body);
+
+// The plugins on the search path (user folders first).
+backend::Registry discover_plugins(const CommonOptions& options);
+
+// Loads a case with the common options and the plugins' schemas.
+cases::Case load_case(const std::string& file, const CommonOptions& options, const backend::Registry& registry,
+                      const std::optional<std::string>& backend = std::nullopt);
+
+// The model the backend is created with, from a case (mass properties as given).
+backend::ModelDescription model_description(const cases::Case& c);
+
+}  // namespace fish::cli

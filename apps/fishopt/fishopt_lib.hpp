@@ -1,0 +1,12 @@
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace fish::apps {
+
+// fishopt with its arguments (without the program name); returns the exit code.
+int fishopt_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace fish::apps

@@ -1,0 +1,87 @@
+#include "fishrun_lib.hpp"
+
+#include <iomanip>
+
+#include "cli.hpp"
+
+namespace fish::apps {
+
+namespace {
+
+const char* const description =
+    "fishrun: run a fishkit case (the multibody swimmer coupled to a hydrodynamic backend).\n\n"
+    "  fishrun --check CASE          validate CASE and create its backend; print nothing on success\n"
+    "  fishrun --list-backends       list the backend plugins found (name, version, description)\n"
+    "  fishrun CASE -o DIR           run the simulation into the run folder DIR\n\n"
+    "Not built yet: running a simulation needs the multibody core and the coupled time loop\n"
+    "(fishkit issues 4 and 5); until they land, fishrun CASE -o DIR says so and exits 2.\n"
+    "Exit status: 0 ok, 1 failure while running, 2 bad input or usage.";
+
+int list_backends(const cli::CommonOptions& common, const cli::Log& log, std::ostream& out) {
+  const backend::Registry registry = cli::discover_plugins(common);
+  for (const auto& r : registry.refused()) log.warning("refused plugin " + r.path.string() + ": " + r.reason);
+  std::size_t width = 4;
+  for (const auto& n : registry.names()) width = std::max(width, n.size());
+  for (const auto& n : registry.names()) {
+    const auto& api = registry.get(n).api();
+    out << std::left << std::setw(static_cast<int>(width) + 2) << n << std::setw(10) << api.version
+        << api.description << '\n';
+  }
+  return cli::exit_ok;
+}
+
+// Validates the case and creates (then destroys) its backend, so that its section is checked
+// by the backend itself too.
+int check(const std::string& file, const cli::CommonOptions& common, const std::optional<std::string>& backend,
+          bool print_resolved, std::ostream& out) {
+  const backend::Registry registry = cli::discover_plugins(common);
+  const cases::Case c = cli::load_case(file, common, registry, backend);
+  const backend::Plugin& plugin = registry.get(c.backend);
+  try {
+    backend::Instance instance(plugin, c.backend_config, cli::model_description(c));
+  } catch (const backend::BackendError& e) {
+    throw cases::InputError(c.document.value_mark("/backends/" + c.backend), "backends." + c.backend, e.what());
+  }
+  if (print_resolved) out << cases::resolved_yaml(c);
+  return cli::exit_ok;
+}
+
+}  // namespace
+
+int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  auto app = cli::make_app("fishrun", description);
+  cli::CommonOptions common;
+  std::string case_file, output_dir;
+  std::string backend_name;
+  bool check_only = false, list = false, print_resolved = false;
+  app->add_option("CASE", case_file, "The case file (YAML)")->type_name("CASE");
+  app->add_option("-o,--output", output_dir, "The run folder to write")->type_name("DIR");
+  app->add_flag("--check", check_only, "Validate CASE (and create its backend) and exit");
+  app->add_flag("--print-resolved", print_resolved,
+                "With --check: print the resolved case (includes, overrides, defaults) on stdout");
+  app->add_flag("--list-backends", list, "List the backend plugins found and exit");
+  app->add_option("--backend", backend_name, "Run the case on this backend instead of its own")->type_name("NAME");
+  cli::add_common_options(*app, common);
+  if (int code = cli::parse(*app, args, out, err); code >= 0) return code;
+  cli::Log log("fishrun", err, common.quiet);
+
+  return cli::guarded(log, err, [&]() -> int {
+    if (list) return list_backends(common, log, out);
+    if (case_file.empty()) {
+      log.error("no case file given (see fishrun --help)");
+      return cli::exit_usage;
+    }
+    const std::optional<std::string> backend = backend_name.empty() ? std::nullopt : std::optional(backend_name);
+    if (check_only || print_resolved) return check(case_file, common, backend, print_resolved, out);
+    if (output_dir.empty()) {
+      log.error("no run folder given: fishrun CASE -o DIR (or --check)");
+      return cli::exit_usage;
+    }
+    check(case_file, common, backend, false, out);
+    log.error("running a simulation is not built yet: it needs the multibody core and the coupled "
+              "time loop (fishkit issues 4 and 5). The case is valid (fishrun --check passes).");
+    return cli::exit_usage;
+  });
+}
+
+}  // namespace fish::apps

@@ -1,0 +1,26 @@
+# fishkit_add_plugin(NAME name SCHEMA file.json SOURCES a.cpp ... [OUTPUT_DIR dir] [NO_INSTALL])
+# Builds a backend plugin fishkit_<name>.so. The schema file is embedded in the plugin as the
+# string constant fishkit_plugin_config_schema (header fishkit_plugin_schema.h).
+function(fishkit_add_plugin)
+  cmake_parse_arguments(P "NO_INSTALL" "NAME;SCHEMA;OUTPUT_DIR" "SOURCES" ${ARGN})
+  if(NOT P_OUTPUT_DIR)
+    set(P_OUTPUT_DIR ${FISHKIT_BUILD_PLUGIN_DIR})
+  endif()
+  set(gen ${CMAKE_CURRENT_BINARY_DIR}/generated_${P_NAME})
+  file(READ ${P_SCHEMA} schema_text)
+  # A raw string literal keeps the JSON as written.
+  file(WRITE ${gen}/fishkit_plugin_schema.h.in
+    "/* generated from ${P_SCHEMA} */\nstatic const char fishkit_plugin_config_schema[] = R\"fishkit(${schema_text})fishkit\";\n")
+  configure_file(${gen}/fishkit_plugin_schema.h.in ${gen}/fishkit_plugin_schema.h COPYONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${P_SCHEMA})
+  set(target fishkit_plugin_${P_NAME})
+  add_library(${target} MODULE ${P_SOURCES})
+  target_include_directories(${target} PRIVATE ${gen})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/libs/backend/include)
+  target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json)
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME fishkit_${P_NAME}
+    LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR} CXX_VISIBILITY_PRESET hidden C_VISIBILITY_PRESET hidden)
+  if(NOT P_NO_INSTALL)
+    install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/fishkit/plugins)
+  endif()
+endfunction()

@@ -1,0 +1,64 @@
+# yaml-language-server: $schema=../../schemas/case.schema.json
+#
+# Three-link discrete swimmer (thesis Sec. 4.1.1; Eldredge 2008), cases.md section 1.
+# Nondimensional: body length a = 1, period T = 2 pi, fluid density 1; nu from Re = 200.
+name: three-link
+description: >
+  Three identical ellipses (aspect ratio 10, gaps 0.2a) in a tree: the middle body is the free
+  reference body, front and rear bodies are branches driven by theta1 = cos(t - pi/2),
+  theta2 = -cos(t).
+dimension: 2
+
+params:
+  a: 1.0                    # body length (major axis)
+  aspect: 10                # major/minor axis ratio
+  b: a/aspect               # minor axis
+  gap: 0.2*a                # distance between the bodies' tips
+  T: 2*pi                   # period (nondimensional time)
+  Re: 200                   # Re = thetadot_max a^2 / nu, thetadot_max = 1
+  rho_b: 1.0                # assumption: neutrally buoyant (Eldredge's swimmer), cases.md gives no density
+  m: rho_b*pi*(a/2)*(b/2)   # ellipse mass per unit depth
+  Izz: m*((a/2)^2 + (b/2)^2)/4
+
+fluid:
+  density: 1.0
+  viscosity: a^2/Re
+
+time:
+  dt: T/500
+  end: 2*T
+  period: T
+
+bodies:
+  - name: B0
+    mass: m
+    inertia: [m*(b/2)^2/4, m*(a/2)^2/4, Izz, 0, 0, 0]
+    shape: {ellipse: {length: a, width: b}}
+  - name: B1
+    mass: m
+    inertia: [m*(b/2)^2/4, m*(a/2)^2/4, Izz, 0, 0, 0]
+    shape: {ellipse: {length: a, width: b}}
+  - name: B2
+    mass: m
+    inertia: [m*(b/2)^2/4, m*(a/2)^2/4, Izz, 0, 0, 0]
+    shape: {ellipse: {length: a, width: b}}
+
+# The hinges sit in the middle of each gap; B1 is in front (+x) of B0, B2 behind.
+joints:
+  - name: J1
+    parent: B0
+    child: B1
+    origin: [a/2 + gap/2, 0, 0]
+    child_origin: [-(a/2 + gap/2), 0, 0]
+    actuated: {angle: "cos(t - pi/2)"}
+  - name: J2
+    parent: B0
+    child: B2
+    origin: [-(a/2 + gap/2), 0, 0]
+    child_origin: [a/2 + gap/2, 0, 0]
+    actuated: {angle: "-cos(t)"}
+
+reference:
+  body: B0                  # free in x, y and yaw (the 2D defaults)
+
+backend: vacuum

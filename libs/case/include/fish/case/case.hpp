@@ -1,0 +1,132 @@
+// The typed, validated case: what every command reads.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fish/case/document.hpp"
+#include "fish/case/expression.hpp"
+
+namespace fish::cases {
+
+using Vec3 = std::array<double, 3>;
+
+struct Fluid {
+  double density = 1000.0;     // kg/m^3
+  double viscosity = 1.0e-6;   // kinematic, m^2/s
+};
+
+struct Time {
+  double dt = 0;                 // s
+  double end = 0;                // s
+  std::optional<double> period;  // s, the motion's period when it has one
+};
+
+struct Body {
+  std::string name;
+  std::optional<double> mass;                   // kg (2D: kg/m)
+  Vec3 center_of_mass{0, 0, 0};                 // body frame, m
+  std::optional<std::array<double, 6>> inertia; // Ixx Iyy Izz Ixy Ixz Iyz about the CoM, kg m^2
+  Json shape;                                   // geometry section (fishmesh issue), as written
+};
+
+enum class JointType { revolute, fixed };
+enum class JointDrive { actuated, passive, none };
+
+struct Joint {
+  std::string name;
+  std::string parent, child;
+  JointType type = JointType::revolute;
+  Vec3 origin{0, 0, 0};        // joint position in the parent frame, m
+  Vec3 axis{0, 0, 1};          // rotation axis in the parent frame (unit)
+  Vec3 child_origin{0, 0, 0};  // joint position in the child frame, m
+  double zero_angle = 0;       // rad: angle between the frames when the joint angle is 0
+  JointDrive drive = JointDrive::none;
+  TimeFunction angle;          // actuated: theta(t), rad
+  double stiffness = 0;        // passive: K, N m/rad
+  double damping = 0;          // passive: R, N m s/rad
+  TimeFunction torque;         // passive: prescribed torque, N m
+  double initial_angle = 0;    // passive, rad
+  double initial_rate = 0;     // passive, rad/s
+};
+
+enum class DofMode { free, locked, prescribed };
+inline constexpr std::array<const char*, 6> dof_names = {"x", "y", "z", "roll", "pitch", "yaw"};
+
+struct ReferenceDof {
+  DofMode mode = DofMode::free;
+  TimeFunction motion;  // prescribed: position (m) or angle (rad) of time
+};
+
+struct Reference {
+  std::string body;
+  std::array<ReferenceDof, 6> dofs;  // order of dof_names
+  Vec3 position{0, 0, 0};            // initial, earth frame, m
+  Vec3 orientation{0, 0, 0};         // initial roll, pitch, yaw, rad
+  Vec3 velocity{0, 0, 0};            // initial, earth frame, m/s
+  Vec3 angular_velocity{0, 0, 0};    // initial, earth frame, rad/s
+};
+
+struct Coupling {
+  std::string scheme = "explicit";
+  double tolerance = 1e-8;
+  int max_iterations = 50;
+};
+
+struct Output {
+  int series_every = 1;
+  int fields_every = 0;
+  int checkpoint_every = 1000;
+};
+
+struct Case {
+  std::string name;
+  std::string description;
+  int dimension = 3;
+  ParamTable params;
+  Fluid fluid;
+  Time time;
+  std::vector<Body> bodies;
+  std::vector<Joint> joints;
+  Reference reference;
+  std::string backend;
+  Json backend_config;  // the selected backend's section, defaults filled in
+  Coupling coupling;
+  Output output;
+
+  Document document;    // the resolved document (includes merged, overrides applied, defaults)
+  std::filesystem::path source;
+
+  int body_index(const std::string& name) const;  // -1 when absent
+};
+
+struct LoadOptions {
+  std::vector<Override> overrides;
+  // JSON Schemas of the backends found, by name: each validates backends.<name>.
+  std::map<std::string, nlohmann::json> backend_schemas;
+  // Overrides the case's backend (fishrun --backend).
+  std::optional<std::string> backend;
+};
+
+// Reads, merges, overrides, validates and converts a case. Throws InputError.
+Case load_case(const std::filesystem::path& file, const LoadOptions& options = {});
+
+// The same from a Document already read (tests).
+Case load_case(Document doc, const LoadOptions& options = {});
+
+// The case schema (schemas/case.schema.json, built into the library), with the backends' sections inserted.
+nlohmann::json case_schema(const LoadOptions& options);
+
+// YAML text of the resolved case: loading it gives the same Case.
+std::string resolved_yaml(const Case& c);
+
+// The JSON document as YAML (block style, strings quoted, doubles round-tripping).
+std::string to_yaml(const Json& value);
+
+}  // namespace fish::cases

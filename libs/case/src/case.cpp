@@ -1,0 +1,420 @@
+#include "fish/case/case.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <set>
+
+#include "fish/case/schema.hpp"
+#include "case_schema_text.h"
+
+namespace fish::cases {
+
+using nlohmann::json;
+
+int Case::body_index(const std::string& n) const {
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+json case_schema(const LoadOptions& options) {
+  json schema = json::parse(fishkit_case_schema_text);
+  json& backends = schema["properties"]["backends"];
+  backends["additionalProperties"] = false;
+  backends["properties"] = json::object();
+  for (const auto& [name, s] : options.backend_schemas) backends["properties"][name] = s;
+  return schema;
+}
+
+namespace {
+
+void throw_if(std::vector<Diagnostic>& errors) {
+  if (!errors.empty()) throw InputError(errors);
+}
+
+// Params: evaluated in order; each may use the earlier ones and pi.
+ParamTable evaluate_params(Document& doc) {
+  ParamTable table;
+  if (!doc.root.contains("params") || doc.root["params"].is_null()) return table;
+  Json& params = doc.root["params"];
+  if (!params.is_object())
+    throw InputError(doc.value_mark("/params"), "params", "expected a mapping of name: value");
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    const std::string pointer = "/params/" + pointer_token(it.key());
+    const NodeMark m = doc.mark(pointer);
+    double v = 0;
+    try {
+      if (it->is_number()) v = it->get<double>();
+      else if (it->is_string()) v = evaluate(it->get<std::string>(), table);
+      else
+        throw InputError(m.value, key_path(pointer),
+                         "expected a number or an expression, got " + describe_value(*it));
+      table.add(it.key(), v);
+    } catch (const ExpressionError& e) {
+      if (it->is_string()) {
+        SourceMark at = m.value;
+        if (at.column > 0) at.column += e.position() + (m.quoted ? 1 : 0);
+        throw InputError(at, key_path(pointer),
+                         "in expression '" + it->get<std::string>() + "' at position " +
+                             std::to_string(e.position() + 1) + ": " + e.what() +
+                             " (a param may use pi and the params above it)");
+      }
+      throw InputError(m.key, key_path(pointer), e.what());
+    }
+    *it = v;
+  }
+  return table;
+}
+
+// Reference-body DOFs default to the dimension: 2D swims in the XY plane.
+void fill_dimension_defaults(Document& doc) {
+  Json& root = doc.root;
+  if (!root.contains("dimension") || !root["dimension"].is_number_integer()) return;
+  if (!root.contains("reference") || !root["reference"].is_object()) return;
+  Json& ref = root["reference"];
+  if (!ref.contains("dofs")) ref["dofs"] = Json::object();
+  if (!ref["dofs"].is_object()) return;
+  const bool planar = root["dimension"] == 2;
+  for (const char* d : dof_names) {
+    if (ref["dofs"].contains(d)) continue;
+    const std::string n = d;
+    ref["dofs"][d] = (!planar || n == "x" || n == "y" || n == "yaw") ? "free" : "locked";
+  }
+}
+
+class Converter {
+ public:
+  Converter(const Document& doc, const ParamTable& params, double time_scale)
+      : doc_(doc), params_(params), time_scale_(time_scale) {}
+
+  const Json& at(const std::string& p) const { return doc_.root.at(Json::json_pointer(p)); }
+  bool has(const std::string& p) const { return doc_.root.contains(Json::json_pointer(p)); }
+  double number(const std::string& p) const { return at(p).get<double>(); }
+  Vec3 vec3(const std::string& p) const {
+    const Json& v = at(p);
+    return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+  }
+  TimeFunction time_function(const std::string& p, std::vector<std::string> context = {}) const {
+    const Json& v = at(p);
+    if (v.is_number()) return TimeFunction::constant(v.get<double>());
+    if (v.is_string()) return TimeFunction::expression(v.get<std::string>(), params_, context, time_scale_);
+    // a law mapping (validated by the schema)
+    return TimeFunction::sine(v["amplitude"].get<double>(), v["omega"].get<double>(),
+                              v["phase"].get<double>(), v["offset"].get<double>());
+  }
+  void error(const std::string& p, const std::string& message, bool at_key = false) {
+    errors.push_back({at_key ? doc_.key_mark(p) : doc_.value_mark(p), key_path(p), message});
+  }
+  std::vector<Diagnostic> errors;
+
+ private:
+  const Document& doc_;
+  const ParamTable& params_;
+  double time_scale_;
+};
+
+bool positive_semidefinite(const std::array<double, 6>& I) {
+  // Sylvester on [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]], plus the triangle inequality
+  // of principal moments (a physical inertia tensor satisfies both).
+  const double xx = I[0], yy = I[1], zz = I[2], xy = I[3], xz = I[4], yz = I[5];
+  const double d2 = xx * yy - xy * xy;
+  const double d3 = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+  const double scale = std::max({std::fabs(xx), std::fabs(yy), std::fabs(zz), 1e-300});
+  const double tol = 1e-12;
+  return xx >= -tol * scale && yy >= -tol * scale && zz >= -tol * scale && d2 >= -tol * scale * scale &&
+         d3 >= -tol * scale * scale * scale;
+}
+
+void convert(Case& c, const ParamTable& params) {
+  const Document& doc = c.document;
+  const Json& root = doc.root;
+  c.params = params;
+  c.name = root["name"];
+  c.description = root.value("description", "");
+  c.dimension = root["dimension"];
+  c.time.dt = root["time"]["dt"];
+  c.time.end = root["time"]["end"];
+  if (root["time"].contains("period")) c.time.period = root["time"]["period"].get<double>();
+  Converter cv(doc, params, c.time.period.value_or(1.0));
+  if (c.time.dt > c.time.end) cv.error("/time/dt", "the time step is longer than the run (time.end)");
+  c.fluid.density = root["fluid"]["density"];
+  c.fluid.viscosity = root["fluid"]["viscosity"];
+
+  // Bodies.
+  std::map<std::string, std::string> body_pointer;
+  for (std::size_t i = 0; i < root["bodies"].size(); ++i) {
+    const std::string p = "/bodies/" + std::to_string(i);
+    Body b;
+    b.name = cv.at(p + "/name");
+    if (body_pointer.count(b.name)) {
+      cv.error(p + "/name", "a body named '" + b.name + "' is already defined");
+      continue;
+    }
+    body_pointer[b.name] = p;
+    if (cv.has(p + "/mass")) b.mass = cv.number(p + "/mass");
+    b.center_of_mass = cv.vec3(p + "/center_of_mass");
+    if (cv.has(p + "/inertia")) {
+      std::array<double, 6> I{};
+      for (int k = 0; k < 6; ++k) I[k] = cv.at(p + "/inertia")[k].get<double>();
+      if (!positive_semidefinite(I))
+        cv.error(p + "/inertia", "not a physical inertia tensor (it must be positive semi-definite)");
+      b.inertia = I;
+    }
+    if (cv.has(p + "/shape")) b.shape = cv.at(p + "/shape");
+    if (!b.mass || !b.inertia)
+      cv.error(p, "body '" + b.name + "' needs mass and inertia (computing them from the shape "
+                  "belongs to fishmesh, not built yet)");
+    c.bodies.push_back(std::move(b));
+  }
+
+  // Reference body.
+  c.reference.body = root["reference"]["body"];
+  if (!body_pointer.count(c.reference.body)) {
+    std::vector<std::string> names;
+    for (auto& [n, p] : body_pointer) names.push_back(n);
+    std::string guess = closest_match(c.reference.body, names);
+    cv.error("/reference/body", "no body named '" + c.reference.body + "'" +
+                                    (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+  }
+  for (std::size_t d = 0; d < 6; ++d) {
+    const std::string p = std::string("/reference/dofs/") + dof_names[d];
+    const Json& v = cv.at(p);
+    ReferenceDof dof;
+    if (v.is_string()) {
+      dof.mode = v == "free" ? DofMode::free : DofMode::locked;
+    } else {
+      dof.mode = DofMode::prescribed;
+      dof.motion = cv.time_function(p + "/prescribed");
+    }
+    const bool out_of_plane = d == 2 || d == 3 || d == 4;
+    if (c.dimension == 2 && out_of_plane && dof.mode != DofMode::locked)
+      cv.error(p, std::string("a 2D case moves in the XY plane: ") + dof_names[d] + " must be locked");
+    c.reference.dofs[d] = std::move(dof);
+  }
+  const std::string ip = "/reference/initial";
+  c.reference.position = cv.vec3(ip + "/position");
+  c.reference.orientation = cv.vec3(ip + "/orientation");
+  c.reference.velocity = cv.vec3(ip + "/velocity");
+  c.reference.angular_velocity = cv.vec3(ip + "/angular_velocity");
+
+  // Joints: each body but the reference is the child of exactly one joint; the tree is connected.
+  std::map<std::string, std::string> parent_of;
+  std::set<std::string> joint_names;
+  for (std::size_t i = 0; i < root["joints"].size(); ++i) {
+    const std::string p = "/joints/" + std::to_string(i);
+    Joint j;
+    j.name = cv.at(p + "/name");
+    if (!joint_names.insert(j.name).second) {
+      cv.error(p + "/name", "a joint named '" + j.name + "' is already defined");
+      continue;
+    }
+    j.parent = cv.at(p + "/parent");
+    j.child = cv.at(p + "/child");
+    bool ok = true;
+    for (const char* end : {"parent", "child"}) {
+      const std::string n = cv.at(p + "/" + end);
+      if (!body_pointer.count(n)) {
+        std::vector<std::string> names;
+        for (auto& [bn, bp] : body_pointer) names.push_back(bn);
+        const std::string guess = closest_match(n, names);
+        cv.error(p + "/" + end, "no body named '" + n + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+        ok = false;
+      }
+    }
+    if (ok && j.parent == j.child) {
+      cv.error(p + "/child", "a joint cannot connect body '" + j.child + "' to itself");
+      ok = false;
+    }
+    if (ok && j.child == c.reference.body) {
+      cv.error(p + "/child", "'" + j.child + "' is the reference body: it has no parent joint");
+      ok = false;
+    }
+    if (ok && parent_of.count(j.child)) {
+      cv.error(p + "/child", "body '" + j.child + "' already has a parent joint (a tree gives each body one)");
+      ok = false;
+    }
+    if (ok) parent_of[j.child] = j.parent;
+    j.type = cv.at(p + "/type") == "fixed" ? JointType::fixed : JointType::revolute;
+    j.origin = cv.vec3(p + "/origin");
+    j.axis = cv.vec3(p + "/axis");
+    j.child_origin = cv.vec3(p + "/child_origin");
+    j.zero_angle = cv.number(p + "/zero_angle");
+    const double norm = std::sqrt(j.axis[0] * j.axis[0] + j.axis[1] * j.axis[1] + j.axis[2] * j.axis[2]);
+    if (norm < 1e-12) {
+      cv.error(p + "/axis", "the axis has zero length");
+    } else {
+      for (auto& a : j.axis) a /= norm;
+      if (c.dimension == 2 && (std::fabs(j.axis[0]) > 1e-12 || std::fabs(j.axis[1]) > 1e-12))
+        cv.error(p + "/axis", "in a 2D case every joint turns about z: axis must be [0, 0, 1] or [0, 0, -1]");
+    }
+    const bool actuated = cv.has(p + "/actuated"), passive = cv.has(p + "/passive");
+    if (j.type == JointType::fixed) {
+      if (actuated || passive) cv.error(p + "/type", "a fixed joint is neither actuated nor passive");
+    } else if (actuated == passive) {
+      cv.error(p, "a revolute joint is either actuated (angle: theta(t)) or passive (stiffness, damping)");
+    } else if (actuated) {
+      j.drive = JointDrive::actuated;
+      j.angle = cv.time_function(p + "/actuated/angle");
+    } else {
+      j.drive = JointDrive::passive;
+      const std::string q = p + "/passive";
+      j.stiffness = cv.number(q + "/stiffness");
+      j.damping = cv.number(q + "/damping");
+      j.torque = cv.time_function(q + "/torque");
+      j.initial_angle = cv.number(q + "/initial_angle");
+      j.initial_rate = cv.number(q + "/initial_rate");
+    }
+    c.joints.push_back(std::move(j));
+  }
+  // Connectivity: walking up from every body must reach the reference body.
+  if (cv.errors.empty()) {
+    for (const auto& b : c.bodies) {
+      if (b.name == c.reference.body) continue;
+      std::string at = b.name;
+      std::set<std::string> visited;
+      while (at != c.reference.body) {
+        if (!visited.insert(at).second) {
+          cv.error(body_pointer[b.name], "body '" + b.name + "' is in a loop of joints that does not reach the reference body");
+          break;
+        }
+        auto it = parent_of.find(at);
+        if (it == parent_of.end()) {
+          cv.error(body_pointer[b.name] + "/name", "body '" + b.name + "' is not connected to the reference body '" +
+                                                       c.reference.body + "' by joints");
+          break;
+        }
+        at = it->second;
+      }
+    }
+  }
+
+  // Backend.
+  c.backend = root["backend"];
+  c.backend_config = root["backends"].contains(c.backend) ? root["backends"][c.backend] : Json::object();
+
+  c.coupling.scheme = root["coupling"]["scheme"];
+  c.coupling.tolerance = root["coupling"]["tolerance"];
+  c.coupling.max_iterations = root["coupling"]["max_iterations"];
+  c.output.series_every = root["output"]["series_every"];
+  c.output.fields_every = root["output"]["fields_every"];
+  c.output.checkpoint_every = root["output"]["checkpoint_every"];
+  throw_if(cv.errors);
+}
+
+}  // namespace
+
+Case load_case(Document doc, const LoadOptions& options) {
+  std::vector<Diagnostic> errors;
+  const std::vector<std::string> created = apply_overrides(doc, options.overrides);
+  if (options.backend) {
+    doc.root["backend"] = *options.backend;
+    doc.set_mark("/backend", {{"<--backend>", 1, 1}, {"<--backend>", 1, 1}, false});
+  }
+  const ParamTable params = evaluate_params(doc);
+  const json schema = case_schema(options);
+  SchemaWalker walker(schema, params, 1.0);
+  walker.walk(doc, errors);
+  for (const auto& p : created)
+    if (!walker.explicit_members().count(p) &&
+        std::none_of(errors.begin(), errors.end(), [&](const Diagnostic& d) { return d.key_path == key_path(p); }))
+      errors.push_back({doc.key_mark(p), key_path(p),
+                        "the override names a key that does not exist in the case (an override "
+                        "can only add keys the schema defines)"});
+  throw_if(errors);
+  fill_dimension_defaults(doc);
+  validate_document(doc, schema, walker, errors);
+  throw_if(errors);
+
+  // The backend must be one that was found.
+  const std::string backend = doc.root["backend"];
+  if (!options.backend_schemas.count(backend)) {
+    std::vector<std::string> names;
+    for (const auto& [n, s] : options.backend_schemas) names.push_back(n);
+    std::string list;
+    for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
+    throw InputError(doc.value_mark("/backend"), "backend",
+                     "unknown backend '" + backend + "'; available: " + (list.empty() ? "(none found)" : list));
+  }
+  if (!doc.root["backends"].contains(backend)) {
+    // The selected backend's section with its defaults.
+    doc.root["backends"][backend] = Json::object();
+    SchemaWalker w(schema, params, 1.0);
+    std::vector<Diagnostic> e2;
+    w.walk(doc, e2);
+    throw_if(e2);
+  }
+  Case c;
+  c.document = std::move(doc);
+  c.source = c.document.main_file();
+  convert(c, params);
+  return c;
+}
+
+Case load_case(const std::filesystem::path& file, const LoadOptions& options) {
+  return load_case(load_yaml_document(file), options);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+std::string number_text(double v) {
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, end);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+bool scalar_list(const Json& v) {
+  return v.is_array() && std::all_of(v.begin(), v.end(), [](const Json& x) { return x.is_primitive(); });
+}
+
+void emit(YAML::Emitter& out, const Json& v) {
+  if (v.is_object()) {
+    if (v.empty()) {
+      out << YAML::Flow << YAML::BeginMap << YAML::EndMap;
+      return;
+    }
+    out << YAML::BeginMap;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      out << YAML::Key << it.key() << YAML::Value;
+      emit(out, it.value());
+    }
+    out << YAML::EndMap;
+  } else if (v.is_array()) {
+    if (scalar_list(v)) out << YAML::Flow;
+    out << YAML::BeginSeq;
+    for (const auto& x : v) emit(out, x);
+    out << YAML::EndSeq;
+  } else if (v.is_string()) {
+    out << YAML::DoubleQuoted << v.get<std::string>();
+  } else if (v.is_boolean()) {
+    out << (v.get<bool>() ? "true" : "false");
+  } else if (v.is_number_integer()) {
+    out << v.get<std::int64_t>();
+  } else if (v.is_number()) {
+    out << number_text(v.get<double>());
+  } else {
+    out << YAML::Null;
+  }
+}
+
+}  // namespace
+
+std::string to_yaml(const Json& value) {
+  YAML::Emitter out;
+  out.SetIndent(2);
+  emit(out, value);
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string resolved_yaml(const Case& c) {
+  return "# Resolved case (includes merged, overrides applied, defaults filled in) from " +
+         c.source.string() + "\n" + to_yaml(c.document.root);
+}
+
+}  // namespace fish::cases

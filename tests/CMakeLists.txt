@@ -1,0 +1,47 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_subdirectory(plugins)
+
+# Unit tests: one file per source file they test (tests/unit/<lib>_<source>_test.cpp).
+file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+add_executable(unit_tests ${unit_sources})
+target_link_libraries(unit_tests PRIVATE fishrun_lib fishmesh_lib fishpost_lib fishopt_lib fishkit_cli GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE
+  FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FISHKIT_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
+add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_abi_mismatch)
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+set(golden_env FISHKIT_SOURCE=${PROJECT_SOURCE_DIR} FISHKIT_BUILD=${CMAKE_BINARY_DIR})
+
+# Malformed cases: fishrun --check must exit 2 with the message stored beside each.
+file(GLOB bad_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad/*.yaml)
+foreach(f ${bad_cases})
+  get_filename_component(n ${f} NAME_WE)
+  add_test(NAME bad_case.${n} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/check-bad-case ${f})
+  set_tests_properties(bad_case.${n} PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
+endforeach()
+
+# Golden CLI tests: command, exit code, stdout/stderr/files vs stored expectations.
+file(GLOB_RECURSE golden_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/*.golden)
+foreach(f ${golden_files})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR}/golden ${f})
+  string(REPLACE "/" "." n ${rel})
+  string(REPLACE ".golden" "" n ${n})
+  add_test(NAME golden.${n} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/run-golden ${f})
+  set_tests_properties(golden.${n} PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
+endforeach()
+
+# Every example is also a test: it validates as shipped.
+file(GLOB example_cases CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*/case.yaml)
+foreach(f ${example_cases})
+  get_filename_component(d ${f} DIRECTORY)
+  get_filename_component(n ${d} NAME)
+  add_test(NAME example.${n}.check COMMAND fishrun --check -q ${f})
+  set_tests_properties(example.${n}.check PROPERTIES LABELS golden)
+endforeach()
+
+# Man pages: mandoc -T lint reports nothing.
+find_program(MANDOC mandoc REQUIRED)
+file(GLOB man_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/man/*.[15])
+add_test(NAME man.lint COMMAND sh -c "out=$(${MANDOC} -T lint \"$@\" 2>&1); if [ -n \"$out\" ]; then echo \"$out\"; exit 1; fi; echo clean: $#" sh ${man_pages})
+set_tests_properties(man.lint PROPERTIES LABELS golden)

@@ -1,0 +1,7 @@
+# the time step is longer than the run
+name: bad
+dimension: 2
+time: {dt: 2, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}

@@ -1,0 +1,10 @@
+# duplicate key inside a mapping
+name: bad
+dimension: 2
+time:
+  dt: 0.01
+  end: 1
+  dt: 0.02
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}

@@ -1,0 +1,1 @@
+include: cycle_b.yaml

@@ -1,0 +1,7 @@
+# not a physical inertia tensor
+name: bad
+dimension: 2
+time: {dt: 0.01, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 2, 0, 0]}
+reference: {body: B0}

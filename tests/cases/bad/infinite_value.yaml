@@ -1,0 +1,7 @@
+# infinity is not a number here
+name: bad
+dimension: 2
+time: {dt: 0.01, end: .inf}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}

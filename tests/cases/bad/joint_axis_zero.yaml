@@ -1,0 +1,10 @@
+# a zero axis
+name: bad
+dimension: 3
+time: {dt: 0.01, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+  - {name: B1, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}
+joints:
+  - {name: J1, parent: B0, child: B1, axis: [0, 0, 0], actuated: {angle: 0}}

@@ -1,0 +1,13 @@
+# a body with two parent joints is not a tree
+name: bad
+dimension: 2
+time: {dt: 0.01, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+  - {name: B1, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+  - {name: B2, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}
+joints:
+  - {name: J1, parent: B0, child: B1, actuated: {angle: 0}}
+  - {name: J2, parent: B2, child: B1, actuated: {angle: 0}}
+  - {name: J3, parent: B0, child: B2, actuated: {angle: 0}}

@@ -1,0 +1,10 @@
+# a param may only use the params above it
+params:
+  T: 2*pi/omega
+  omega: 21.4
+name: bad
+dimension: 2
+time: {dt: 0.01, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}

@@ -1,0 +1,9 @@
+# a param that is not a number
+params:
+  T: [1, 2]
+name: bad
+dimension: 2
+time: {dt: 0.01, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}

@@ -1,0 +1,7 @@
+# unknown nested key
+name: bad
+dimension: 2
+time: {dtt: 0.01, dt: 0.01, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}

@@ -1,0 +1,8 @@
+# yes is not a boolean (YAML 1.1 habit)
+name: bad
+dimension: 2
+time: {dt: 0.01, end: 1}
+bodies:
+  - {name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}
+reference: {body: B0}
+description: yes

@@ -1,0 +1,130 @@
+#include "fish/case/case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "fish/backend/loader.hpp"
+
+using namespace fish::cases;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path source = FISHKIT_SOURCE_DIR;
+const fs::path three_link = source / "examples/three-link/case.yaml";
+
+LoadOptions with_plugins() {
+  LoadOptions o;
+  auto registry = fish::backend::Registry::discover(fish::backend::plugin_search_path({}));
+  o.backend_schemas = registry.config_schemas();
+  return o;
+}
+
+std::string error_of(const std::string& text, LoadOptions o = with_plugins()) {
+  try {
+    load_case(parse_yaml_document(text, "t.yaml"), o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* minimal = "name: m\ndimension: 2\ntime: {dt: 0.1, end: 1}\n"
+                      "bodies: [{name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}]\nreference: {body: B0}\n";
+}  // namespace
+
+TEST(Case, LoadsTheThreeLinkExample) {
+  const Case c = load_case(three_link, with_plugins());
+  EXPECT_EQ(c.name, "three-link");
+  EXPECT_EQ(c.dimension, 2);
+  ASSERT_EQ(c.bodies.size(), 3u);
+  ASSERT_EQ(c.joints.size(), 2u);
+  const double T = 2 * M_PI;
+  EXPECT_DOUBLE_EQ(c.time.dt, T / 500);
+  EXPECT_DOUBLE_EQ(*c.time.period, T);
+  EXPECT_DOUBLE_EQ(c.fluid.viscosity, 1.0 / 200);
+  EXPECT_DOUBLE_EQ(*c.bodies[0].mass, M_PI * 0.5 * 0.05);
+  EXPECT_EQ(c.joints[0].drive, JointDrive::actuated);
+  EXPECT_NEAR(c.joints[0].angle.value(1.0), std::cos(1.0 - M_PI / 2), 1e-15);
+  EXPECT_NEAR(c.joints[1].angle.rate(1.0), std::sin(1.0), 1e-9);
+  // 2D defaults of the reference body's DOFs
+  EXPECT_EQ(c.reference.dofs[0].mode, DofMode::free);
+  EXPECT_EQ(c.reference.dofs[2].mode, DofMode::locked);
+  EXPECT_EQ(c.reference.dofs[5].mode, DofMode::free);
+  EXPECT_EQ(c.backend, "vacuum");
+}
+
+TEST(Case, ResolvedCaseRoundTrips) {
+  const Case a = load_case(three_link, with_plugins());
+  const fs::path tmp = fs::temp_directory_path() / ("fishkit_resolved_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(tmp) << resolved_yaml(a);
+  const Case b = load_case(tmp, with_plugins());
+  fs::remove(tmp);
+  EXPECT_EQ(a.document.root, b.document.root);
+  EXPECT_EQ(a.time.dt, b.time.dt);  // bit for bit
+  EXPECT_EQ(a.bodies[1].inertia, b.bodies[1].inertia);
+  EXPECT_EQ(a.joints[1].origin, b.joints[1].origin);
+  EXPECT_EQ(a.joints[0].angle.value(0.3), b.joints[0].angle.value(0.3));
+  EXPECT_EQ(a.params.entries(), b.params.entries());
+}
+
+TEST(Case, OverridesApplyBeforeParamsAndValidation) {
+  LoadOptions o = with_plugins();
+  o.overrides = {parse_override("params.T=1"), parse_override("time.end=3*T")};
+  const Case c = load_case(three_link, o);
+  EXPECT_DOUBLE_EQ(c.time.dt, 1.0 / 500);  // dt: T/500 follows the overridden param
+  EXPECT_DOUBLE_EQ(c.time.end, 3.0);
+  o.overrides = {parse_override("time.dt=-1")};
+  EXPECT_THROW(load_case(three_link, o), InputError);
+}
+
+TEST(Case, OverrideOfAnUnknownKeyIsAnError) {
+  LoadOptions o = with_plugins();
+  o.overrides = {parse_override("time.dtt=1")};
+  try {
+    load_case(three_link, o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "<-s time.dtt=1>:1:1: time.dtt: unknown key 'dtt' in 'time' (did you mean 'dt'?)");
+  }
+  o.overrides = {parse_override("params.omgea=2")};  // params is a free map: it must exist
+  EXPECT_THROW(load_case(three_link, o), InputError);
+  o.overrides = {parse_override("time.period=2")};   // a key the schema defines may be added
+  EXPECT_NO_THROW(load_case(parse_yaml_document(minimal, "m.yaml"), o));
+}
+
+TEST(Case, DefaultsAreFilledIn) {
+  const Case c = load_case(parse_yaml_document(minimal, "m.yaml"), with_plugins());
+  EXPECT_EQ(c.fluid.density, 1000);
+  EXPECT_EQ(c.coupling.scheme, "explicit");
+  EXPECT_EQ(c.output.checkpoint_every, 1000);
+  EXPECT_TRUE(c.document.root["backends"].contains("vacuum"));
+  EXPECT_EQ(c.document.root["reference"]["dofs"]["pitch"], "locked");
+}
+
+TEST(Case, BackendChoice) {
+  LoadOptions o = with_plugins();
+  o.backend = "nothere";
+  const std::string msg = error_of(minimal, o);
+  EXPECT_NE(msg.find("unknown backend 'nothere'; available: vacuum"), std::string::npos) << msg;
+  // Without any plugin there is nothing to choose from.
+  EXPECT_NE(error_of(minimal, LoadOptions{}).find("available: (none found)"), std::string::npos);
+}
+
+TEST(Case, TimeFunctionLawMapping) {
+  const std::string text = std::string(minimal) +
+      "joints: []\n";
+  EXPECT_EQ(error_of(text), "");
+  const std::string two =
+      "name: m\ndimension: 3\ntime: {dt: 0.1, end: 1, period: 0.5}\nparams: {w: 4*pi}\n"
+      "bodies: [{name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}, {name: B1, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}]\n"
+      "joints: [{name: J, parent: B0, child: B1, actuated: {angle: {law: sine, amplitude: 0.5, omega: w}}}]\n"
+      "reference: {body: B0, dofs: {x: {prescribed: '0.02*sin(w*t)'}}}\n";
+  const Case c = load_case(parse_yaml_document(two, "two.yaml"), with_plugins());
+  EXPECT_EQ(c.joints[0].angle.law(), TimeFunction::Law::sine);
+  EXPECT_DOUBLE_EQ(c.joints[0].angle.rate(0.0), 0.5 * 4 * M_PI);
+  EXPECT_EQ(c.reference.dofs[0].mode, DofMode::prescribed);
+  EXPECT_DOUBLE_EQ(c.reference.dofs[0].motion.step(), 0.5e-3);  // derivative step from time.period
+  EXPECT_NEAR(c.reference.dofs[0].motion.rate(0.0), 0.02 * 4 * M_PI, 1e-9);
+}

@@ -1,0 +1,139 @@
+#include "fish/case/document.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace fish::cases;
+namespace fs = std::filesystem;
+
+namespace {
+Document parse(const std::string& text) { return parse_yaml_document(text, "t.yaml"); }
+
+std::string first_message(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.diagnostics().front().format();
+  }
+  return "";
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("fishkit_doc_test_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+  void write(const std::string& name, const std::string& text) const { std::ofstream(path / name) << text; }
+};
+}  // namespace
+
+TEST(Document, ScalarsAreTypedByYaml12CoreRules) {
+  const Document d = parse("i: 3\nf: 2.5e-3\ns: hello\nq: '3'\nb: true\nn: ~\ne: T/500\ny: y\n");
+  EXPECT_TRUE(d.root["i"].is_number_integer());
+  EXPECT_DOUBLE_EQ(d.root["f"].get<double>(), 2.5e-3);
+  EXPECT_EQ(d.root["s"], "hello");
+  EXPECT_EQ(d.root["q"], "3");  // quoted stays a string
+  EXPECT_EQ(d.root["b"], true);
+  EXPECT_TRUE(d.root["n"].is_null());
+  EXPECT_EQ(d.root["e"], "T/500");
+  EXPECT_EQ(d.root["y"], "y");  // an axis name, not a boolean
+}
+
+TEST(Document, KeepsKeyOrder) {
+  const Document d = parse("z: 1\na: 2\nm: 3\n");
+  std::vector<std::string> keys;
+  for (auto it = d.root.begin(); it != d.root.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"z", "a", "m"}));
+}
+
+TEST(Document, RejectsYaml11Booleans) {
+  for (const char* word : {"yes", "No", "ON", "off"})
+    EXPECT_NE(first_message(std::string("flag: ") + word + "\n").find("is not a boolean here"), std::string::npos)
+        << word;
+  EXPECT_EQ(parse("flag: 'yes'\n").root["flag"], "yes");  // quoted is fine
+}
+
+TEST(Document, RejectsDuplicateKeysWithBothLines) {
+  EXPECT_EQ(first_message("a: 1\nb:\n  c: 1\n  c: 2\n"), "t.yaml:4:3: b.c: duplicate key 'c' (first defined at line 3)");
+}
+
+TEST(Document, MarksAreOneBased) {
+  const Document d = parse("time:\n  dt: 0.1\nlist: [1, 2]\n");
+  EXPECT_EQ(d.value_mark("/time/dt").line, 2);
+  EXPECT_EQ(d.value_mark("/time/dt").column, 7);
+  EXPECT_EQ(d.key_mark("/time/dt").column, 3);
+  EXPECT_EQ(d.value_mark("/list/1").column, 11);
+  // Unknown pointers fall back to the nearest ancestor.
+  EXPECT_EQ(d.value_mark("/time/nothing").line, d.value_mark("/time").line);
+}
+
+TEST(Document, SyntaxErrorsHavePositions) {
+  EXPECT_EQ(first_message("a: [1, 2\nb: 3\n").rfind("t.yaml:", 0), 0u);
+  EXPECT_NE(first_message("a: [1, 2\n").find("YAML syntax error"), std::string::npos);
+}
+
+TEST(Document, IncludesMergeDeeplyUnderOwnKeys) {
+  TempDir dir;
+  dir.write("base.yaml", "fluid: {density: 998, viscosity: 1e-6}\ntime: {dt: 1}\nlist: [1, 2, 3]\n");
+  dir.write("sub/mid.yaml", "");
+  fs::create_directories(dir.path / "sub");
+  dir.write("sub/mid.yaml", "include: ../base.yaml\ntime: {end: 5}\n");
+  dir.write("case.yaml", "include: sub/mid.yaml\nfluid: {density: 1000}\nlist: [9]\n");
+  const Document d = load_yaml_document(dir.path / "case.yaml");
+  EXPECT_EQ(d.root["fluid"]["density"], 1000);  // own key wins
+  EXPECT_DOUBLE_EQ(d.root["fluid"]["viscosity"].get<double>(), 1e-6);  // merged from base
+  EXPECT_EQ(d.root["time"]["dt"], 1);
+  EXPECT_EQ(d.root["time"]["end"], 5);
+  EXPECT_EQ(d.root["list"], Json::parse("[9]"));  // lists are replaced, not merged
+  EXPECT_FALSE(d.root.contains("include"));
+  // Marks point at the file that wrote the value.
+  EXPECT_NE(d.value_mark("/fluid/viscosity").file.find("base.yaml"), std::string::npos);
+  EXPECT_NE(d.value_mark("/fluid/density").file.find("case.yaml"), std::string::npos);
+}
+
+TEST(Document, IncludeCyclesAndMissingFilesAreErrors) {
+  TempDir dir;
+  dir.write("a.yaml", "include: b.yaml\n");
+  dir.write("b.yaml", "include: [a.yaml]\n");
+  dir.write("c.yaml", "include: nothere.yaml\n");
+  EXPECT_THROW(load_yaml_document(dir.path / "a.yaml"), InputError);
+  try {
+    load_yaml_document(dir.path / "c.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos);
+  }
+}
+
+TEST(Document, OverridesSetByPathIndexAndName) {
+  Document d = parse("time: {dt: 1}\nbodies:\n  - {name: head, mass: 1}\n  - {name: tail, mass: 2}\n");
+  auto created = apply_overrides(d, {parse_override("time.dt=0.5"), parse_override("bodies.1.mass=3"),
+                                     parse_override("bodies.head.mass=T/2"), parse_override("time.end=4")});
+  EXPECT_DOUBLE_EQ(d.root["time"]["dt"].get<double>(), 0.5);
+  EXPECT_EQ(d.root["bodies"][1]["mass"], 3);
+  EXPECT_EQ(d.root["bodies"][0]["mass"], "T/2");
+  EXPECT_EQ(created, std::vector<std::string>{"/time/end"});
+  EXPECT_EQ(d.value_mark("/time/dt").file, "<-s time.dt=0.5>");
+}
+
+TEST(Document, OverrideErrors) {
+  Document d = parse("bodies:\n  - {name: head}\n");
+  EXPECT_THROW(parse_override("time.dt"), InputError);
+  EXPECT_THROW(apply_overrides(d, {parse_override("bodies.5.mass=1")}), InputError);
+  EXPECT_THROW(apply_overrides(d, {parse_override("bodies.fin.mass=1")}), InputError);
+  EXPECT_THROW(apply_overrides(d, {parse_override("bodies.0.name.x=1")}), InputError);
+  EXPECT_THROW(apply_overrides(d, {parse_override("a.b=yes")}), InputError);
+}
+
+TEST(Document, DeepMerge) {
+  Json a = Json::parse(R"({"x": {"y": 1, "z": 2}, "l": [1]})");
+  deep_merge(a, Json::parse(R"({"x": {"z": 3, "w": 4}, "l": [2, 3]})"));
+  EXPECT_EQ(a, Json::parse(R"({"x": {"y": 1, "z": 3, "w": 4}, "l": [2, 3]})"));
+}
+
+TEST(Document, KeyPathOfPointer) {
+  EXPECT_EQ(key_path("/bodies/1/mass"), "bodies.1.mass");
+  EXPECT_EQ(key_path(""), "");
+  EXPECT_EQ(key_path("/a~1b"), "a/b");
+}

@@ -1,0 +1,76 @@
+// fishrun through its library entry point (the binary is a thin main over it).
+#include "fishrun_lib.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "fish/backend.h"
+
+using fish::apps::fishrun_main;
+
+namespace {
+struct Result {
+  int code;
+  std::string out, err;
+};
+Result run(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = fishrun_main(args, out, err);
+  return {code, out.str(), err.str()};
+}
+const std::string three_link = std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml";
+}  // namespace
+
+TEST(Fishrun, HelpGoesToStdoutAndExitsZero) {
+  const Result r = run({"--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--check"), std::string::npos);
+  EXPECT_NE(r.out.find("Not built yet"), std::string::npos);
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(Fishrun, VersionNamesAbiAndLibraries) {
+  const Result r = run({"--version"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("backend plugin ABI " + std::to_string(FISH_BACKEND_ABI_VERSION)), std::string::npos);
+  for (const char* lib : {"yaml-cpp", "nlohmann-json", "valijson", "muParser", "CLI11"})
+    EXPECT_NE(r.out.find(lib), std::string::npos) << lib;
+}
+
+TEST(Fishrun, UsageErrorsExitTwo) {
+  EXPECT_EQ(run({"--no-such-option"}).code, 2);
+  EXPECT_EQ(run({}).code, 2);
+  EXPECT_EQ(run({three_link}).code, 2);  // no -o
+}
+
+TEST(Fishrun, CheckPrintsNothingOnSuccess) {
+  const Result r = run({"--check", three_link});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(Fishrun, CheckReportsInputErrorsWithExitTwo) {
+  const Result r = run({"--check", three_link, "-s", "time.dt=-1"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("time.dt: must be > 0 (got -1)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(Fishrun, RunningIsRefusedUntilTheTimeLoopExists) {
+  const Result r = run({three_link, "-o", "/nonexistent/never-written"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not built yet"), std::string::npos);
+}
+
+TEST(Fishrun, QuietSilencesWarningsNotErrors) {
+  const Result noisy = run({"--list-backends", "--plugin-path", FISHKIT_TEST_PLUGIN_DIR});
+  EXPECT_EQ(noisy.code, 0);
+  EXPECT_NE(noisy.err.find("refused plugin"), std::string::npos);
+  EXPECT_NE(noisy.out.find("vacuum"), std::string::npos);
+  const Result quiet = run({"--list-backends", "-q", "--plugin-path", FISHKIT_TEST_PLUGIN_DIR});
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, noisy.out);
+  EXPECT_NE(run({"-q", "--check", "/nonexistent.yaml"}).err, "");
+}
