@@ -18,7 +18,7 @@ int fishmesh_main(const std::vector<std::string>& args, std::ostream& out, std::
   auto app = cli::make_app("fishmesh", description);
   cli::CommonOptions common;
   std::string case_file, output_dir;
-  app->add_option("CASE", case_file, "The case file (YAML)")->required()->type_name("CASE");
+  app->add_option("CASE", case_file, "The case file (YAML)")->required()->type_name("");
   app->add_option("-o,--output", output_dir, "The run folder to write into")->type_name("DIR");
   cli::add_common_options(*app, common);
   if (int code = cli::parse(*app, args, out, err); code >= 0) return code;

@@ -18,7 +18,7 @@ int fishopt_main(const std::vector<std::string>& args, std::ostream& out, std::o
   auto app = cli::make_app("fishopt", description);
   cli::CommonOptions common;
   std::string study, output_dir;
-  app->add_option("STUDY", study, "The study file (YAML)")->required()->type_name("STUDY");
+  app->add_option("STUDY", study, "The study file (YAML)")->required()->type_name("");
   app->add_option("-o,--output", output_dir, "The folder to write")->type_name("DIR");
   cli::add_common_options(*app, common);
   if (int code = cli::parse(*app, args, out, err); code >= 0) return code;

@@ -20,8 +20,8 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
   cli::CommonOptions common;
   std::string run_dir;
   std::vector<std::string> what;
-  app->add_option("RUN", run_dir, "The run folder")->required()->type_name("RUN");
-  app->add_option("WHAT", what, "What to produce: summary, plot, vorticity")->type_name("WHAT");
+  app->add_option("RUN", run_dir, "The run folder")->required()->type_name("");
+  app->add_option("WHAT", what, "What to produce: summary, plot, vorticity")->type_name("");
   cli::add_common_options(*app, common);
   if (int code = cli::parse(*app, args, out, err); code >= 0) return code;
   cli::Log log("fishpost", err, common.quiet);

@@ -54,7 +54,7 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
   std::string case_file, output_dir;
   std::string backend_name;
   bool check_only = false, list = false, print_resolved = false;
-  app->add_option("CASE", case_file, "The case file (YAML)")->type_name("CASE");
+  app->add_option("CASE", case_file, "The case file (YAML)")->type_name("");
   app->add_option("-o,--output", output_dir, "The run folder to write")->type_name("DIR");
   app->add_flag("--check", check_only, "Validate CASE (and create its backend) and exit");
   app->add_flag("--print-resolved", print_resolved,

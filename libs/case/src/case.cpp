@@ -320,9 +320,20 @@ Case load_case(Document doc, const LoadOptions& options) {
   for (const auto& p : created)
     if (!walker.explicit_members().count(p) &&
         std::none_of(errors.begin(), errors.end(), [&](const Diagnostic& d) { return d.key_path == key_path(p); }))
+    {
+      // Suggest an existing sibling (params.omgea -> omega).
+      const std::string parent = p.substr(0, p.rfind('/'));
+      const std::string key = key_path("/" + p.substr(p.rfind('/') + 1));
+      std::vector<std::string> siblings;
+      const Json& node = doc.root.at(Json::json_pointer(parent));
+      for (auto it = node.begin(); it != node.end(); ++it)
+        if (it.key() != key) siblings.push_back(it.key());
+      const std::string guess = closest_match(key, siblings);
       errors.push_back({doc.key_mark(p), key_path(p),
                         "the override names a key that does not exist in the case (an override "
-                        "can only add keys the schema defines)"});
+                        "can only add keys the schema defines)" +
+                            (guess.empty() ? std::string() : "; did you mean '" + guess + "'?")});
+    }
   throw_if(errors);
   fill_dimension_defaults(doc);
   validate_document(doc, schema, walker, errors);
