@@ -1,1 +1,6 @@
-
+# Benchmarks (make bench); never part of the timed test suite.
+find_package(benchmark REQUIRED)
+add_executable(case_bench case_bench.cpp)
+target_link_libraries(case_bench PRIVATE fishkit::case fishkit::backend benchmark::benchmark)
+target_compile_definitions(case_bench PRIVATE FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(case_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
