@@ -41,7 +41,7 @@ endif()
 
 # Where plugins are found: the build folder, then the install folder (see libs/backend).
 set(FISHKIT_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/fishkit/plugins)
-set(FISHKIT_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/fishkit/plugins)
+set(FISHKIT_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_PREFIX}/lib/fishkit/plugins)
 set(FISHKIT_INSTALL_SCHEMA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/fishkit/schemas)
 set(FISHKIT_SOURCE_SCHEMA_DIR ${CMAKE_SOURCE_DIR}/schemas)
 

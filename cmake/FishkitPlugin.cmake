@@ -21,6 +21,7 @@ function(fishkit_add_plugin)
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME fishkit_${P_NAME}
     LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR} CXX_VISIBILITY_PRESET hidden C_VISIBILITY_PRESET hidden)
   if(NOT P_NO_INSTALL)
-    install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/fishkit/plugins)
+    # lib/ (not LIBDIR): the commands also look in <exe>/../lib/fishkit/plugins
+    install(TARGETS ${target} LIBRARY DESTINATION lib/fishkit/plugins)
   endif()
 endfunction()
