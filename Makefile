@@ -3,7 +3,7 @@ PREFIX ?= /usr/local
 JOBS   ?= 2
 BUILD  ?= build
 
-.PHONY: all deps configure build test demo validate bench install regen-golden clean
+.PHONY: all deps configure build test test-sanitize demo validate bench install regen-golden clean
 
 all: build
 
@@ -16,8 +16,15 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
+# The suite on the release build, then again under AddressSanitizer + UBSan (debug preset).
 test: build
 	ctest --test-dir $(BUILD) -L 'unit|golden' --output-on-failure -j$(JOBS)
+	$(MAKE) test-sanitize
+
+test-sanitize: deps
+	@test -f build-debug/CMakeCache.txt || cmake --preset debug
+	cmake --build build-debug -j$(JOBS)
+	ctest --test-dir build-debug -L 'unit|golden' --output-on-failure -j$(JOBS)
 
 demo: build
 	scripts/demo $(BUILD)
@@ -36,4 +43,4 @@ regen-golden: build
 	FISHKIT_REGENERATE=1 ctest --test-dir $(BUILD) -L golden -j$(JOBS)
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-debug

@@ -17,38 +17,38 @@ static void BM_LoadThreeLinkCase(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadThreeLinkCase)->Unit(benchmark::kMillisecond);
 
-static void BM_TimeFunctionExpressionValue(benchmark::State& state) {
+namespace {
+TimeFunction expression_law() {
   ParamTable p;
   p.add("omega", 21.4);
-  const auto f = TimeFunction::expression("0.94*sin(omega*t + 0.3)", p);
+  return TimeFunction::expression("0.94*sin(omega*t + 0.3)", p);
+}
+
+// Evaluates what(f, t) at advancing t.
+template <typename What>
+void evaluate_along_t(benchmark::State& state, const TimeFunction& f, What what) {
   double t = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(f.value(t));
+    benchmark::DoNotOptimize(what(f, t));
     t += 1e-4;
   }
+}
+}  // namespace
+
+static void BM_TimeFunctionExpressionValue(benchmark::State& state) {
+  evaluate_along_t(state, expression_law(), [](const TimeFunction& f, double t) { return f.value(t); });
 }
 BENCHMARK(BM_TimeFunctionExpressionValue);
 
 static void BM_TimeFunctionExpressionAcceleration(benchmark::State& state) {
-  ParamTable p;
-  p.add("omega", 21.4);
-  const auto f = TimeFunction::expression("0.94*sin(omega*t + 0.3)", p);
-  double t = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(f.acceleration(t));
-    t += 1e-4;
-  }
+  evaluate_along_t(state, expression_law(), [](const TimeFunction& f, double t) { return f.acceleration(t); });
 }
 BENCHMARK(BM_TimeFunctionExpressionAcceleration);
 
-static void BM_TimeFunctionSineLaw(benchmark::State& state) {
-  const auto f = TimeFunction::sine(0.94, 21.4, 0.3, 0);
-  double t = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(f.acceleration(t));
-    t += 1e-4;
-  }
+static void BM_TimeFunctionSineLawAcceleration(benchmark::State& state) {
+  evaluate_along_t(state, TimeFunction::sine(0.94, 21.4, 0.3, 0),
+                   [](const TimeFunction& f, double t) { return f.acceleration(t); });
 }
-BENCHMARK(BM_TimeFunctionSineLaw);
+BENCHMARK(BM_TimeFunctionSineLawAcceleration);
 
 BENCHMARK_MAIN();

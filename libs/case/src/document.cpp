@@ -153,7 +153,8 @@ struct Loader {
                    const std::string& pointer, const SourceMark& vmark) {
     Json own = Json::object();
     std::map<std::string, SourceMark> seen;
-    const YAML::Node* include_node = nullptr;
+    YAML::Node include_node;  // a handle (iterators yield temporaries: never keep their address)
+    bool has_include = false;
     SourceMark include_mark;
     for (auto it = node.begin(); it != node.end(); ++it) {
       const SourceMark kmark = to_mark(file, it->first.Mark());
@@ -167,21 +168,22 @@ struct Loader {
                              std::to_string(s->second.line) + ")");
       seen.emplace(key, kmark);
       if (key == "include") {
-        include_node = &it->second;
+        include_node = it->second;
+        has_include = true;
         include_mark = kmark;
         continue;
       }
       own[key] = convert(it->second, file, dir, p, kmark);
     }
-    if (!include_node) return own;
+    if (!has_include) return own;
 
     // Includes first (in order), then this mapping's own keys over them.
     std::vector<std::pair<std::string, SourceMark>> files;
     const std::string ip = pointer + "/include";
-    if (include_node->IsScalar()) {
-      files.emplace_back(include_node->Scalar(), to_mark(file, include_node->Mark()));
-    } else if (include_node->IsSequence()) {
-      for (const auto& f : *include_node) {
+    if (include_node.IsScalar()) {
+      files.emplace_back(include_node.Scalar(), to_mark(file, include_node.Mark()));
+    } else if (include_node.IsSequence()) {
+      for (const auto& f : include_node) {
         if (!f.IsScalar())
           throw InputError(to_mark(file, f.Mark()), key_path(ip), "expected a file name");
         files.emplace_back(f.Scalar(), to_mark(file, f.Mark()));
