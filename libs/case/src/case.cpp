@@ -55,9 +55,7 @@ ParamTable evaluate_params(Document& doc) {
       table.add(it.key(), v);
     } catch (const ExpressionError& e) {
       if (it->is_string()) {
-        SourceMark at = m.value;
-        if (at.column > 0) at.column += e.position() + (m.quoted ? 1 : 0);
-        throw InputError(at, key_path(pointer),
+        throw InputError(doc.offset_mark(pointer, e.position()), key_path(pointer),
                          "in expression '" + it->get<std::string>() + "' at position " +
                              std::to_string(e.position() + 1) + ": " + e.what() +
                              " (a param may use pi and the params above it)");
@@ -83,6 +81,17 @@ void fill_dimension_defaults(Document& doc) {
     const std::string n = d;
     ref["dofs"][d] = (!planar || n == "x" || n == "y" || n == "yaw") ? "free" : "locked";
   }
+}
+
+// The selected backend's section exists (so that the walker fills in its defaults).
+void add_selected_backend_section(Document& doc, const LoadOptions& options, const json& schema) {
+  Json& root = doc.root;
+  const Json backend = root.contains("backend") ? root["backend"]
+                                                : Json(schema["properties"]["backend"]["default"].get<std::string>());
+  if (!backend.is_string() || !options.backend_schemas.count(backend.get<std::string>())) return;
+  if (!root.contains("backends")) root["backends"] = Json::object();
+  if (root["backends"].is_object() && !root["backends"].contains(backend.get<std::string>()))
+    root["backends"][backend.get<std::string>()] = Json::object();
 }
 
 class Converter {
@@ -315,6 +324,7 @@ Case load_case(Document doc, const LoadOptions& options) {
   }
   const ParamTable params = evaluate_params(doc);
   const json schema = case_schema(options);
+  add_selected_backend_section(doc, options, schema);
   SchemaWalker walker(schema, params, 1.0);
   walker.walk(doc, errors);
   for (const auto& p : created)
@@ -348,14 +358,6 @@ Case load_case(Document doc, const LoadOptions& options) {
     for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
     throw InputError(doc.value_mark("/backend"), "backend",
                      "unknown backend '" + backend + "'; available: " + (list.empty() ? "(none found)" : list));
-  }
-  if (!doc.root["backends"].contains(backend)) {
-    // The selected backend's section with its defaults.
-    doc.root["backends"][backend] = Json::object();
-    SchemaWalker w(schema, params, 1.0);
-    std::vector<Diagnostic> e2;
-    w.walk(doc, e2);
-    throw_if(e2);
   }
   Case c;
   c.document = std::move(doc);

@@ -29,6 +29,13 @@ SourceMark Document::key_mark(const std::string& pointer) const {
   return mark(pointer).value;
 }
 
+SourceMark Document::offset_mark(const std::string& pointer, int offset) const {
+  const NodeMark m = mark(pointer);
+  SourceMark at = m.value;
+  if (at.column > 0) at.column += offset + (m.quoted ? 1 : 0);
+  return at;
+}
+
 std::string key_path(const std::string& pointer) {
   std::string out;
   std::size_t i = 1;

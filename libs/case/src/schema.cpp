@@ -158,10 +158,7 @@ void SchemaWalker::walk_node(Document& doc, Json& node, const json& schema, cons
       else
         node = v;
     } catch (const ExpressionError& e) {
-      const NodeMark m = doc.mark(pointer);
-      SourceMark at = m.value;
-      if (at.column > 0) at.column += e.position() + (m.quoted ? 1 : 0);
-      errors.push_back({at, key_path(pointer),
+      errors.push_back({doc.offset_mark(pointer, e.position()), key_path(pointer),
                         "in expression '" + text + "' at position " + std::to_string(e.position() + 1) +
                             ": " + e.what()});
     }
@@ -174,12 +171,9 @@ void SchemaWalker::walk_node(Document& doc, Json& node, const json& schema, cons
     try {
       TimeFunction::expression(node.get<std::string>(), params_, context, time_scale_);
     } catch (const ExpressionError& e) {
-      const NodeMark m = doc.mark(pointer);
-      SourceMark at = m.value;
-      if (at.column > 0) at.column += e.position() + (m.quoted ? 1 : 0);
       std::string vars = "t";
       for (const auto& c : context) vars += ", " + c;
-      errors.push_back({at, key_path(pointer),
+      errors.push_back({doc.offset_mark(pointer, e.position()), key_path(pointer),
                         "in time function '" + node.get<std::string>() + "' at position " +
                             std::to_string(e.position() + 1) + ": " + e.what() +
                             " (variables: " + vars + "; constants: pi and the params)"});

@@ -32,6 +32,8 @@ class Document {
   bool has_mark(const std::string& pointer) const { return marks_.count(pointer) != 0; }
   SourceMark value_mark(const std::string& pointer) const { return mark(pointer).value; }
   SourceMark key_mark(const std::string& pointer) const;
+  // The position of the character at offset (0-based) inside a scalar value's text.
+  SourceMark offset_mark(const std::string& pointer, int offset) const;
 
   const std::string& main_file() const { return main_file_; }
   void set_main_file(std::string f) { main_file_ = std::move(f); }
