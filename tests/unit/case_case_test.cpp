@@ -88,8 +88,14 @@ TEST(Case, OverrideOfAnUnknownKeyIsAnError) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "<-s time.dtt=1>:1:1: time.dtt: unknown key 'dtt' in 'time' (did you mean 'dt'?)");
   }
-  o.overrides = {parse_override("params.omgea=2")};  // params is a free map: it must exist
-  EXPECT_THROW(load_case(three_link, o), InputError);
+  o.overrides = {parse_override("params.Tt=2")};  // params is a free map: the key must exist
+  try {
+    load_case(three_link, o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not exist in the case"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did you mean 'T'?"), std::string::npos) << e.what();
+  }
   o.overrides = {parse_override("time.period=2")};   // a key the schema defines may be added
   EXPECT_NO_THROW(load_case(parse_yaml_document(minimal, "m.yaml"), o));
 }

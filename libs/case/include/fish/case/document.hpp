@@ -29,7 +29,6 @@ class Document {
   void set_mark(const std::string& pointer, NodeMark mark) { marks_[pointer] = std::move(mark); }
   // The mark of the node, or of its nearest ancestor that has one.
   NodeMark mark(const std::string& pointer) const;
-  bool has_mark(const std::string& pointer) const { return marks_.count(pointer) != 0; }
   SourceMark value_mark(const std::string& pointer) const { return mark(pointer).value; }
   SourceMark key_mark(const std::string& pointer) const;
   // The position of the character at offset (0-based) inside a scalar value's text.
