@@ -50,6 +50,9 @@ include(FishkitPlugin)
 
 add_subdirectory(libs/backend)
 add_subdirectory(libs/case)
+add_subdirectory(libs/kinematics)
+add_subdirectory(libs/mbd)
+add_subdirectory(libs/fsi)
 add_subdirectory(plugins/vacuum)
 add_subdirectory(apps)
 

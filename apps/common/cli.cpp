@@ -30,6 +30,13 @@ std::string version_text(const std::string& command) {
   return s.str();
 }
 
+nlohmann::json build_info(const std::string& command, const std::vector<std::string>& args) {
+  std::string line = command;
+  for (const auto& a : args) line += " " + a;
+  return {{"fishkit", FISHKIT_VERSION}, {"git", FISHKIT_GIT_HASH}, {"abi", FISH_BACKEND_ABI_VERSION},
+          {"command_line", line}};
+}
+
 std::unique_ptr<CLI::App> make_app(const std::string& command, const std::string& description) {
   auto app = std::make_unique<CLI::App>(description, command);
   app->set_version_flag("--version", version_text(command), "Print the fishkit, plugin ABI and library versions");

@@ -31,6 +31,8 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 std::unique_ptr<CLI::App> make_app(const std::string& command, const std::string& description);
 
 std::string version_text(const std::string& command);
+// fishkit version, git hash, plugin ABI and the command line, for a run folder's meta.json.
+nlohmann::json build_info(const std::string& command, const std::vector<std::string>& args);
 
 // Messages on stderr, silenced by -q (errors are never silenced).
 class Log {

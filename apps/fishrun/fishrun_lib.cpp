@@ -1,8 +1,11 @@
 #include "fishrun_lib.hpp"
 
+#include <cmath>
 #include <iomanip>
 
 #include "cli.hpp"
+#include "fish/fsi/run.hpp"
+#include "fish/fsi/series.hpp"
 
 namespace fish::apps {
 
@@ -13,8 +16,8 @@ const char* const description =
     "  fishrun --check CASE          validate CASE and create its backend; print nothing on success\n"
     "  fishrun --list-backends       list the backend plugins found (name, version, description)\n"
     "  fishrun CASE -o DIR           run the simulation into the run folder DIR\n\n"
-    "Not built yet: running a simulation needs the multibody core and the coupled time loop\n"
-    "(fishkit issues 4 and 5); until they land, fishrun CASE -o DIR says so and exits 2.\n"
+    "The run folder gets case.resolved.yaml, meta.json and series.csv (one row per step; see\n"
+    "fishrun(1) for the columns). Coupling is explicit: once per step, as in the thesis.\n"
     "Exit status: 0 ok, 1 failure while running, 2 bad input or usage.";
 
 int list_backends(const cli::CommonOptions& common, const cli::Log& log, std::ostream& out) {
@@ -53,7 +56,9 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
   cli::CommonOptions common;
   std::string case_file, output_dir;
   std::string backend_name;
-  bool check_only = false, list = false, print_resolved = false;
+  bool check_only = false, list = false, print_resolved = false, force = false;
+  long steps = -1;
+  double until = -1;
   app->add_option("CASE", case_file, "The case file (YAML)")->type_name("");
   app->add_option("-o,--output", output_dir, "The run folder to write")->type_name("DIR");
   app->add_flag("--check", check_only, "Validate CASE (and create its backend) and exit");
@@ -61,6 +66,9 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
                 "With --check: print the resolved case (includes, overrides, defaults) on stdout");
   app->add_flag("--list-backends", list, "List the backend plugins found and exit");
   app->add_option("--backend", backend_name, "Run the case on this backend instead of its own")->type_name("NAME");
+  app->add_option("--steps", steps, "Stop after N time steps")->type_name("N")->check(CLI::NonNegativeNumber.description(""));
+  app->add_option("--until", until, "Stop at simulated time T (s)")->type_name("T")->check(CLI::NonNegativeNumber.description(""));
+  app->add_flag("--force", force, "Write into a run folder that is not empty");
   cli::add_common_options(*app, common);
   if (int code = cli::parse(*app, args, out, err); code >= 0) return code;
   cli::Log log("fishrun", err, common.quiet);
@@ -77,10 +85,26 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
       log.error("no run folder given: fishrun CASE -o DIR (or --check)");
       return cli::exit_usage;
     }
-    check(case_file, common, backend, false, out);
-    log.error("running a simulation is not built yet: it needs the multibody core and the coupled "
-              "time loop (fishkit issues 4 and 5). The case is valid (fishrun --check passes).");
-    return cli::exit_usage;
+    const backend::Registry registry = cli::discover_plugins(common);
+    const cases::Case c = cli::load_case(case_file, common, registry, backend);
+    fsi::RunOptions options;
+    options.output = output_dir;
+    options.force = force;
+    if (steps >= 0) options.steps = steps;
+    if (until >= 0) options.until = until;
+    options.meta = cli::build_info("fishrun", args);
+    options.progress = [&log](const std::string& line) { log.info(line); };
+    fsi::RunSummary summary;
+    try {
+      summary = fsi::run(c, registry.get(c.backend), cli::model_description(c), options);
+    } catch (const fsi::FolderError& e) {
+      log.error(e.what());
+      return cli::exit_usage;
+    }
+    log.info("done: " + std::to_string(summary.steps) + " steps to t = " + fsi::format_number(summary.time) +
+             " s in " + fsi::format_number(std::round(summary.wall_seconds * 1000) / 1000) + " s; series in " +
+             (std::filesystem::path(output_dir) / "series.csv").string());
+    return cli::exit_ok;
   });
 }
 

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "fish/backend.h"
@@ -26,7 +30,7 @@ TEST(Fishrun, HelpGoesToStdoutAndExitsZero) {
   const Result r = run({"--help"});
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--check"), std::string::npos);
-  EXPECT_NE(r.out.find("Not built yet"), std::string::npos);
+  EXPECT_NE(r.out.find("series.csv"), std::string::npos);
   EXPECT_EQ(r.err, "");
 }
 
@@ -58,10 +62,21 @@ TEST(Fishrun, CheckReportsInputErrorsWithExitTwo) {
   EXPECT_EQ(r.out, "");
 }
 
-TEST(Fishrun, RunningIsRefusedUntilTheTimeLoopExists) {
-  const Result r = run({three_link, "-o", "/nonexistent/never-written"});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("not built yet"), std::string::npos);
+TEST(Fishrun, RunWritesTheRunFolder) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("fishrun_lib_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const Result r = run({three_link, "-q", "-o", dir.string(), "--steps", "10"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  for (const char* f : {"case.resolved.yaml", "meta.json", "series.csv"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::ifstream series(dir / "series.csv");
+  int lines = 0;
+  for (std::string line; std::getline(series, line);) ++lines;
+  EXPECT_EQ(lines, 2 + 11);  // names, units, t = 0 and 10 steps
+  // Again into the same folder: refused without --force (exit 2), accepted with it.
+  EXPECT_EQ(run({three_link, "-q", "-o", dir.string(), "--steps", "1"}).code, 2);
+  EXPECT_EQ(run({three_link, "-q", "-o", dir.string(), "--steps", "1", "--force"}).code, 0);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Fishrun, QuietSilencesWarningsNotErrors) {

@@ -151,6 +151,12 @@ void convert(Case& c, const ParamTable& params) {
   if (c.time.dt > c.time.end) cv.error("/time/dt", "the time step is longer than the run (time.end)");
   c.fluid.density = root["fluid"]["density"];
   c.fluid.viscosity = root["fluid"]["viscosity"];
+  c.gravity.enabled = root["gravity"]["enabled"];
+  c.gravity.acceleration = cv.vec3("/gravity/acceleration");
+  c.gravity.buoyancy = root["gravity"]["buoyancy"];
+  if (c.gravity.enabled && c.dimension == 2 && c.gravity.acceleration[2] != 0)
+    cv.error("/gravity/acceleration", "a 2D case lives in the XY plane: gravity must have no z component "
+                                      "(e.g. [0, -9.81, 0] for a vertical plane)");
 
   // Bodies.
   std::map<std::string, std::string> body_pointer;
@@ -172,6 +178,11 @@ void convert(Case& c, const ParamTable& params) {
         cv.error(p + "/inertia", "not a physical inertia tensor (it must be positive semi-definite)");
       b.inertia = I;
     }
+    if (cv.has(p + "/volume")) b.volume = cv.number(p + "/volume");
+    b.center_of_buoyancy = cv.has(p + "/center_of_buoyancy") ? cv.vec3(p + "/center_of_buoyancy") : b.center_of_mass;
+    if (c.gravity.enabled && c.gravity.buoyancy && !b.volume)
+      cv.error(p, "body '" + b.name + "' needs a volume for buoyancy (gravity.enabled with gravity.buoyancy; "
+                  "or set gravity.buoyancy: false)");
     if (cv.has(p + "/shape")) b.shape = cv.at(p + "/shape");
     if (!b.mass || !b.inertia)
       cv.error(p, "body '" + b.name + "' needs mass and inertia (computing them from the shape "
@@ -202,6 +213,16 @@ void convert(Case& c, const ParamTable& params) {
     if (c.dimension == 2 && out_of_plane && dof.mode != DofMode::locked)
       cv.error(p, std::string("a 2D case moves in the XY plane: ") + dof_names[d] + " must be locked");
     c.reference.dofs[d] = std::move(dof);
+  }
+  {
+    bool free_rotation = false, prescribed_rotation = false;
+    for (std::size_t d = 3; d < 6; ++d) {
+      free_rotation = free_rotation || c.reference.dofs[d].mode == DofMode::free;
+      prescribed_rotation = prescribed_rotation || c.reference.dofs[d].mode == DofMode::prescribed;
+    }
+    if (free_rotation && prescribed_rotation)
+      cv.error("/reference/dofs", "a prescribed rotation beside a free one has no unique meaning: "
+                                  "prescribe or lock all of roll, pitch and yaw, or none");
   }
   const std::string ip = "/reference/initial";
   c.reference.position = cv.vec3(ip + "/position");

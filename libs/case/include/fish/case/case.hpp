@@ -22,6 +22,12 @@ struct Fluid {
   double viscosity = 1.0e-6;   // kinematic, m^2/s
 };
 
+struct Gravity {
+  bool enabled = false;
+  Vec3 acceleration{0, 0, -9.81};  // earth frame, m/s^2
+  bool buoyancy = true;
+};
+
 struct Time {
   double dt = 0;                 // s
   double end = 0;                // s
@@ -33,6 +39,9 @@ struct Body {
   std::optional<double> mass;                   // kg (2D: kg/m)
   Vec3 center_of_mass{0, 0, 0};                 // body frame, m
   std::optional<std::array<double, 6>> inertia; // Ixx Iyy Izz Ixy Ixz Iyz about the CoM, kg m^2
+                                                // (tensor components: Ixy = -int x y dm)
+  std::optional<double> volume;                 // displaced volume, m^3 (2D: m^2)
+  Vec3 center_of_buoyancy{0, 0, 0};             // body frame, m (default: the centre of mass)
   Json shape;                                   // geometry section (fishmesh issue), as written
 };
 
@@ -91,6 +100,7 @@ struct Case {
   int dimension = 3;
   ParamTable params;
   Fluid fluid;
+  Gravity gravity;
   Time time;
   std::vector<Body> bodies;
   std::vector<Joint> joints;

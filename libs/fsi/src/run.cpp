@@ -1,0 +1,142 @@
+#include "fish/fsi/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "fish/fsi/series.hpp"
+#include "fish/mbd/case_model.hpp"
+#include "fish/mbd/integrator.hpp"
+
+namespace fish::fsi {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void prepare_folder(const fs::path& dir, bool force) {
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw FolderError("'" + dir.string() + "' exists and is not a folder");
+  if (fs::exists(dir) && !fs::is_empty(dir) && !force)
+    throw FolderError("the run folder '" + dir.string() + "' is not empty (use --force to write into it)");
+  fs::create_directories(dir);
+}
+
+// Writes text to dir/name through a temporary file and a rename: never a torn file.
+void write_file(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path tmp = dir / (name + ".tmp");
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, dir / name);
+}
+
+// Every body's pose and twist (earth frame) for the backend.
+std::vector<fish_body_motion> body_motion(const mbd::Model& model, const mbd::Data& data) {
+  std::vector<fish_body_motion> motion(model.bodies.size());
+  for (int k = 0; k < model.size(); ++k) {
+    fish_body_motion& m = motion[k];
+    const mbd::Placement& T = data.pose[k];
+    const mbd::Quat q(T.rotation);
+    for (int i = 0; i < 3; ++i) m.position[i] = T.translation[i];
+    m.orientation[0] = q.w(), m.orientation[1] = q.x(), m.orientation[2] = q.y(), m.orientation[3] = q.z();
+    const mbd::Vec6 v = mbd::earth_twist(data, k);
+    for (int i = 0; i < 3; ++i) m.linear_velocity[i] = v[i], m.angular_velocity[i] = v[3 + i];
+    m.vertex_positions = nullptr;  // deforming surfaces: with the meshes of fishmesh
+    m.vertex_velocities = nullptr;
+  }
+  return motion;
+}
+
+void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_wrench>& loads) {
+  for (int k = 0; k < model.size(); ++k)
+    data.external[k] = mbd::earth_to_body_wrench(data, k, mbd::Vec3(loads[k].force), mbd::Vec3(loads[k].moment));
+}
+
+void check_finite(const mbd::Model& model, const mbd::State& s, const std::vector<fish_wrench>& loads, long step, double t) {
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error("step " + std::to_string(step) + ", t = " + format_number(t) + ": " + what +
+                             " is not finite; the run stops here");
+  };
+  if (!s.position.allFinite() || !s.orientation.coeffs().allFinite() || !s.twist.allFinite())
+    fail("the reference body's state");
+  if (!s.angle.allFinite() || !s.rate.allFinite()) fail("a joint angle or rate");
+  for (int k = 0; k < model.size(); ++k)
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(loads[k].force[i]) || !std::isfinite(loads[k].moment[i]))
+        fail("the load on body " + model.bodies[k].name);
+}
+
+}  // namespace
+
+RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backend::ModelDescription& description,
+               const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  prepare_folder(options.output, options.force);
+  const mbd::Model model = mbd::build_model(c);
+  backend::Instance backend(plugin, c.backend_config, description);
+
+  write_file(options.output, "case.resolved.yaml", cases::resolved_yaml(c));
+  nlohmann::json meta = options.meta;
+  meta["case"] = c.name;
+  meta["backend"] = {{"name", c.backend}, {"version", plugin.api().version}};
+  meta["dt"] = c.time.dt;
+  meta["status"] = "running";
+  write_file(options.output, "meta.json", meta.dump(2) + "\n");
+
+  const double dt = c.time.dt;
+  double end = c.time.end;
+  if (options.until) end = std::min(end, *options.until);
+  long total = static_cast<long>(std::llround(end / dt));
+  if (options.steps) total = std::min(total, *options.steps);
+
+  mbd::Data data(model);
+  mbd::State state = mbd::initial_state(model);
+  std::vector<fish_wrench> loads(model.bodies.size(), fish_wrench{});
+  std::ofstream series_file(options.output / "series.csv", std::ios::binary);
+  SeriesWriter series(series_file, model, c.dimension);
+  mbd::hybrid_dynamics(model, data, state, 0.0);
+  series.write(0.0, model, data, state, loads, 0, 0.0);
+
+  auto last_report = start;
+  long step = 0;
+  double t = 0;
+  for (; step < total; ++step) {
+    t = step * dt;
+    const double next = (step + 1) * dt;
+    mbd::hybrid_dynamics(model, data, state, t);  // poses of the state at t for the load transform
+    set_loads(model, data, loads);
+    mbd::rk4_step(model, data, state, t, dt);
+    mbd::forward_kinematics(model, data, state, next);
+    const std::vector<fish_body_motion> motion = body_motion(model, data);
+    backend.solve(t, dt, motion, loads);
+    backend.accept();
+    check_finite(model, state, loads, step + 1, next);
+    set_loads(model, data, loads);
+    if ((step + 1) % c.output.series_every == 0 || step + 1 == total) {
+      mbd::hybrid_dynamics(model, data, state, next);
+      series.write(next, model, data, state, loads, 1, 0.0);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (options.progress && now - last_report > std::chrono::seconds(5)) {
+      last_report = now;
+      options.progress("step " + std::to_string(step + 1) + "/" + std::to_string(total) + ", t = " + format_number(next) + " s");
+    }
+  }
+  series_file.close();
+  if (!series_file) throw std::runtime_error("cannot write " + (options.output / "series.csv").string());
+
+  RunSummary summary;
+  summary.steps = step;
+  summary.time = step * dt;
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  meta["status"] = "finished";
+  meta["steps"] = summary.steps;
+  meta["end_time"] = summary.time;
+  write_file(options.output, "meta.json", meta.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace fish::fsi

@@ -1,0 +1,40 @@
+// Midline kinematics of a slender body cut into N rigid segments (thesis Sec. 4.1.2): a lateral
+// midline y(s, t), the hinge angles that follow it (eq. 4.5) and the start-up ramp (eq. 4.6).
+#pragma once
+
+#include <vector>
+
+namespace fish::kinematics {
+
+// y(s, t) = amplitude * l * (s/l + c) / (1 + c) * sin(2 pi (s/l / wavelength - t / period)), with
+// amplitude 0.125 and c = 0.03125 the Carling et al. (1998) eel (cases.md section 2: the form of
+// eq. 4.4 as printed has no length scale; this is the one Carling et al. and IBAMR's eel2d use).
+struct CarlingMidline {
+  double length = 0.08;        // l, m
+  double period = 1.2;         // T, s
+  double amplitude = 0.125;    // tail amplitude / l
+  double offset = 0.03125;     // c
+  double wavelength = 1.0;     // / l
+  double y(double s, double t) const;
+};
+
+// The start-up ramp of eq. 4.6: (1 - cos(pi t / duration)) / 2 for t <= duration, 1 after; and
+// its first and second time derivatives.
+struct Ramp {
+  double duration = 0;  // 0: no ramp
+  double value(double t) const;
+  double rate(double t) const;
+  double acceleration(double t) const;
+};
+
+// Hinge angles of a chain of `segments` equal segments along the midline (eq. 4.5):
+// theta_n = atan((y_{n+1} - y_n)/ds) - atan((y_n - y_{n-1})/ds), n = 1 .. segments - 1, with
+// y_n = y(n ds, t); scaled by the ramp (eq. 4.6). Returns theta, thetadot and thetaddot per hinge
+// (head to tail); derivatives of the midline by 4th-order central differences in t with
+// h = period * 1e-4 (error ~ (2 pi h / T)^4 ~ 1e-13 relative).
+struct HingeMotion {
+  std::vector<double> angle, rate, acceleration;
+};
+HingeMotion hinge_angles(const CarlingMidline& midline, int segments, const Ramp& ramp, double t);
+
+}  // namespace fish::kinematics

@@ -1,0 +1,50 @@
+#include "fish/kinematics/fin_ray.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace fish::kinematics {
+
+double RayLaw::operator()(double theta) const {
+  if (kind == Kind::cosine) return offset + amplitude * std::cos(theta * omega);
+  double v = 0;  // Horner, highest power first
+  for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it) v = v * theta + *it;
+  return v;
+}
+
+double ray_angle(double x, double z) { return (x == 0 && z == 0) ? 0.0 : std::atan2(z, x); }
+
+namespace {
+constexpr double deg = std::numbers::pi / 180.0;
+}
+
+double FinRayLaw::angle(double theta, double t) const {
+  // Eq. 5.1 (and 4.9 with psi = 0): phi = A(theta) sin(omega t + psi(theta)).
+  const double th = degrees ? theta / deg : theta;
+  const double a = degrees ? amplitude(th) * deg : amplitude(th);
+  return a * std::sin(omega * t + phase(th));
+}
+
+double FinRayLaw::rate(double theta, double t) const {
+  const double th = degrees ? theta / deg : theta;
+  const double a = degrees ? amplitude(th) * deg : amplitude(th);
+  return a * omega * std::cos(omega * t + phase(th));
+}
+
+void FinRayLaw::deform(std::span<const double> rest, double t, std::span<double> position,
+                       std::span<double> velocity) const {
+  if (rest.size() % 3 != 0 || position.size() != rest.size() || velocity.size() != rest.size())
+    throw std::invalid_argument("FinRayLaw::deform: arrays must hold the same number of (x, y, z) triples");
+  for (std::size_t i = 0; i < rest.size(); i += 3) {
+    const double x = rest[i], y = rest[i + 1], z = rest[i + 2];
+    const double theta = ray_angle(x, z);
+    const double phi = angle(theta, t), phidot = rate(theta, t);
+    const double c = std::cos(phi), s = std::sin(phi);
+    const double xr = c * x - s * y, yr = s * x + c * y;  // rotation about the root axis z
+    position[i] = xr, position[i + 1] = yr, position[i + 2] = z;
+    velocity[i] = -phidot * yr, velocity[i + 1] = phidot * xr, velocity[i + 2] = 0;  // phidot z x r
+  }
+}
+
+}  // namespace fish::kinematics

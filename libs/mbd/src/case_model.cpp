@@ -1,0 +1,64 @@
+#include "fish/mbd/case_model.hpp"
+
+namespace fish::mbd {
+
+MotionLaw motion_law(const cases::TimeFunction& f) {
+  return [f](double t) { return Motion{f.value(t), f.rate(t), f.acceleration(t)}; };
+}
+
+namespace {
+Vec3 vec(const cases::Vec3& v) { return {v[0], v[1], v[2]}; }
+}  // namespace
+
+ModelSpec model_spec(const cases::Case& c) {
+  ModelSpec spec;
+  spec.dimension = c.dimension;
+  spec.fluid_density = c.fluid.density;
+  if (c.gravity.enabled) spec.gravity = vec(c.gravity.acceleration);
+  for (const cases::Body& b : c.bodies) {
+    BodySpec body;
+    body.name = b.name;
+    body.mass = b.mass.value_or(0);
+    body.center_of_mass = vec(b.center_of_mass);
+    const auto I = b.inertia.value_or(std::array<double, 6>{});
+    body.inertia << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
+    body.volume = c.gravity.buoyancy ? b.volume.value_or(0) : 0;
+    body.center_of_buoyancy = vec(b.center_of_buoyancy);
+    for (const cases::Joint& j : c.joints) {
+      if (j.child != b.name) continue;
+      body.parent = j.parent;
+      Joint& joint = body.joint;
+      joint.name = j.name;
+      joint.kind = j.type == cases::JointType::fixed ? JointKind::fixed : JointKind::revolute;
+      joint.drive = j.drive == cases::JointDrive::passive ? Drive::passive : Drive::actuated;
+      set_axis_placement(joint, vec(j.origin), vec(j.axis), vec(j.child_origin), j.zero_angle);
+      if (joint.kind == JointKind::revolute && joint.drive == Drive::actuated) joint.motion = motion_law(j.angle);
+      if (joint.drive == Drive::passive) {
+        joint.stiffness = j.stiffness;
+        joint.damping = j.damping;
+        const cases::TimeFunction torque = j.torque;
+        joint.torque = [torque](double t) { return torque.value(t); };
+        joint.initial_angle = j.initial_angle;
+        joint.initial_rate = j.initial_rate;
+      }
+    }
+    spec.bodies.push_back(std::move(body));
+  }
+  Reference& r = spec.reference;
+  for (int k = 0; k < 6; ++k) {
+    const cases::ReferenceDof& d = c.reference.dofs[k];
+    r.dofs[k].mode = d.mode == cases::DofMode::free     ? DofMode::free
+                     : d.mode == cases::DofMode::locked ? DofMode::locked
+                                                        : DofMode::prescribed;
+    if (r.dofs[k].mode == DofMode::prescribed) r.dofs[k].motion = motion_law(d.motion);
+  }
+  r.position = vec(c.reference.position);
+  r.orientation = vec(c.reference.orientation);
+  r.velocity = vec(c.reference.velocity);
+  r.angular_velocity = vec(c.reference.angular_velocity);
+  return spec;
+}
+
+Model build_model(const cases::Case& c) { return build_model(model_spec(c)); }
+
+}  // namespace fish::mbd
