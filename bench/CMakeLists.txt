@@ -4,3 +4,7 @@ add_executable(case_bench case_bench.cpp)
 target_link_libraries(case_bench PRIVATE fishkit::case fishkit::backend benchmark::benchmark)
 target_compile_definitions(case_bench PRIVATE FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(case_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(mbd_bench mbd_bench.cpp)
+target_link_libraries(mbd_bench PRIVATE fishkit::mbd benchmark::benchmark)
+set_target_properties(mbd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -5,7 +5,7 @@ add_subdirectory(plugins)
 # Unit tests: one file per source file they test (tests/unit/<lib>_<source>_test.cpp).
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(unit_tests ${unit_sources})
-target_link_libraries(unit_tests PRIVATE fishrun_lib fishmesh_lib fishpost_lib fishopt_lib fishkit_cli fishkit_mbd fishkit_kinematics GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE fishrun_lib fishmesh_lib fishpost_lib fishopt_lib fishkit_cli fishkit_mbd fishkit_kinematics fishkit_fsi GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE
   FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FISHKIT_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
 add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_abi_mismatch)
@@ -31,13 +31,15 @@ foreach(f ${golden_files})
   set_tests_properties(golden.${n} PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
 endforeach()
 
-# Every example is also a test: it validates as shipped.
+# Every example is also a test: it validates as shipped, and its first 200 steps run.
 file(GLOB example_cases CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*/case.yaml)
 foreach(f ${example_cases})
   get_filename_component(d ${f} DIRECTORY)
   get_filename_component(n ${d} NAME)
   add_test(NAME example.${n}.check COMMAND fishrun --check -q ${f})
   set_tests_properties(example.${n}.check PROPERTIES LABELS golden)
+  add_test(NAME example.${n}.run COMMAND fishrun -q ${f} -o ${CMAKE_CURRENT_BINARY_DIR}/example-runs/${n} --force --steps 200)
+  set_tests_properties(example.${n}.run PROPERTIES LABELS golden)
 endforeach()
 
 # Man pages: mandoc -T lint reports nothing.

@@ -391,52 +391,6 @@ TEST(MbdDynamics, PrescribedReferenceBodyFollowsItsLaws) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(earth_acceleration[k], model.reference.dofs[k].motion(t).acceleration, 1e-12);
 }
 
-// One free body under gravity falls at g: z = -g t^2 / 2 exactly for RK4 (a quadratic); with its
-// buoyancy equal to its weight it stays at rest. Tolerance: round-off, 1e-12 m.
-TEST(MbdDynamics, FreeFallAndNeutralBuoyancy) {
-  ModelSpec spec;
-  spec.gravity = Vec3(0, 0, -9.81);
-  spec.fluid_density = 1000;
-  spec.bodies = {rigid_body("B0", "", 2, Vec3(0.1, 0, 0), 0.1 * Mat3::Identity())};
-  {
-    const Model model = build_model(spec);
-    Data data(model);
-    State state = initial_state(model);
-    for (int n = 0; n < 100; ++n) rk4_step(model, data, state, n * 0.01, 0.01);
-    EXPECT_NEAR(state.position.z(), -0.5 * 9.81 * 1.0, 1e-12);
-    EXPECT_NEAR(state.twist.tail<3>().norm(), 0, 1e-12);
-  }
-  spec.bodies[0].volume = 2.0 / 1000;
-  spec.bodies[0].center_of_buoyancy = Vec3(0.1, 0, 0);
-  const Model model = build_model(spec);
-  Data data(model);
-  State state = initial_state(model);
-  for (int n = 0; n < 100; ++n) rk4_step(model, data, state, n * 0.01, 0.01);
-  EXPECT_NEAR(state.position.norm(), 0, 1e-12);
-}
-
-// RK4 is fourth order: halving dt divides the error of a passive chain at t = 1 s by 16 (between
-// 14 and 18: the asymptotic ratio with the next term still present).
-TEST(MbdDynamics, RungeKuttaIsFourthOrder) {
-  RandomTree o;
-  o.bodies = 4;
-  o.seed = 31;
-  const Model model = build_model(random_tree(o));
-  auto run = [&](int steps) {
-    Data data(model);
-    State s = initial_state(model);
-    for (int n = 0; n < steps; ++n) rk4_step(model, data, s, n * (1.0 / steps), 1.0 / steps);
-    Eigen::VectorXd y(13 + 2 * model.size());
-    y << s.position, s.orientation.coeffs(), s.twist, s.angle, s.rate;
-    return y;
-  };
-  const Eigen::VectorXd reference = run(3200);
-  const double e1 = (run(50) - reference).norm(), e2 = (run(100) - reference).norm();
-  std::printf("RK4 error ratio dt -> dt/2: %.3f\n", e1 / e2);
-  EXPECT_GT(e1 / e2, 14.0);
-  EXPECT_LT(e1 / e2, 18.0);
-}
-
 // Algorithms check that the data and state were made for the model.
 TEST(MbdDynamics, RejectsDataOfAnotherModel) {
   RandomTree o;

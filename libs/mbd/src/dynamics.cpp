@@ -61,6 +61,7 @@ Vec6 reference_acceleration(const Model& model, const Data& data, double t) {
   int free_count = 0;
   for (int k = 0; k < 6; ++k) free_count += dofs[k].mode == DofMode::free;
   Vec6 constrained = -h;  // e - h with the free components of e set to zero
+  using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;  // no heap
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> N(6, free_count);
   for (int k = 0, f = 0; k < 6; ++k) {
     if (dofs[k].mode == DofMode::free) N.col(f++) = Bt.col(k);
@@ -69,9 +70,9 @@ Vec6 reference_acceleration(const Model& model, const Data& data, double t) {
   const Vec6 particular = Bt * constrained;
   if (free_count == 0) return particular;
   const Mat6& M = data.articulated_inertia[0];
-  const Eigen::MatrixXd reduced = N.transpose() * M * N;
-  const Eigen::VectorXd rhs = -(N.transpose() * (M * particular + data.articulated_force[0]));
-  return particular + N * reduced.ldlt().solve(rhs);
+  const Reduced reduced = N.transpose() * M * N;
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> rhs = -(N.transpose() * (M * particular + data.articulated_force[0]));
+  return particular + N * Eigen::LDLT<Reduced>(reduced).solve(rhs);
 }
 
 }  // namespace
@@ -121,7 +122,7 @@ void hybrid_dynamics(const Model& model, Data& data, const State& state, double 
   for (int k = 0; k < n; ++k) {
     const Mat6& M = model.bodies[k].spatial_inertia;
     const Vec6& eta = data.twist[k];
-    data.inertia[k] = M + data.added_mass[k];
+    data.inertia[k].noalias() = M + data.added_mass[k];
     // Eqs. 3.17-3.18: beta*_j = beta_j - F_ext,j with beta_j = eta_j x* (M_j eta_j); gravity and
     // buoyancy count as external. Added mass enters the inertia only (its velocity terms, if any,
     // are the backend's to include in F_ext).

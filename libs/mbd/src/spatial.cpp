@@ -45,21 +45,21 @@ Vec3 rpy_angles(const Mat3& r) {
 }
 
 Mat6 inertia_to_parent(const Placement& pc, const Mat6& ic) {
-  // Ad^T I Ad with Ad = [[E, -E p^], [0, E]], E = R^T: first rotate the blocks into P's axes,
-  // then shift from C's origin to P's: with I' = [[A, B], [B^T, C]],
-  // Ad^T I Ad = [[A, B - A p^], [B^T + p^ A, C + p^ B - B^T p^ - p^ A p^]].
+  // Ad^T I Ad with Ad = [[E, -E p^], [0, E]], E = R^T, for a symmetric I (spatial and articulated
+  // inertias are): rotate the blocks into P's axes, I' = [[A, B], [B^T, C]], then shift from C's
+  // origin to P's: [[A, B - A p^], [(B - A p^)^T, C + X + X^T - p^ A p^]] with X = p^ B.
   const Mat3& R = pc.rotation;
   const Mat3 A = R * ic.topLeftCorner<3, 3>() * R.transpose();
   const Mat3 B = R * ic.topRightCorner<3, 3>() * R.transpose();
-  const Mat3 Bt = R * ic.bottomLeftCorner<3, 3>() * R.transpose();
   const Mat3 C = R * ic.bottomRightCorner<3, 3>() * R.transpose();
   const Mat3 P = skew(pc.translation);
-  Mat6 out;
   const Mat3 AP = A * P;
+  const Mat3 X = P * B;
+  Mat6 out;
   out.topLeftCorner<3, 3>() = A;
   out.topRightCorner<3, 3>() = B - AP;
-  out.bottomLeftCorner<3, 3>() = Bt + P * A;
-  out.bottomRightCorner<3, 3>() = C + P * B - Bt * P - P * AP;
+  out.bottomLeftCorner<3, 3>() = (B - AP).transpose();
+  out.bottomRightCorner<3, 3>() = C + X + X.transpose() - P * AP;
   return out;
 }
 

@@ -70,7 +70,7 @@ inline Vec6 force_to_parent(const Placement& pc, const Vec6& wrench) {
   return stack(f, pc.rotation * angular(wrench) + pc.translation.cross(f));
 }
 
-// Ad^T I Ad: a spatial inertia (or any 6x6 map from motion to force) in C to P (eqs. 3.20-3.21).
+// Ad^T I Ad: a symmetric spatial (or articulated) inertia in C to P (eqs. 3.20-3.21).
 Mat6 inertia_to_parent(const Placement& pc, const Mat6& inertia_child);
 
 // Spatial cross products for a twist v = (V, Omega): crm(v) m acts on motions, crf(v) f = -crm(v)^T f

@@ -1,0 +1,67 @@
+// Fin-ray deformation (libs/kinematics/src/fin_ray.cpp), eqs. 4.9-4.10 and 5.1-5.3.
+#include "fish/kinematics/fin_ray.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace fish::kinematics {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+TEST(KinematicsFinRay, RayLawsAreTheThesisPolynomialAndCosine) {
+  // Eq. 5.2, dorsal fin of case 2: A = aI th^3 + aII th^2 + aIII th + aIV.
+  const RayLaw A = RayLaw::polynomial({0.789, 0.264, 0.699, 0.378});
+  const double th = 0.6;
+  EXPECT_NEAR(A(th), 0.378 * th * th * th + 0.699 * th * th + 0.264 * th + 0.789, 1e-15);
+  // Eq. 5.3, caudal fin of case 2: A = aI + aII cos(th omega_a).
+  const RayLaw C = RayLaw::cosine(0.357, 0.092, 6.601);
+  EXPECT_NEAR(C(th), 0.357 + 0.092 * std::cos(th * 6.601), 1e-15);
+}
+
+TEST(KinematicsFinRay, CuppingLawInDegrees) {
+  // Eq. 4.10 (Hu et al. 2016): A = a1 - a2 theta + a3 theta^2 with theta and A in degrees.
+  FinRayLaw law{RayLaw::polynomial({16, -0.4677, 0.0068}), RayLaw::constant(0), 2 * pi, true};
+  const double theta_deg = 27.5;
+  const double A_deg = 16 - 0.4677 * theta_deg + 0.0068 * theta_deg * theta_deg;
+  EXPECT_NEAR(law.angle(theta_deg * pi / 180, 0.25), A_deg * pi / 180, 1e-14);  // sin(pi/2) = 1
+}
+
+// Each point turns rigidly about the root axis z with its ray's phi: distances to the axis and
+// heights are kept, the velocity is phidot z x r, and it matches a finite difference of the
+// positions (4th order, h = 1e-4 s: error ~1e-14).
+TEST(KinematicsFinRay, DeformIsARotationPerRay) {
+  FinRayLaw law{RayLaw::polynomial({0.3, 0.2}), RayLaw::polynomial({0.0, 1.0}), 21.4, false};
+  const std::vector<double> rest{0.01, 0.001, 0.0, 0.02, -0.0005, 0.01, 0.015, 0.0, -0.012, 0.0, 0.0, 0.0};
+  std::vector<double> x(rest.size()), v(rest.size());
+  const double t = 0.137;
+  law.deform(rest, t, x, v);
+  for (std::size_t i = 0; i < rest.size(); i += 3) {
+    EXPECT_NEAR(std::hypot(x[i], x[i + 1]), std::hypot(rest[i], rest[i + 1]), 1e-15);
+    EXPECT_EQ(x[i + 2], rest[i + 2]);
+    if (rest[i] == 0 && rest[i + 1] == 0) continue;  // on the root axis: nothing turns
+    const double phi = law.angle(ray_angle(rest[i], rest[i + 2]), t);
+    EXPECT_NEAR(std::atan2(x[i + 1], x[i]) - std::atan2(rest[i + 1], rest[i]), phi, 1e-14);
+  }
+  const double h = 1e-4;
+  std::vector<double> xs[4], unused(rest.size());
+  const double offsets[4] = {-2, -1, 1, 2};
+  for (int k = 0; k < 4; ++k) {
+    xs[k].resize(rest.size());
+    law.deform(rest, t + offsets[k] * h, xs[k], unused);
+  }
+  for (std::size_t i = 0; i < rest.size(); ++i)
+    EXPECT_NEAR((xs[0][i] - 8 * xs[1][i] + 8 * xs[2][i] - xs[3][i]) / (12 * h), v[i], 1e-11);
+}
+
+TEST(KinematicsFinRay, RejectsMismatchedArrays) {
+  FinRayLaw law;
+  std::vector<double> rest(6), out(3);
+  EXPECT_THROW(law.deform(rest, 0, out, out), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fish::kinematics
