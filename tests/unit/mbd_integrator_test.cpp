@@ -19,7 +19,7 @@ BodySpec body(const std::string& name, const std::string& parent, double mass, c
 
 // RK4 is fourth order: halving dt divides the error of a passive chain at t = 1 s by 16 (between
 // 14 and 18: the asymptotic ratio with the next term still present).
-TEST(MbdDynamics, RungeKuttaIsFourthOrder) {
+TEST(MbdIntegrator, RungeKuttaIsFourthOrder) {
   RandomTree o;
   o.bodies = 4;
   o.seed = 31;
@@ -41,7 +41,7 @@ TEST(MbdDynamics, RungeKuttaIsFourthOrder) {
 
 // One free body under gravity falls at g: z = -g t^2 / 2 exactly for RK4 (a quadratic); with its
 // buoyancy equal to its weight it stays at rest. Tolerance: round-off, 1e-12 m.
-TEST(MbdDynamics, FreeFallAndNeutralBuoyancy) {
+TEST(MbdIntegrator, FreeFallAndNeutralBuoyancy) {
   ModelSpec spec;
   spec.gravity = Vec3(0, 0, -9.81);
   spec.fluid_density = 1000;
