@@ -54,6 +54,7 @@ include(FishkitPlugin)
 
 add_subdirectory(libs/backend)
 add_subdirectory(libs/case)
+add_subdirectory(libs/geometry)
 add_subdirectory(libs/kinematics)
 add_subdirectory(libs/mbd)
 add_subdirectory(libs/fsi)

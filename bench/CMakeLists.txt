@@ -8,3 +8,7 @@ set_target_properties(case_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 add_executable(mbd_bench mbd_bench.cpp)
 target_link_libraries(mbd_bench PRIVATE fishkit::mbd benchmark::benchmark)
 set_target_properties(mbd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(geometry_bench geometry_bench.cpp)
+target_link_libraries(geometry_bench PRIVATE fishkit::geometry benchmark::benchmark)
+set_target_properties(geometry_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include "fish/geometry/case_shapes.hpp"
+
 #include <muParser.h>
 #include <nlohmann/json.hpp>
 
@@ -124,14 +126,21 @@ backend::ModelDescription model_description(const cases::Case& c) {
   m.fluid_density = c.fluid.density;
   m.fluid_viscosity = c.fluid.viscosity;
   for (const auto& b : c.bodies) {
+    const geometry::BodyGeometry g = geometry::body_geometry(c, b);
     backend::ModelDescription::Body d;
     d.name = b.name;
-    d.mass = b.mass.value_or(0.0);
-    std::copy(b.center_of_mass.begin(), b.center_of_mass.end(), d.center_of_mass);
-    if (b.inertia) {
-      const auto& I = *b.inertia;  // Ixx Iyy Izz Ixy Ixz Iyz
-      const double full[9] = {I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2]};
-      std::copy(std::begin(full), std::end(full), d.inertia);
+    d.mass = g.mass.mass;
+    for (int i = 0; i < 3; ++i) {
+      d.center_of_mass[i] = g.mass.center_of_mass[i];
+      for (int j = 0; j < 3; ++j) d.inertia[3 * i + j] = g.mass.inertia(i, j);
+    }
+    for (const auto& p : g.mesh.vertices) d.vertices.insert(d.vertices.end(), {p.x(), p.y(), p.z()});
+    if (c.dimension == 2) {
+      // A closed polyline: segment i joins vertex i and i + 1.
+      const int n = static_cast<int>(g.mesh.vertices.size());
+      for (int i = 0; i < n; ++i) d.elements.insert(d.elements.end(), {i, (i + 1) % n});
+    } else {
+      for (const auto& t : g.mesh.triangles) d.elements.insert(d.elements.end(), {t[0], t[1], t[2]});
     }
     m.bodies.push_back(std::move(d));
   }

@@ -4,8 +4,8 @@
 # cases.md section 5. SI units. Body B0 free in all six DOFs; each fin on an actuated hinge along
 # its base, phi(t) = A sin(omega t + psi): dorsal and anal in phase, caudal pi out of phase.
 #
-# Until fishmesh computes mass properties from the shapes, they are written here from the same
-# shapes (uniform ellipsoid body, thin-plate fins), all at the density of water.
+# Mass properties come from the shapes (fishmesh writes them to run/mesh/mass.csv): a uniform
+# ellipsoid body and wedge-section fins, all at the density of water.
 name: pufferfish
 description: >
   Pufferfish body (ellipsoid L x W x H = 0.11 x 0.04 x 0.03 m) with rigid dorsal, anal and caudal
@@ -23,24 +23,14 @@ params:
   A_anal: 0.94
   A_caudal: 0.276
   psi_caudal: pi
-  # Body: uniform ellipsoid, semi-axes a, b, c.
-  a: L/2
-  b: W/2
-  c: H/2
-  m_body: rho*4/3*pi*a*b*c
   # assumption: fin outlines are given only in figures (thesis Fig. 5.1-5.3). Dorsal and anal fins
-  # are taken as plates 15 mm along the base by 18 mm high, set far back as on a porcupine/puffer
-  # fish (base centred 37.5 mm behind mid-body); the caudal fin as a plate of chord 25 mm and span
-  # 30 mm at the tail. Wedge sections thinning to zero: mean thickness 0.5 mm (1 mm at the root).
-  fin_thickness: 0.0005
-  dorsal_base: 0.015
-  dorsal_height: 0.018
+  # are taken as 15 mm along the base with 18 mm rays swept back, set far back as on a
+  # porcupine/puffer fish (base centred 37.5 mm behind mid-body); the caudal fin as a fan of 25 mm
+  # rays over +-40 deg from a 10 mm root at the tail. Wedge sections thinning to zero at the tip and
+  # at the leading and trailing rays, 1 mm thick at the root.
+  fin_thickness: 0.001
   fin_x: -0.0375                          # base centre of dorsal and anal fins, body frame
-  fin_z: c*sqrt(1 - (fin_x/a)^2)          # where the base meets the body surface
-  m_dorsal: rho*dorsal_base*dorsal_height*fin_thickness
-  caudal_chord: 0.025
-  caudal_span: 0.03
-  m_caudal: rho*caudal_chord*caudal_span*fin_thickness
+  fin_z: (H/2)*sqrt(1 - (fin_x/(L/2))^2)  # where the base meets the body surface
 
 fluid:
   density: 1000
@@ -53,27 +43,25 @@ time:
 
 bodies:
   - name: body
-    mass: m_body
-    inertia: [m_body*(b^2 + c^2)/5, m_body*(a^2 + c^2)/5, m_body*(a^2 + b^2)/5, 0, 0, 0]
-    volume: 4/3*pi*a*b*c
+    density: rho
     shape: {ellipsoid: {length: L, width: W, height: H}}
-  # Fin frames: origin on the hinge, axes parallel to the body's at phi = 0; each fin is a plate in
-  # the frame's x-z plane.
+  # Fin frames: origin on the hinge, axes parallel to the body's at phi = 0. Each fin's rays start
+  # on its root line (root_direction) and point along ray_direction turned by the ray angle.
   - name: dorsal
-    mass: m_dorsal
-    center_of_mass: [0, 0, dorsal_height/2]
-    inertia: [m_dorsal*dorsal_height^2/12, m_dorsal*(dorsal_base^2 + dorsal_height^2)/12, m_dorsal*dorsal_base^2/12, 0, 0, 0]
-    volume: dorsal_base*dorsal_height*fin_thickness
+    density: rho
+    shape:
+      fin: {root: [-0.0075, 0.0075], angles: [-0.6, -0.1], length: 0.018, thickness: fin_thickness,
+            root_direction: [1, 0, 0], ray_direction: [0, 0, 1]}
   - name: anal
-    mass: m_dorsal
-    center_of_mass: [0, 0, -dorsal_height/2]
-    inertia: [m_dorsal*dorsal_height^2/12, m_dorsal*(dorsal_base^2 + dorsal_height^2)/12, m_dorsal*dorsal_base^2/12, 0, 0, 0]
-    volume: dorsal_base*dorsal_height*fin_thickness
+    density: rho
+    shape:
+      fin: {root: [-0.0075, 0.0075], angles: [-0.6, -0.1], length: 0.018, thickness: fin_thickness,
+            root_direction: [1, 0, 0], ray_direction: [0, 0, -1]}
   - name: caudal
-    mass: m_caudal
-    center_of_mass: [-caudal_chord/2, 0, 0]
-    inertia: [m_caudal*caudal_span^2/12, m_caudal*(caudal_chord^2 + caudal_span^2)/12, m_caudal*caudal_chord^2/12, 0, 0, 0]
-    volume: caudal_chord*caudal_span*fin_thickness
+    density: rho
+    shape:
+      fin: {root: [-0.005, 0.005], angles: [-40*pi/180, 40*pi/180], length: 0.025, thickness: fin_thickness,
+            root_direction: [0, 0, 1], ray_direction: [-1, 0, 0]}
 
 joints:
   # Dorsal and anal fins flap about their base line (body x axis); the caudal fin about the
@@ -93,7 +81,7 @@ joints:
   - name: caudal_hinge
     parent: body
     child: caudal
-    origin: [-a, 0, 0]
+    origin: [-L/2, 0, 0]
     axis: [0, 0, 1]
     actuated: {angle: {law: sine, amplitude: A_caudal, omega: omega, phase: psi_caudal}}
 

@@ -170,7 +170,8 @@ void convert(Case& c, const ParamTable& params) {
     }
     body_pointer[b.name] = p;
     if (cv.has(p + "/mass")) b.mass = cv.number(p + "/mass");
-    b.center_of_mass = cv.vec3(p + "/center_of_mass");
+    b.center_of_mass_given = cv.has(p + "/center_of_mass");
+    if (b.center_of_mass_given) b.center_of_mass = cv.vec3(p + "/center_of_mass");
     if (cv.has(p + "/inertia")) {
       std::array<double, 6> I{};
       for (int k = 0; k < 6; ++k) I[k] = cv.at(p + "/inertia")[k].get<double>();
@@ -178,15 +179,33 @@ void convert(Case& c, const ParamTable& params) {
         cv.error(p + "/inertia", "not a physical inertia tensor (it must be positive semi-definite)");
       b.inertia = I;
     }
+    if (cv.has(p + "/density")) b.density = cv.number(p + "/density");
+    if (cv.has(p + "/areal_density")) b.areal_density = cv.number(p + "/areal_density");
     if (cv.has(p + "/volume")) b.volume = cv.number(p + "/volume");
-    b.center_of_buoyancy = cv.has(p + "/center_of_buoyancy") ? cv.vec3(p + "/center_of_buoyancy") : b.center_of_mass;
-    if (c.gravity.enabled && c.gravity.buoyancy && !b.volume)
+    b.center_of_buoyancy_given = cv.has(p + "/center_of_buoyancy");
+    b.center_of_buoyancy = b.center_of_buoyancy_given ? cv.vec3(p + "/center_of_buoyancy") : b.center_of_mass;
+    if (cv.has(p + "/shape")) b.shape = cv.at(p + "/shape");
+    // Mass properties: as given (mass and inertia), or from the shape with a density, an areal
+    // density or a mass to scale to.
+    const bool has_shape = b.shape.is_object() && !b.shape.empty();
+    if (b.inertia && !b.mass) cv.error(p + "/inertia", "an inertia needs a mass beside it");
+    if (b.mass && b.inertia) {
+      if (b.density || b.areal_density)
+        cv.error(p + (b.density ? "/density" : "/areal_density"),
+                 "mass and inertia are given: a density would not be used (remove one or the other)");
+    } else if (!b.inertia) {
+      if (!has_shape)
+        cv.error(p, "body '" + b.name + "' needs mass and inertia, or a shape with a density to compute them from");
+      else if (!b.mass && !b.density && !b.areal_density)
+        cv.error(p, "body '" + b.name + "' has a shape but no density, areal_density or mass to compute its mass properties");
+      else if (b.density && b.areal_density)
+        cv.error(p + "/areal_density", "give density (solids) or areal_density (zero-thickness sheets), not both");
+      if (b.center_of_mass_given)
+        cv.error(p + "/center_of_mass", "the centre of mass comes from the shape here; give mass and inertia to set it");
+    }
+    if (c.gravity.enabled && c.gravity.buoyancy && !b.volume && !b.mass_from_shape())
       cv.error(p, "body '" + b.name + "' needs a volume for buoyancy (gravity.enabled with gravity.buoyancy; "
                   "or set gravity.buoyancy: false)");
-    if (cv.has(p + "/shape")) b.shape = cv.at(p + "/shape");
-    if (!b.mass || !b.inertia)
-      cv.error(p, "body '" + b.name + "' needs mass and inertia (computing them from the shape "
-                  "belongs to fishmesh, not built yet)");
     c.bodies.push_back(std::move(b));
   }
 

@@ -1,5 +1,7 @@
 #include "fish/mbd/case_model.hpp"
 
+#include "fish/geometry/case_shapes.hpp"
+
 namespace fish::mbd {
 
 MotionLaw motion_law(const cases::TimeFunction& f) {
@@ -16,14 +18,15 @@ ModelSpec model_spec(const cases::Case& c) {
   spec.fluid_density = c.fluid.density;
   if (c.gravity.enabled) spec.gravity = vec(c.gravity.acceleration);
   for (const cases::Body& b : c.bodies) {
+    // Mass properties as given, or from the shape (rest shape for deforming bodies).
+    const geometry::BodyGeometry g = geometry::body_geometry(c, b);
     BodySpec body;
     body.name = b.name;
-    body.mass = b.mass.value_or(0);
-    body.center_of_mass = vec(b.center_of_mass);
-    const auto I = b.inertia.value_or(std::array<double, 6>{});
-    body.inertia << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
-    body.volume = c.gravity.buoyancy ? b.volume.value_or(0) : 0;
-    body.center_of_buoyancy = vec(b.center_of_buoyancy);
+    body.mass = g.mass.mass;
+    body.center_of_mass = g.mass.center_of_mass;
+    body.inertia = g.mass.inertia;
+    body.volume = c.gravity.buoyancy ? g.volume : 0;
+    body.center_of_buoyancy = g.center_of_buoyancy;
     for (const cases::Joint& j : c.joints) {
       if (j.child != b.name) continue;
       body.parent = j.parent;

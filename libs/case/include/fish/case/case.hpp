@@ -38,11 +38,17 @@ struct Body {
   std::string name;
   std::optional<double> mass;                   // kg (2D: kg/m)
   Vec3 center_of_mass{0, 0, 0};                 // body frame, m
+  bool center_of_mass_given = false;            // written in the case (else from the shape or 0)
+  std::optional<double> density;                // kg/m^3: mass properties from the shape
+  std::optional<double> areal_density;          // kg/m^2: for zero-thickness fins (sheets)
   std::optional<std::array<double, 6>> inertia; // Ixx Iyy Izz Ixy Ixz Iyz about the CoM, kg m^2
                                                 // (tensor components: Ixy = -int x y dm)
   std::optional<double> volume;                 // displaced volume, m^3 (2D: m^2)
   Vec3 center_of_buoyancy{0, 0, 0};             // body frame, m (default: the centre of mass)
-  Json shape;                                   // geometry section (fishmesh issue), as written
+  bool center_of_buoyancy_given = false;
+  Json shape;                                   // the shape section, expressions evaluated
+  // Mass properties come from the shape (libs/geometry) when mass or inertia is not given.
+  bool mass_from_shape() const { return !mass || !inertia; }
 };
 
 enum class JointType { revolute, fixed };
