@@ -17,8 +17,12 @@ namespace {
 
 void prepare_folder(const fs::path& dir, bool force) {
   if (fs::exists(dir) && !fs::is_directory(dir)) throw FolderError("'" + dir.string() + "' exists and is not a folder");
-  if (fs::exists(dir) && !fs::is_empty(dir) && !force)
-    throw FolderError("the run folder '" + dir.string() + "' is not empty (use --force to write into it)");
+  // fishmesh writes mesh/ first (the pipeline shares the folder); anything else is an earlier run.
+  if (fs::exists(dir) && !force)
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.path().filename() != "mesh")
+        throw FolderError("the run folder '" + dir.string() + "' already holds " + entry.path().filename().string() +
+                          " (use --force to write into it)");
   fs::create_directories(dir);
 }
 
