@@ -4,4 +4,4 @@ add_library(fishkit_mbd src/spatial.cpp src/model.cpp src/data.cpp src/dynamics.
   src/mass_matrix.cpp src/case_model.cpp)
 add_library(fishkit::mbd ALIAS fishkit_mbd)
 target_include_directories(fishkit_mbd PUBLIC include)
-target_link_libraries(fishkit_mbd PUBLIC Eigen3::Eigen fishkit::case PRIVATE fishkit::geometry)
+target_link_libraries(fishkit_mbd PUBLIC Eigen3::Eigen fishkit::case PRIVATE fishkit::geometry fishkit::kinematics)

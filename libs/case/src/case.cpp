@@ -306,7 +306,23 @@ void convert(Case& c, const ParamTable& params) {
       cv.error(p, "a revolute joint is either actuated (angle: theta(t)) or passive (stiffness, damping)");
     } else if (actuated) {
       j.drive = JointDrive::actuated;
-      j.angle = cv.time_function(p + "/actuated/angle");
+      const std::string q = p + "/actuated";
+      if (cv.has(q + "/angle") == cv.has(q + "/midline")) {
+        cv.error(q, "an actuated joint has an angle: theta(t), or a midline wave (not both)");
+      } else if (cv.has(q + "/angle")) {
+        j.angle = cv.time_function(q + "/angle");
+      } else {
+        const std::string m = q + "/midline";
+        MidlineDrive d;
+        d.length = cv.number(m + "/length"), d.period = cv.number(m + "/period");
+        d.segments = cv.at(m + "/segments").get<int>(), d.hinge = cv.at(m + "/hinge").get<int>();
+        d.amplitude = cv.number(m + "/amplitude"), d.offset = cv.number(m + "/offset");
+        d.wavelength = cv.number(m + "/wavelength"), d.ramp = cv.number(m + "/ramp");
+        if (d.hinge >= d.segments)
+          cv.error(m + "/hinge", "a body of " + std::to_string(d.segments) + " segments has hinges 1 to " +
+                                     std::to_string(d.segments - 1));
+        j.midline = d;
+      }
     } else {
       j.drive = JointDrive::passive;
       const std::string q = p + "/passive";

@@ -1,11 +1,23 @@
 #include "fish/mbd/case_model.hpp"
 
 #include "fish/geometry/case_shapes.hpp"
+#include "fish/kinematics/midline.hpp"
 
 namespace fish::mbd {
 
 MotionLaw motion_law(const cases::TimeFunction& f) {
   return [f](double t) { return Motion{f.value(t), f.rate(t), f.acceleration(t)}; };
+}
+
+MotionLaw midline_law(const cases::MidlineDrive& d) {
+  kinematics::CarlingMidline m;
+  m.length = d.length, m.period = d.period, m.amplitude = d.amplitude, m.offset = d.offset, m.wavelength = d.wavelength;
+  const kinematics::Ramp ramp{d.ramp};
+  const int segments = d.segments, hinge = d.hinge;
+  return [m, ramp, segments, hinge](double t) {
+    const kinematics::HingeMotion h = kinematics::hinge_angles(m, segments, ramp, t);
+    return Motion{h.angle[hinge - 1], h.rate[hinge - 1], h.acceleration[hinge - 1]};
+  };
 }
 
 namespace {
@@ -35,7 +47,8 @@ ModelSpec model_spec(const cases::Case& c) {
       joint.kind = j.type == cases::JointType::fixed ? JointKind::fixed : JointKind::revolute;
       joint.drive = j.drive == cases::JointDrive::passive ? Drive::passive : Drive::actuated;
       set_axis_placement(joint, vec(j.origin), vec(j.axis), vec(j.child_origin), j.zero_angle);
-      if (joint.kind == JointKind::revolute && joint.drive == Drive::actuated) joint.motion = motion_law(j.angle);
+      if (joint.kind == JointKind::revolute && joint.drive == Drive::actuated)
+        joint.motion = j.midline ? midline_law(*j.midline) : motion_law(j.angle);
       if (joint.drive == Drive::passive) {
         joint.stiffness = j.stiffness;
         joint.damping = j.damping;

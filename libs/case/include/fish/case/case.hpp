@@ -54,6 +54,13 @@ struct Body {
 enum class JointType { revolute, fixed };
 enum class JointDrive { actuated, passive, none };
 
+// A hinge angle following a travelling midline wave (thesis eqs. 4.4-4.6, Carling et al. 1998).
+struct MidlineDrive {
+  double length = 0, period = 0;
+  int segments = 0, hinge = 0;
+  double amplitude = 0.125, offset = 0.03125, wavelength = 1, ramp = 0;
+};
+
 struct Joint {
   std::string name;
   std::string parent, child;
@@ -64,6 +71,7 @@ struct Joint {
   double zero_angle = 0;       // rad: angle between the frames when the joint angle is 0
   JointDrive drive = JointDrive::none;
   TimeFunction angle;          // actuated: theta(t), rad
+  std::optional<MidlineDrive> midline;  // actuated: instead of angle
   double stiffness = 0;        // passive: K, N m/rad
   double damping = 0;          // passive: R, N m s/rad
   TimeFunction torque;         // passive: prescribed torque, N m
