@@ -129,6 +129,7 @@ backend::ModelDescription model_description(const cases::Case& c) {
     const geometry::BodyGeometry g = geometry::body_geometry(c, b);
     backend::ModelDescription::Body d;
     d.name = b.name;
+    d.deforming = b.deformation.has_value();
     d.mass = g.mass.mass;
     for (int i = 0; i < 3; ++i) {
       d.center_of_mass[i] = g.mass.center_of_mass[i];

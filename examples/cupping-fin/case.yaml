@@ -41,11 +41,15 @@ bodies:
     density: rho
     shape: {slender: {from: 0, to: Lp, width: "0.012 - 0.008*s/Lp", height: "0.020 - 0.008*s/Lp"}}
   # The fin: rays fan out from the end of the peduncle, backwards (-x), from -37.5 to 37.5 deg
-  # towards +z. The cupping law phi = A(theta) sin(2 pi t), A = 16 - 0.4677 theta + 0.0068 theta^2
-  # (degrees; eqs. 4.9-4.10) is in libs/kinematics (FinRayLaw); the case language does not yet
-  # attach a deformation to a body, so this fin moves rigidly with the peduncle.
+  # towards +z, and cup: each ray turns about the vertical root by phi = A(theta) sin(2 pi f t),
+  # A = 16 - 0.4677 theta + 0.0068 theta^2 (degrees; eqs. 4.9-4.10, Table 4.2).
+  # assumption: theta is measured from the fin's midline both ways (symmetric), as the chords are
+  # given for 7.5 to 37.5 deg only; cases.md asks to check the units: degrees give A = 12.9 deg at
+  # the middle rays and 8.0 deg at the edges, plausible for cupping; radians would not be.
   - name: caudal
     areal_density: 0.5
+    deformation:
+      fin_rays: {amplitude: {polynomial: [16, -0.4677, 0.0068]}, omega: 2*pi*f, degrees: true, symmetric: true}
     shape:
       fin:
         angles: [-37.5*deg, 37.5*deg]

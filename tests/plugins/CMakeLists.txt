@@ -1,3 +1,5 @@
 # Test-only plugins, in <build>/tests/plugins (never installed, never on the default search path).
 fishkit_add_plugin(NAME abi_mismatch SCHEMA ${PROJECT_SOURCE_DIR}/schemas/backends/vacuum.schema.json
                    SOURCES abi_mismatch.cpp OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/plugins NO_INSTALL)
+fishkit_add_plugin(NAME probe SCHEMA ${PROJECT_SOURCE_DIR}/schemas/backends/vacuum.schema.json
+                   SOURCES probe.cpp OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/plugins NO_INSTALL)

@@ -185,6 +185,35 @@ void convert(Case& c, const ParamTable& params) {
     b.center_of_buoyancy_given = cv.has(p + "/center_of_buoyancy");
     b.center_of_buoyancy = b.center_of_buoyancy_given ? cv.vec3(p + "/center_of_buoyancy") : b.center_of_mass;
     if (cv.has(p + "/shape")) b.shape = cv.at(p + "/shape");
+    if (cv.has(p + "/deformation/fin_rays")) {
+      const std::string q = p + "/deformation/fin_rays";
+      auto ray_law = [&](const std::string& at) {
+        RayLawSpec law;
+        if (!cv.has(at)) return law;
+        const Json& v = cv.at(at);
+        if (v.is_number()) {
+          law.coefficients = {v.get<double>()};
+        } else if (v.contains("polynomial") == v.contains("cosine")) {
+          cv.error(at, "a ray law is a number, {polynomial: [...]} or {cosine: {offset, amplitude, omega}}");
+        } else if (v.contains("polynomial")) {
+          law.coefficients.clear();
+          for (const auto& c : v["polynomial"]) law.coefficients.push_back(c.get<double>());
+        } else {
+          law.cosine = true;
+          law.offset = v["cosine"]["offset"], law.amplitude = v["cosine"]["amplitude"], law.omega = v["cosine"]["omega"];
+        }
+        return law;
+      };
+      FinRayDeformation d;
+      d.amplitude = ray_law(q + "/amplitude");
+      d.phase = ray_law(q + "/phase");
+      d.omega = cv.number(q + "/omega");
+      d.degrees = cv.at(q + "/degrees").get<bool>();
+      d.symmetric = cv.at(q + "/symmetric").get<bool>();
+      if (!b.shape.is_object() || !b.shape.contains("fin"))
+        cv.error(q, "fin-ray deformation needs a fin shape (its rays and root direction)");
+      b.deformation = d;
+    }
     // Mass properties: as given (mass and inertia), or from the shape with a density, an areal
     // density or a mass to scale to.
     const bool has_shape = b.shape.is_object() && !b.shape.empty();

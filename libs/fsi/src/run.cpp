@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "fish/fsi/series.hpp"
+#include "fish/geometry/case_shapes.hpp"
+#include "fish/kinematics/fin_ray.hpp"
 #include "fish/mbd/case_model.hpp"
 #include "fish/mbd/integrator.hpp"
 
@@ -35,6 +37,59 @@ void write_file(const fs::path& dir, const std::string& name, const std::string&
     if (!f) throw std::runtime_error("cannot write " + tmp.string());
   }
   fs::rename(tmp, dir / name);
+}
+
+// A deforming body's surface: rest vertices (body frame), each vertex's ray angle, the law.
+struct Surface {
+  int body = -1;
+  kinematics::FinRayLaw law;
+  double root[3] = {0, 0, 1};
+  std::vector<double> rest, angles;
+  std::vector<double> position, velocity;              // body frame, at the current time
+  std::vector<double> earth_position, earth_velocity;  // what the backend gets
+};
+
+kinematics::RayLaw ray_law(const cases::RayLawSpec& s) {
+  return s.cosine ? kinematics::RayLaw::cosine(s.offset, s.amplitude, s.omega) : kinematics::RayLaw::polynomial(s.coefficients);
+}
+
+std::vector<Surface> deforming_surfaces(const cases::Case& c, const mbd::Model& model) {
+  std::vector<Surface> out;
+  for (const cases::Body& b : c.bodies) {
+    if (!b.deformation) continue;
+    const geometry::BodyGeometry g = geometry::body_geometry(c, b);
+    Surface s;
+    s.body = model.body_index(b.name);
+    s.law = {ray_law(b.deformation->amplitude), ray_law(b.deformation->phase), b.deformation->omega,
+             b.deformation->degrees, b.deformation->symmetric};
+    const auto& fin = b.shape["fin"];
+    const mbd::Vec3 root = mbd::Vec3(fin["root_direction"][0], fin["root_direction"][1], fin["root_direction"][2]).normalized();
+    for (int i = 0; i < 3; ++i) s.root[i] = root[i];
+    for (const auto& p : g.mesh.vertices) s.rest.insert(s.rest.end(), {p.x(), p.y(), p.z()});
+    s.angles = g.ray_angles;
+    s.position.resize(s.rest.size()), s.velocity.resize(s.rest.size());
+    s.earth_position.resize(s.rest.size()), s.earth_velocity.resize(s.rest.size());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// The deformed surfaces at t in the earth frame: x = R x_b + p, v = v_O + omega x (R x_b) + R v_b.
+void deform(std::vector<Surface>& surfaces, const mbd::Data& data, double t, std::vector<fish_body_motion>& motion) {
+  for (Surface& s : surfaces) {
+    s.law.deform_about(s.root, s.angles, s.rest, t, s.position, s.velocity);
+    const mbd::Placement& T = data.pose[s.body];
+    const mbd::Vec6 v = mbd::earth_twist(data, s.body);
+    for (std::size_t i = 0; i < s.rest.size(); i += 3) {
+      const mbd::Vec3 r = T.rotation * mbd::Vec3(s.position[i], s.position[i + 1], s.position[i + 2]);
+      const mbd::Vec3 x = r + T.translation;
+      const mbd::Vec3 u = mbd::linear(v) + mbd::angular(v).cross(r) +
+                          T.rotation * mbd::Vec3(s.velocity[i], s.velocity[i + 1], s.velocity[i + 2]);
+      for (int a = 0; a < 3; ++a) s.earth_position[i + a] = x[a], s.earth_velocity[i + a] = u[a];
+    }
+    motion[s.body].vertex_positions = s.earth_position.data();
+    motion[s.body].vertex_velocities = s.earth_velocity.data();
+  }
 }
 
 // Every body's pose and twist (earth frame) for the backend.
@@ -98,6 +153,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
 
   mbd::Data data(model);
   mbd::State state = mbd::initial_state(model);
+  std::vector<Surface> surfaces = deforming_surfaces(c, model);
   std::vector<fish_wrench> loads(model.bodies.size(), fish_wrench{});
   std::ofstream series_file(options.output / "series.csv", std::ios::binary);
   SeriesWriter series(series_file, model, c.dimension);
@@ -114,7 +170,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     set_loads(model, data, loads);
     mbd::rk4_step(model, data, state, t, dt);
     mbd::forward_kinematics(model, data, state, next);
-    const std::vector<fish_body_motion> motion = body_motion(model, data);
+    std::vector<fish_body_motion> motion = body_motion(model, data);
+    deform(surfaces, data, next, motion);
     backend.solve(t, dt, motion, loads);
     backend.accept();
     check_finite(model, state, loads, step + 1, next);

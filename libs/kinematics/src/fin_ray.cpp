@@ -21,12 +21,14 @@ constexpr double deg = std::numbers::pi / 180.0;
 
 double FinRayLaw::angle(double theta, double t) const {
   // Eq. 5.1 (and 4.9 with psi = 0): phi = A(theta) sin(omega t + psi(theta)).
+  if (symmetric) theta = std::abs(theta);
   const double th = degrees ? theta / deg : theta;
   const double a = degrees ? amplitude(th) * deg : amplitude(th);
   return a * std::sin(omega * t + phase(th));
 }
 
 double FinRayLaw::rate(double theta, double t) const {
+  if (symmetric) theta = std::abs(theta);
   const double th = degrees ? theta / deg : theta;
   const double a = degrees ? amplitude(th) * deg : amplitude(th);
   return a * omega * std::cos(omega * t + phase(th));
@@ -44,6 +46,26 @@ void FinRayLaw::deform(std::span<const double> rest, double t, std::span<double>
     const double xr = c * x - s * y, yr = s * x + c * y;  // rotation about the root axis z
     position[i] = xr, position[i + 1] = yr, position[i + 2] = z;
     velocity[i] = -phidot * yr, velocity[i + 1] = phidot * xr, velocity[i + 2] = 0;  // phidot z x r
+  }
+}
+
+void FinRayLaw::deform_about(const double root[3], std::span<const double> angles, std::span<const double> rest,
+                             double t, std::span<double> position, std::span<double> velocity) const {
+  if (rest.size() % 3 != 0 || position.size() != rest.size() || velocity.size() != rest.size() ||
+      angles.size() * 3 != rest.size())
+    throw std::invalid_argument("FinRayLaw::deform_about: one ray angle and (x, y, z) triple per point expected");
+  const double k[3] = {root[0], root[1], root[2]};
+  for (std::size_t i = 0; i < rest.size(); i += 3) {
+    const double phi = angle(angles[i / 3], t), phidot = rate(angles[i / 3], t);
+    const double c = std::cos(phi), s = std::sin(phi);
+    const double* r = &rest[i];
+    // Rodrigues: r' = r cos + (k x r) sin + k (k.r)(1 - cos).
+    const double kxr[3] = {k[1] * r[2] - k[2] * r[1], k[2] * r[0] - k[0] * r[2], k[0] * r[1] - k[1] * r[0]};
+    const double kr = k[0] * r[0] + k[1] * r[1] + k[2] * r[2];
+    double p[3];
+    for (int a = 0; a < 3; ++a) p[a] = r[a] * c + kxr[a] * s + k[a] * kr * (1 - c);
+    const double kxp[3] = {k[1] * p[2] - k[2] * p[1], k[2] * p[0] - k[0] * p[2], k[0] * p[1] - k[1] * p[0]};
+    for (int a = 0; a < 3; ++a) position[i + a] = p[a], velocity[i + a] = phidot * kxp[a];
   }
 }
 

@@ -39,6 +39,7 @@ ModelSpec model_spec(const cases::Case& c) {
     body.inertia = g.mass.inertia;
     body.volume = c.gravity.buoyancy ? g.volume : 0;
     body.center_of_buoyancy = g.center_of_buoyancy;
+    body.deforming = b.deformation.has_value();
     for (const cases::Joint& j : c.joints) {
       if (j.child != b.name) continue;
       body.parent = j.parent;

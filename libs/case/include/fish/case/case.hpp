@@ -34,6 +34,22 @@ struct Time {
   std::optional<double> period;  // s, the motion's period when it has one
 };
 
+// A(theta) or psi(theta) of a fin-ray law: a polynomial in theta (ascending powers) or
+// offset + amplitude cos(theta omega).
+struct RayLawSpec {
+  bool cosine = false;
+  std::vector<double> coefficients{0.0};
+  double offset = 0, amplitude = 0, omega = 0;
+};
+
+// Fin rays turning by phi(theta, t) = A(theta) sin(omega t + psi(theta)) (eqs. 4.9, 5.1).
+struct FinRayDeformation {
+  RayLawSpec amplitude, phase;
+  double omega = 0;
+  bool degrees = false;
+  bool symmetric = false;  // the laws see |theta|
+};
+
 struct Body {
   std::string name;
   std::optional<double> mass;                   // kg (2D: kg/m)
@@ -47,6 +63,7 @@ struct Body {
   Vec3 center_of_buoyancy{0, 0, 0};             // body frame, m (default: the centre of mass)
   bool center_of_buoyancy_given = false;
   Json shape;                                   // the shape section, expressions evaluated
+  std::optional<FinRayDeformation> deformation; // a deforming body (rest-shape mass properties)
   // Mass properties come from the shape (libs/geometry) when mass or inertia is not given.
   bool mass_from_shape() const { return !mass || !inertia; }
 };

@@ -33,6 +33,7 @@ struct FinRayLaw {
   RayLaw phase;               // psi(theta), rad
   double omega = 0;           // rad/s
   bool degrees = false;       // theta and A in degrees (eq. 4.10 as in Hu et al. 2016)
+  bool symmetric = false;     // the laws see |theta|
 
   // phi(theta, t) and its time derivative, rad and rad/s; theta in rad.
   double angle(double theta, double t) const;
@@ -40,6 +41,12 @@ struct FinRayLaw {
 
   // Deformed positions and velocities (fin frame) of rest-shape points (x, y, z triples).
   void deform(std::span<const double> rest, double t, std::span<double> position, std::span<double> velocity) const;
+
+  // The same for points in a body frame: each point turns about the unit axis `root` through the
+  // origin by the phi of its own ray angle (angles[i], one per point, as fishmesh's fin meshes
+  // give them).
+  void deform_about(const double root[3], std::span<const double> angles, std::span<const double> rest, double t,
+                    std::span<double> position, std::span<double> velocity) const;
 };
 
 // The ray angle of a point of the fin frame: atan2(z, x); 0 at the origin.
