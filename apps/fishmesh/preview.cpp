@@ -71,12 +71,22 @@ void write_preview(const std::vector<PlacedMesh>& bodies, int dimension, const s
         }
       }
     }
-    // Labels last, at each body's centre, with a white halo.
+    // Labels last, at each body's centre, with a white halo; moved down past labels already drawn.
+    std::vector<cv::Rect> placed;
     for (const auto& b : bodies) {
       geometry::Point c = geometry::Point::Zero();
       for (const auto& p : b.mesh.vertices) c += p;
       c /= static_cast<double>(std::max<std::size_t>(1, b.mesh.vertices.size()));
-      const cv::Point at = to_pixel(c) + cv::Point(4, -4);
+      cv::Point at = to_pixel(c) + cv::Point(4, -4);
+      int baseline = 0;
+      const cv::Size size = cv::getTextSize(b.name, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+      for (bool clash = true; clash;) {
+        const cv::Rect box(at.x, at.y - size.height, size.width, size.height + baseline);
+        clash = false;
+        for (const cv::Rect& r : placed) clash = clash || (box & r).area() > 0;
+        if (clash) at.y += size.height + 4;
+        else placed.push_back(box);
+      }
       cv::putText(image, b.name, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
       cv::putText(image, b.name, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }

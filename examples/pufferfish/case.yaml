@@ -24,10 +24,13 @@ params:
   A_caudal: 0.276
   psi_caudal: pi
   # assumption: fin outlines are given only in figures (thesis Fig. 5.1-5.3). Dorsal and anal fins
-  # are taken as 15 mm along the base with 18 mm rays swept back, set far back as on a
-  # porcupine/puffer fish (base centred 37.5 mm behind mid-body); the caudal fin as a fan of 25 mm
-  # rays over +-40 deg from a 10 mm root at the tail. Wedge sections thinning to zero at the tip and
-  # at the leading and trailing rays, 1 mm thick at the root.
+  # are taken as 15 mm along the base with 18 mm rays, set far back as on a porcupine/puffer fish
+  # (base centred 37.5 mm behind mid-body); the caudal fin as a fan of 25 mm rays from a 10 mm root
+  # at the tail. Wedge sections thinning to zero at the tip and at the leading and trailing rays,
+  # 1 mm thick at the root. The ray angles put the leading rays where the flexible fins' amplitude
+  # laws (Table 5.1, Case 2) equal the rigid amplitudes, as the thesis matches them: dorsal
+  # A(0.35) = 0.94 rad, anal A(-0.35) = 0.94 rad, caudal A(+-0.40) = 0.276 rad (examples/
+  # pufferfish-flexible uses the same fins).
   fin_thickness: 0.001
   fin_x: -0.0375                          # base centre of dorsal and anal fins, body frame
   fin_z: (H/2)*sqrt(1 - (fin_x/(L/2))^2)  # where the base meets the body surface
@@ -46,21 +49,23 @@ bodies:
     density: rho
     shape: {ellipsoid: {length: L, width: W, height: H}}
   # Fin frames: origin on the hinge, axes parallel to the body's at phi = 0. Each fin's rays start
-  # on its root line (root_direction) and point along ray_direction turned by the ray angle.
+  # on its root line (root_direction) and point along ray_direction turned by the ray angle towards
+  # root_direction: positive angles lean forward on the dorsal fin; the anal fin's root runs
+  # backwards so that its negative angles lean forward, mirroring the dorsal fin.
   - name: dorsal
     density: rho
     shape:
-      fin: {root: [-0.0075, 0.0075], angles: [-0.6, -0.1], length: 0.018, thickness: fin_thickness,
+      fin: {root: [-0.0075, 0.0075], angles: [-0.25, 0.35], length: 0.018, thickness: fin_thickness,
             root_direction: [1, 0, 0], ray_direction: [0, 0, 1]}
   - name: anal
     density: rho
     shape:
-      fin: {root: [-0.0075, 0.0075], angles: [-0.6, -0.1], length: 0.018, thickness: fin_thickness,
-            root_direction: [1, 0, 0], ray_direction: [0, 0, -1]}
+      fin: {root: [-0.0075, 0.0075], angles: [-0.35, 0.25], length: 0.018, thickness: fin_thickness,
+            root_direction: [-1, 0, 0], ray_direction: [0, 0, -1]}
   - name: caudal
     density: rho
     shape:
-      fin: {root: [-0.005, 0.005], angles: [-40*pi/180, 40*pi/180], length: 0.025, thickness: fin_thickness,
+      fin: {root: [-0.005, 0.005], angles: [-0.40, 0.40], length: 0.025, thickness: fin_thickness,
             root_direction: [0, 0, 1], ray_direction: [-1, 0, 0]}
 
 joints:
