@@ -21,6 +21,8 @@ if(FISHKIT_NATIVE)
 endif()
 if(FISHKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 at -O1 with the sanitizers warns falsely inside libstdc++'s <regex> (maybe-uninitialized).
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
