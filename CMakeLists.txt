@@ -61,6 +61,7 @@ add_subdirectory(libs/kinematics)
 add_subdirectory(libs/mbd)
 add_subdirectory(libs/fsi)
 add_subdirectory(plugins/vacuum)
+add_subdirectory(plugins/analytic)
 add_subdirectory(apps)
 
 if(FISHKIT_TESTS)

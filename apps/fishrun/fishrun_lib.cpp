@@ -94,13 +94,20 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
     if (until >= 0) options.until = until;
     options.meta = cli::build_info("fishrun", args);
     options.progress = [&log](const std::string& line) { log.info(line); };
+    options.warning = [&log](const std::string& line) { log.warning(line); };
     fsi::RunSummary summary;
     try {
       summary = fsi::run(c, registry.get(c.backend), cli::model_description(c), options);
     } catch (const fsi::FolderError& e) {
       log.error(e.what());
       return cli::exit_usage;
+    } catch (const fsi::RunFailure& e) {
+      log.error(e.what());
+      return cli::exit_failure;
     }
+    if (c.coupling.scheme == "implicit")
+      log.info("implicit coupling: " + fsi::format_number(std::round(summary.mean_iterations * 100) / 100) +
+               " sub-iterations per step on average");
     log.info("done: " + std::to_string(summary.steps) + " steps to t = " + fsi::format_number(summary.time) +
              " s in " + fsi::format_number(std::round(summary.wall_seconds * 1000) / 1000) + " s; series in " +
              (std::filesystem::path(output_dir) / "series.csv").string());

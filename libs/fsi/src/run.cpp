@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "fish/fsi/coupling.hpp"
 #include "fish/fsi/series.hpp"
 #include "fish/geometry/case_shapes.hpp"
 #include "fish/kinematics/fin_ray.hpp"
@@ -116,8 +117,8 @@ void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_
 
 void check_finite(const mbd::Model& model, const mbd::State& s, const std::vector<fish_wrench>& loads, long step, double t) {
   auto fail = [&](const std::string& what) {
-    throw std::runtime_error("step " + std::to_string(step) + ", t = " + format_number(t) + ": " + what +
-                             " is not finite; the run stops here");
+    throw RunFailure("step " + std::to_string(step) + ", t = " + format_number(t) + ": " + what +
+                     " is not finite; the run stops here (series.csv holds the steps before)");
   };
   if (!s.position.allFinite() || !s.orientation.coeffs().allFinite() || !s.twist.allFinite())
     fail("the reference body's state");
@@ -126,6 +127,84 @@ void check_finite(const mbd::Model& model, const mbd::State& s, const std::vecto
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(loads[k].force[i]) || !std::isfinite(loads[k].moment[i]))
         fail("the load on body " + model.bodies[k].name);
+}
+
+Eigen::VectorXd flatten(const std::vector<fish_wrench>& loads) {
+  Eigen::VectorXd x(6 * static_cast<Eigen::Index>(loads.size()));
+  for (std::size_t k = 0; k < loads.size(); ++k)
+    for (int i = 0; i < 3; ++i) x[6 * k + i] = loads[k].force[i], x[6 * k + 3 + i] = loads[k].moment[i];
+  return x;
+}
+
+std::vector<fish_wrench> unflatten(const Eigen::VectorXd& x) {
+  std::vector<fish_wrench> loads(static_cast<std::size_t>(x.size() / 6));
+  for (std::size_t k = 0; k < loads.size(); ++k)
+    for (int i = 0; i < 3; ++i) loads[k].force[i] = x[6 * k + i], loads[k].moment[i] = x[6 * k + 3 + i];
+  return loads;
+}
+
+// The free accelerations after hybrid_dynamics: the reference body's and the passive joints'.
+Eigen::VectorXd free_accelerations(const mbd::Model& model, const mbd::Data& data) {
+  std::vector<double> a(data.acceleration[0].data(), data.acceleration[0].data() + 6);
+  for (int k = 1; k < model.size(); ++k)
+    if (model.bodies[k].joint.kind == mbd::JointKind::revolute && model.bodies[k].joint.drive == mbd::Drive::passive)
+      a.push_back(data.angular_acceleration[k]);
+  return Eigen::Map<Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+}
+
+struct StepResult {
+  int iterations = 1;
+  double residual = 0;
+};
+
+// One coupled step from (state, loads) at t to t + dt; state and loads are replaced by the new
+// ones, the backend's trial is the accepted one's.
+StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data& data, backend::Instance& backend,
+                        std::vector<Surface>& surfaces, LoadAccelerator& accelerator, mbd::State& state,
+                        std::vector<fish_wrench>& loads, double t, double dt) {
+  const double next = t + dt;
+  // MBD step with the given loads held (in the body frames of the state at t), then the backend.
+  auto trial = [&](const std::vector<fish_wrench>& used, mbd::State& out) {
+    out = state;
+    mbd::hybrid_dynamics(model, data, state, t);
+    set_loads(model, data, used);
+    mbd::rk4_step(model, data, out, t, dt);
+    mbd::forward_kinematics(model, data, out, next);
+    std::vector<fish_body_motion> motion = body_motion(model, data);
+    deform(surfaces, data, next, motion);
+    std::vector<fish_wrench> answer;
+    backend.solve(t, dt, motion, answer);
+    return answer;
+  };
+  StepResult result;
+  mbd::State candidate;
+  if (c.coupling.scheme != "implicit") {
+    loads = trial(loads, candidate);
+    state = candidate;
+    return result;
+  }
+  accelerator.start_step();
+  Eigen::VectorXd x = flatten(loads), previous;
+  for (int k = 1;; ++k) {
+    const std::vector<fish_wrench> answer = trial(unflatten(x), candidate);
+    // Convergence on the free accelerations of the new state with the backend's answer.
+    mbd::hybrid_dynamics(model, data, candidate, next);
+    set_loads(model, data, answer);
+    mbd::hybrid_dynamics(model, data, candidate, next);
+    const Eigen::VectorXd a = free_accelerations(model, data);
+    result.iterations = k;
+    if (k > 1) {
+      const double change = (a - previous).norm(), scale = a.norm();
+      result.residual = scale > 0 ? change / scale : change;
+      if (change <= c.coupling.tolerance * scale || k >= c.coupling.max_iterations) {
+        state = candidate;
+        loads = answer;
+        return result;
+      }
+    }
+    previous = a;
+    x = accelerator.next(x, flatten(answer));
+  }
 }
 
 }  // namespace
@@ -155,30 +234,44 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   mbd::State state = mbd::initial_state(model);
   std::vector<Surface> surfaces = deforming_surfaces(c, model);
   std::vector<fish_wrench> loads(model.bodies.size(), fish_wrench{});
+  // The initial motion (backend contract: solve with dt = 0, then accept) and the loads at t = 0.
+  {
+    mbd::forward_kinematics(model, data, state, 0.0);
+    std::vector<fish_body_motion> motion = body_motion(model, data);
+    deform(surfaces, data, 0.0, motion);
+    backend.solve(0.0, 0.0, motion, loads);
+    backend.accept();
+    check_finite(model, state, loads, 0, 0.0);
+    set_loads(model, data, loads);
+  }
   std::ofstream series_file(options.output / "series.csv", std::ios::binary);
   SeriesWriter series(series_file, model, c.dimension);
   mbd::hybrid_dynamics(model, data, state, 0.0);
   series.write(0.0, model, data, state, loads, 0, 0.0);
 
+  LoadAccelerator accelerator(LoadAccelerator::parse(c.coupling.method), c.coupling.relaxation);
+  long iterations = 0, capped = 0;
   auto last_report = start;
   long step = 0;
   double t = 0;
   for (; step < total; ++step) {
     t = step * dt;
     const double next = (step + 1) * dt;
-    mbd::hybrid_dynamics(model, data, state, t);  // poses of the state at t for the load transform
-    set_loads(model, data, loads);
-    mbd::rk4_step(model, data, state, t, dt);
-    mbd::forward_kinematics(model, data, state, next);
-    std::vector<fish_body_motion> motion = body_motion(model, data);
-    deform(surfaces, data, next, motion);
-    backend.solve(t, dt, motion, loads);
+    const StepResult r = coupled_step(c, model, data, backend, surfaces, accelerator, state, loads, t, dt);
     backend.accept();
+    iterations += r.iterations;
+    if (r.iterations >= c.coupling.max_iterations && c.coupling.scheme == "implicit" && r.residual > c.coupling.tolerance) {
+      if (capped++ == 0 && options.warning)
+        options.warning("step " + std::to_string(step + 1) + ": implicit coupling stopped at coupling.max_iterations = " +
+                        std::to_string(c.coupling.max_iterations) + " with the accelerations still changing by " +
+                        format_number(r.residual) + " (relative; tolerance " + format_number(c.coupling.tolerance) +
+                        "); the series marks every such step by its coupling.iterations");
+    }
     check_finite(model, state, loads, step + 1, next);
     set_loads(model, data, loads);
     if ((step + 1) % c.output.series_every == 0 || step + 1 == total) {
       mbd::hybrid_dynamics(model, data, state, next);
-      series.write(next, model, data, state, loads, 1, 0.0);
+      series.write(next, model, data, state, loads, r.iterations, r.residual);
     }
     const auto now = std::chrono::steady_clock::now();
     if (options.progress && now - last_report > std::chrono::seconds(5)) {
@@ -193,9 +286,12 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   summary.steps = step;
   summary.time = step * dt;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.mean_iterations = step > 0 ? static_cast<double>(iterations) / static_cast<double>(step) : 0;
+  summary.capped_steps = capped;
   meta["status"] = "finished";
   meta["steps"] = summary.steps;
   meta["end_time"] = summary.time;
+  meta["coupling"] = {{"scheme", c.coupling.scheme}, {"mean_iterations", summary.mean_iterations}, {"capped_steps", capped}};
   write_file(options.output, "meta.json", meta.dump(2) + "\n");
   return summary;
 }

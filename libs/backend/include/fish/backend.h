@@ -90,7 +90,9 @@ typedef struct fish_backend_api {
   fish_backend* (*create)(const char* config_json, const fish_model_desc* model, char* error,
                           size_t error_size);
   /* Trial step from the accepted state at t to t + dt. motion: one entry per body.
-   * loads_out: one entry per body. May be called again for the same step (implicit coupling). */
+   * loads_out: one entry per body. May be called again for the same step (implicit coupling).
+   * Before the first step the time loop calls solve(t0, 0, motion at t0, loads) and accept():
+   * dt == 0 gives the backend the initial motion (nothing advances) and asks for the loads at t0. */
   int (*solve)(fish_backend* self, double t, double dt, const fish_body_motion* motion,
                fish_wrench* loads_out);
   int (*accept)(fish_backend* self);                    /* commit the last trial step */

@@ -117,6 +117,8 @@ struct Coupling {
   std::string scheme = "explicit";
   double tolerance = 1e-8;
   int max_iterations = 50;
+  std::string method = "iqn-ils";  // or "aitken"
+  double relaxation = 0.5;
 };
 
 struct Output {

@@ -1,0 +1,176 @@
+// The analytic backend: a test fluid with known answers. Each body feels the ideal-fluid added
+// mass of its equivalent ellipsoid, F = -M_a a (translation only, at the body-frame origin), and
+// drag F = -c1 (v - u) - c2 |v - u| (v - u) against a uniform current u. The acceleration is the
+// change of the body-origin velocity over the step, (v(t + dt) - v(t)) / dt, so an explicitly
+// coupled light body sees its added mass one step late (and goes unstable when M_a > m), while an
+// implicitly coupled one converges to the added-mass dynamics.
+//
+// Equivalent ellipsoid: the one with the body's mass and principal moments (body axes taken as
+// principal), semi-axes a^2 = 5 (Iyy + Izz - Ixx) / 2m, ...; its added mass along x is
+// rho V alpha0 / (2 - alpha0), alpha0 = a b c * integral_0^inf dl / ((a^2 + l) D(l)),
+// D = sqrt((a^2 + l)(b^2 + l)(c^2 + l)) (Lamb, Hydrodynamics, sec. 373). 2D: the ellipse with the
+// body's Ixx = m b^2/4 and Iyy = m a^2/4 per metre of depth, M_a = rho pi diag(b^2, a^2).
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fish/backend.h"
+#include "fishkit_plugin_schema.h"
+
+struct fish_backend {
+  int dimension = 3;
+  double rho = 1000, c1 = 0, c2 = 0;
+  bool added_mass = true;
+  std::array<double, 3> current{0, 0, 0};
+  std::vector<std::array<double, 3>> added;  // diagonal of M_a, body frame
+  std::vector<std::array<double, 3>> velocity;  // accepted body-origin velocity, earth frame
+  std::vector<std::array<double, 3>> trial;
+  std::string error;
+};
+
+namespace {
+
+// Lamb's alpha0 for semi-axis a (with b, c), by Simpson's rule on l = L x / (1 - x).
+double lamb_alpha(double a, double b, double c) {
+  const double L = std::cbrt(a * a * b * b * c * c);
+  const int n = 4000;
+  auto f = [&](double x) {
+    if (x >= 1) return 0.0;
+    const double l = L * x / (1 - x), dl = L / ((1 - x) * (1 - x));
+    return dl / ((a * a + l) * std::sqrt((a * a + l) * (b * b + l) * (c * c + l)));
+  };
+  double s = f(0) + f(1);
+  for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * f(static_cast<double>(i) / n);
+  return a * b * c * s / (3.0 * n);
+}
+
+fish_backend* create(const char* config_json, const fish_model_desc* model, char* error, size_t error_size) {
+  try {
+    const auto config = nlohmann::json::parse(config_json);
+    auto* self = new fish_backend;
+    self->dimension = model->dimension;
+    self->rho = model->fluid_density;
+    self->added_mass = config.value("added_mass", true);
+    self->c1 = config.value("linear_drag", 0.0);
+    self->c2 = config.value("quadratic_drag", 0.0);
+    if (config.contains("current"))
+      for (int i = 0; i < 3; ++i) self->current[i] = config["current"][i].get<double>();
+    for (int k = 0; k < model->body_count; ++k) {
+      const fish_body_desc& b = model->bodies[k];
+      const double m = b.mass, Ixx = b.inertia[0], Iyy = b.inertia[4], Izz = b.inertia[8];
+      std::array<double, 3> ma{0, 0, 0};
+      if (model->dimension == 2) {
+        const double a2 = 4 * Iyy / m, b2 = 4 * Ixx / m;
+        ma = {self->rho * M_PI * b2, self->rho * M_PI * a2, 0};
+      } else {
+        const double a2 = 2.5 * (Iyy + Izz - Ixx) / m, b2 = 2.5 * (Ixx + Izz - Iyy) / m, c2 = 2.5 * (Ixx + Iyy - Izz) / m;
+        if (!(a2 > 0 && b2 > 0 && c2 > 0)) {
+          std::snprintf(error, error_size, "body %s has no equivalent ellipsoid (its inertia is not that of a solid)", b.name);
+          delete self;
+          return nullptr;
+        }
+        const double a = std::sqrt(a2), bb = std::sqrt(b2), c = std::sqrt(c2);
+        const double V = 4.0 / 3.0 * M_PI * a * bb * c;
+        const double al = lamb_alpha(a, bb, c), be = lamb_alpha(bb, c, a), ga = lamb_alpha(c, a, bb);
+        ma = {self->rho * V * al / (2 - al), self->rho * V * be / (2 - be), self->rho * V * ga / (2 - ga)};
+      }
+      self->added.push_back(ma);
+    }
+    self->velocity.assign(model->body_count, {0, 0, 0});
+    self->trial = self->velocity;
+    return self;
+  } catch (const std::exception& e) {
+    std::snprintf(error, error_size, "%s", e.what());
+    return nullptr;
+  }
+}
+
+// R (body to earth) from the unit quaternion (w, x, y, z).
+std::array<double, 9> rotation(const double q[4]) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+          2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+          2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+}
+
+int solve(fish_backend* self, double, double dt, const fish_body_motion* motion, fish_wrench* loads) {
+  for (std::size_t k = 0; k < self->added.size(); ++k) {
+    const fish_body_motion& m = motion[k];
+    fish_wrench w{};
+    double rel[3], speed = 0;
+    for (int i = 0; i < 3; ++i) rel[i] = m.linear_velocity[i] - self->current[i], speed += rel[i] * rel[i];
+    speed = std::sqrt(speed);
+    for (int i = 0; i < 3; ++i) w.force[i] = -self->c1 * rel[i] - self->c2 * speed * rel[i];
+    if (self->added_mass) {
+      // a (earth) -> body frame, times M_a, back to earth: F = -R M_a R^T a.
+      const auto R = rotation(m.orientation);
+      double a[3], ab[3];
+      for (int i = 0; i < 3; ++i) a[i] = dt > 0 ? (m.linear_velocity[i] - self->velocity[k][i]) / dt : 0.0;  // dt = 0: the initial state
+      for (int i = 0; i < 3; ++i) ab[i] = R[i] * a[0] + R[3 + i] * a[1] + R[6 + i] * a[2];
+      for (int i = 0; i < 3; ++i) ab[i] *= self->added[k][i];
+      for (int i = 0; i < 3; ++i) w.force[i] -= R[3 * i] * ab[0] + R[3 * i + 1] * ab[1] + R[3 * i + 2] * ab[2];
+    }
+    loads[k] = w;
+    for (int i = 0; i < 3; ++i) self->trial[k][i] = m.linear_velocity[i];
+  }
+  return FISH_OK;
+}
+
+int accept(fish_backend* self) {
+  self->velocity = self->trial;
+  return FISH_OK;
+}
+
+int write_fields(fish_backend*, const char*, int64_t) { return FISH_OK; }
+
+int save(fish_backend* self, const char* path) {
+  std::FILE* f = std::fopen(path, "w");
+  if (!f) return self->error = std::string("cannot write ") + path, FISH_ERROR;
+  std::fprintf(f, "analytic 1 %zu\n", self->velocity.size());
+  for (const auto& v : self->velocity) std::fprintf(f, "%a %a %a\n", v[0], v[1], v[2]);  // exact
+  return std::fclose(f) == 0 ? FISH_OK : (self->error = std::string("cannot write ") + path, FISH_ERROR);
+}
+
+int load(fish_backend* self, const char* path) {
+  std::FILE* f = std::fopen(path, "r");
+  std::size_t n = 0;
+  int version = 0;
+  if (!f || std::fscanf(f, "analytic %d %zu", &version, &n) != 2 || version != 1 || n != self->velocity.size()) {
+    if (f) std::fclose(f);
+    return self->error = std::string("not an analytic checkpoint for this model: ") + path, FISH_ERROR;
+  }
+  for (auto& v : self->velocity)
+    if (std::fscanf(f, "%la %la %la", &v[0], &v[1], &v[2]) != 3) {
+      std::fclose(f);
+      return self->error = std::string("truncated checkpoint: ") + path, FISH_ERROR;
+    }
+  std::fclose(f);
+  self->trial = self->velocity;
+  return FISH_OK;
+}
+
+// The added-mass estimate the coupling may place on the MBD side: diag(M_a) on the linear block.
+int added_mass(fish_backend* self, int32_t body, double out[36]) {
+  for (int i = 0; i < 36; ++i) out[i] = 0;
+  if (!self->added_mass) return FISH_OK;
+  for (int i = 0; i < 3; ++i) out[6 * i + i] = self->added[body][i];
+  return FISH_OK;
+}
+
+const char* last_error(const fish_backend* self) { return self->error.c_str(); }
+void destroy(fish_backend* self) { delete self; }
+
+const fish_backend_api api = {
+    FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "analytic", "1.0.0",
+    "test fluid with known answers: equivalent-ellipsoid added mass and drag", fishkit_plugin_config_schema,
+    create, solve, accept, write_fields, save, load, added_mass, nullptr, last_error, destroy,
+};
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const fish_backend_api* fish_backend_entry(void) { return &api; }

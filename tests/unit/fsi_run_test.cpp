@@ -1,0 +1,105 @@
+// The coupled time loop (libs/fsi/src/run.cpp, coupling.cpp) on the analytic test backend: a light
+// cylinder (density ratio 0.5) coasting against linear drag. Its ideal-fluid added mass is
+// m_a = rho_f pi r^2 = 2 m, so the exact solution is v = v0 exp(-c1 t / (m + m_a)).
+// Explicit coupling sees the added mass one step late: the velocity differences grow by m_a/m = 2
+// per step and the run blows up. Implicit coupling converges, each step, to the implicit-Euler
+// update (m + m_a)(v1 - v0)/dt = -c1 v1 of the backend's finite-difference acceleration, whose
+// global error against the exponential is about lambda^2 dt t / 2 (lambda = c1 / (m + m_a)).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "fishrun_lib.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int code;
+  std::string err;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::string> columns;
+  double column(std::size_t row, const std::string& name) const {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    return rows.at(row).at(static_cast<std::size_t>(it - columns.begin()));
+  }
+};
+
+RunResult run_case(const std::string& coupling, double dt, const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml") << "name: light\ndimension: 2\nfluid: {density: 1000}\n"
+                                   << "time: {dt: " << dt << ", end: 0.5}\n"
+                                   << "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+                                   << "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+                                   << "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n"
+                                   << "coupling: " << coupling << "\n";
+  std::ostringstream out, err;
+  RunResult r;
+  r.code = fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", (dir / "run").string()}, out, err);
+  r.err = err.str();
+  std::ifstream series(dir / "run" / "series.csv");
+  std::string line;
+  if (std::getline(series, line)) {
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) r.columns.push_back(c);
+    std::getline(series, line);  // units
+    while (std::getline(series, line)) {
+      std::stringstream v(line);
+      std::vector<double> row;
+      for (std::string c; std::getline(v, c, ',');) row.push_back(std::stod(c));
+      r.rows.push_back(row);
+    }
+  }
+  fs::remove_all(dir);
+  return r;
+}
+
+// m and m_a per metre of depth of the 256-gon the ellipse shape is meshed as; the analytic backend
+// takes its equivalent ellipse from the mass properties, so both see the same polygon.
+double decay_rate() {
+  const double r = 0.05, n = 256;
+  const double area = 0.5 * n * r * r * std::sin(2 * std::numbers::pi / n);
+  return 2.0 / (500 * area + 1000 * std::numbers::pi * r * r * (area / (std::numbers::pi * r * r)));
+}
+
+TEST(FsiRun, ExplicitCouplingOfALightBodyDiverges) {
+  const RunResult r = run_case("{scheme: explicit}", 1e-3, "explicit");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
+}
+
+TEST(FsiRun, ImplicitCouplingConvergesToTheAnalyticSolution) {
+  for (const char* method : {"iqn-ils", "aitken"}) {
+    double errors[2];
+    int k = 0;
+    for (double dt : {2e-3, 1e-3}) {
+      const RunResult r = run_case(std::string("{scheme: implicit, method: ") + method + ", tolerance: 1e-10}", dt,
+                             std::string(method) + std::to_string(k));
+      ASSERT_EQ(r.code, 0) << r.err;
+      const double lambda = decay_rate();
+      double worst = 0, iterations = 0;
+      for (std::size_t i = 0; i < r.rows.size(); ++i) {
+        const double t = r.column(i, "t"), v = r.column(i, "ref.vx");
+        worst = std::max(worst, std::abs(v / (0.1 * std::exp(-lambda * t)) - 1));
+        if (i > 0) iterations += r.column(i, "coupling.iterations");
+      }
+      // The implicit-Euler bound lambda^2 dt t_end / 2, with a factor 1.5 for its next term.
+      EXPECT_LE(worst, 1.5 * lambda * lambda * dt * 0.5 / 2) << method << " dt " << dt;
+      std::printf("%s, dt = %g: worst relative error %.3e, %.2f sub-iterations per step\n", method, dt, worst,
+                  iterations / static_cast<double>(r.rows.size() - 1));
+      errors[k++] = worst;
+    }
+    EXPECT_NEAR(errors[0] / errors[1], 2.0, 0.1) << method;  // first order in dt
+  }
+}
+
+}  // namespace
