@@ -275,8 +275,15 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     }
     const auto now = std::chrono::steady_clock::now();
     if (options.progress && now - last_report > std::chrono::seconds(5)) {
+      // percent, simulated time, steps per second, time left, forward speed of the reference body
       last_report = now;
-      options.progress("step " + std::to_string(step + 1) + "/" + std::to_string(total) + ", t = " + format_number(next) + " s");
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      const double rate = (step + 1) / std::max(elapsed, 1e-9);
+      char line[200];
+      std::snprintf(line, sizeof line, "%5.1f %%  t = %.6g s  %.0f steps/s  %.0f s left  U = %.4g m/s",
+                    100.0 * (step + 1) / total, next, rate, (total - step - 1) / rate,
+                    mbd::earth_twist(data, 0)[0]);
+      options.progress(line);
     }
   }
   series_file.close();
