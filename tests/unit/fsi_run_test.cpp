@@ -32,16 +32,11 @@ struct RunResult {
   }
 };
 
-RunResult run_case(const std::string& coupling, double dt, const std::string& name) {
+RunResult run_text(const std::string& text, const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "case.yaml") << "name: light\ndimension: 2\nfluid: {density: 1000}\n"
-                                   << "time: {dt: " << dt << ", end: 0.5}\n"
-                                   << "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
-                                   << "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
-                                   << "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n"
-                                   << "coupling: " << coupling << "\n";
+  std::ofstream(dir / "case.yaml") << text;
   std::ostringstream out, err;
   RunResult r;
   r.code = fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", (dir / "run").string()}, out, err);
@@ -61,6 +56,17 @@ RunResult run_case(const std::string& coupling, double dt, const std::string& na
   }
   fs::remove_all(dir);
   return r;
+}
+
+RunResult run_case(const std::string& coupling, double dt, const std::string& name) {
+  std::ostringstream text;
+  text << "name: light\ndimension: 2\nfluid: {density: 1000}\n"
+       << "time: {dt: " << dt << ", end: 0.5}\n"
+       << "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+       << "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+       << "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n"
+       << "coupling: " << coupling << "\n";
+  return run_text(text.str(), name);
 }
 
 // m and m_a per metre of depth of the 256-gon the ellipse shape is meshed as; the analytic backend
@@ -100,6 +106,51 @@ TEST(FsiRun, ImplicitCouplingConvergesToTheAnalyticSolution) {
     }
     EXPECT_NEAR(errors[0] / errors[1], 2.0, 0.1) << method;  // first order in dt
   }
+}
+
+// Added-mass stabilisation (coupling.added_mass: backend) keeps the explicitly coupled light body
+// stable: the backend's lagged added-mass force -m_a (v_n - v_{n-1})/dt is met by m_a times the
+// same acceleration on the multibody side, leaving explicit Euler on the drag with mass m + m_a,
+// whose global error is lambda^2 dt t / 2; the test allows twice that.
+TEST(FsiRun, AddedMassStabilisesExplicitCoupling) {
+  double errors[2];
+  int k = 0;
+  for (double dt : {2e-3, 1e-3}) {
+    const RunResult r = run_case("{scheme: explicit, added_mass: backend}", dt, "stabilised" + std::to_string(k));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const double lambda = decay_rate();
+    double worst = 0;
+    for (std::size_t i = 0; i < r.rows.size(); ++i)
+      worst = std::max(worst, std::abs(r.column(i, "ref.vx") / (0.1 * std::exp(-lambda * r.column(i, "t"))) - 1));
+    std::printf("explicit with added mass, dt = %g: worst relative error %.3e\n", dt, worst);
+    EXPECT_LE(worst, lambda * lambda * dt * 0.5) << dt;
+    errors[k++] = worst;
+  }
+  EXPECT_NEAR(errors[0] / errors[1], 2.0, 0.1);
+}
+
+// The backend numbers bodies in case order, the multibody model parents first: listing the bodies
+// in another order changes nothing (the analytic backend's drag depends on each body's own
+// velocity, so a mix-up would show). Same results to round-off (1e-12 relative).
+TEST(FsiRun, BodyOrderInTheCaseDoesNotMatter) {
+  auto text = [](const std::string& bodies) {
+    return "name: order\ndimension: 2\nfluid: {density: 1}\ntime: {dt: 0.01, end: 1}\nbodies:\n" + bodies +
+           "joints:\n"
+           "  - {name: J1, parent: B0, child: B1, origin: [0.6, 0, 0], child_origin: [-0.6, 0, 0], actuated: {angle: 'sin(t)'}}\n"
+           "  - {name: J2, parent: B1, child: B2, origin: [0.6, 0, 0], child_origin: [-0.6, 0, 0], actuated: {angle: '0.5*sin(2*t)'}}\n"
+           "reference: {body: B0}\nbackend: analytic\nbackends: {analytic: {linear_drag: 0.3, added_mass: false}}\n";
+  };
+  const std::string b0 = "  - {name: B0, density: 1, shape: {ellipse: {length: 1, width: 0.1}}}\n";
+  const std::string b1 = "  - {name: B1, density: 2, shape: {ellipse: {length: 1, width: 0.2}}}\n";
+  const std::string b2 = "  - {name: B2, density: 3, shape: {ellipse: {length: 1, width: 0.3}}}\n";
+  const RunResult a = run_text(text(b0 + b1 + b2), "order_a"), b = run_text(text(b2 + b1 + b0), "order_b");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  for (const char* column : {"ref.x", "ref.y", "ref.wz", "B1.Fx", "B2.Fy", "J2.torque", "sys.KE"}) {
+    const double x = a.column(a.rows.size() - 1, column), y = b.column(b.rows.size() - 1, column);
+    EXPECT_NEAR(x, y, 1e-12 * (1 + std::abs(x))) << column;
+  }
+  EXPECT_GT(std::abs(a.column(a.rows.size() - 1, "B2.Fy")), 1e-6);  // the drag is there
 }
 
 }  // namespace

@@ -110,9 +110,24 @@ std::vector<fish_body_motion> body_motion(const mbd::Model& model, const mbd::Da
   return motion;
 }
 
-void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_wrench>& loads) {
-  for (int k = 0; k < model.size(); ++k)
+// Added-mass stabilisation: M_a (the backend's estimate, body frame) sits in the multibody
+// inertia, and M_a times the acceleration of the last step, a_last = (eta(t) - eta(t - dt)) / dt
+// in the body frame, is added to the loads, so that (M + M_a) a = F + M_a a_last. Where the
+// backend's added-mass force is -M_a times that same acceleration (the lagged force explicit
+// coupling sees), the two cancel and the step is stable; where a = a_last nothing changes.
+struct AddedMass {
+  bool on = false;
+  std::vector<mbd::Mat6> matrix;
+  std::vector<mbd::Vec6> last;    // body-frame acceleration over the last step
+  std::vector<mbd::Vec6> before;  // body twists at the start of the step
+};
+
+void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_wrench>& loads,
+               const AddedMass& added) {
+  for (int k = 0; k < model.size(); ++k) {
     data.external[k] = mbd::earth_to_body_wrench(data, k, mbd::Vec3(loads[k].force), mbd::Vec3(loads[k].moment));
+    if (added.on) data.external[k] += added.matrix[k] * added.last[k];
+  }
 }
 
 void check_finite(const mbd::Model& model, const mbd::State& s, const std::vector<fish_wrench>& loads, long step, double t) {
@@ -127,6 +142,35 @@ void check_finite(const mbd::Model& model, const mbd::State& s, const std::vecto
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(loads[k].force[i]) || !std::isfinite(loads[k].moment[i]))
         fail("the load on body " + model.bodies[k].name);
+}
+
+// The backend's index of a body (the case order) from its name.
+int description_index(const backend::ModelDescription& d, const std::string& name) {
+  for (std::size_t i = 0; i < d.bodies.size(); ++i)
+    if (d.bodies[i].name == name) return static_cast<int>(i);
+  throw std::logic_error("body " + name + " is not in the backend's model");
+}
+
+// The backend numbers bodies in case order, the multibody model parents first: solve with the
+// motion in model order, loads back in model order.
+struct BackendOrder {
+  std::vector<int> of_model;  // backend index of model body k
+};
+
+BackendOrder backend_order(const mbd::Model& model, const backend::ModelDescription& d) {
+  BackendOrder o;
+  for (const mbd::Body& b : model.bodies) o.of_model.push_back(description_index(d, b.name));
+  return o;
+}
+
+std::vector<fish_wrench> solve_in_model_order(backend::Instance& backend, const BackendOrder& order, double t, double dt,
+                                              const std::vector<fish_body_motion>& motion) {
+  std::vector<fish_body_motion> theirs(motion.size());
+  for (std::size_t k = 0; k < motion.size(); ++k) theirs[static_cast<std::size_t>(order.of_model[k])] = motion[k];
+  std::vector<fish_wrench> answer, ours(motion.size());
+  backend.solve(t, dt, theirs, answer);
+  for (std::size_t k = 0; k < motion.size(); ++k) ours[k] = answer[static_cast<std::size_t>(order.of_model[k])];
+  return ours;
 }
 
 Eigen::VectorXd flatten(const std::vector<fish_wrench>& loads) {
@@ -160,21 +204,20 @@ struct StepResult {
 // One coupled step from (state, loads) at t to t + dt; state and loads are replaced by the new
 // ones, the backend's trial is the accepted one's.
 StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data& data, backend::Instance& backend,
-                        std::vector<Surface>& surfaces, LoadAccelerator& accelerator, mbd::State& state,
-                        std::vector<fish_wrench>& loads, double t, double dt) {
+                        const BackendOrder& order, std::vector<Surface>& surfaces, LoadAccelerator& accelerator,
+                        const AddedMass& added, mbd::State& state, std::vector<fish_wrench>& loads, double t,
+                        double dt) {
   const double next = t + dt;
   // MBD step with the given loads held (in the body frames of the state at t), then the backend.
   auto trial = [&](const std::vector<fish_wrench>& used, mbd::State& out) {
     out = state;
     mbd::hybrid_dynamics(model, data, state, t);
-    set_loads(model, data, used);
+    set_loads(model, data, used, added);
     mbd::rk4_step(model, data, out, t, dt);
     mbd::forward_kinematics(model, data, out, next);
     std::vector<fish_body_motion> motion = body_motion(model, data);
     deform(surfaces, data, next, motion);
-    std::vector<fish_wrench> answer;
-    backend.solve(t, dt, motion, answer);
-    return answer;
+    return solve_in_model_order(backend, order, t, dt, motion);
   };
   StepResult result;
   mbd::State candidate;
@@ -189,7 +232,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
     const std::vector<fish_wrench> answer = trial(unflatten(x), candidate);
     // Convergence on the free accelerations of the new state with the backend's answer.
     mbd::hybrid_dynamics(model, data, candidate, next);
-    set_loads(model, data, answer);
+    set_loads(model, data, answer, added);
     mbd::hybrid_dynamics(model, data, candidate, next);
     const Eigen::VectorXd a = free_accelerations(model, data);
     result.iterations = k;
@@ -233,16 +276,31 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   mbd::Data data(model);
   mbd::State state = mbd::initial_state(model);
   std::vector<Surface> surfaces = deforming_surfaces(c, model);
+  const BackendOrder order = backend_order(model, description);
+  AddedMass added;
+  if (c.coupling.added_mass) {
+    if (!backend.has_added_mass())
+      throw cases::InputError(c.document.value_mark("/coupling/added_mass"), "coupling.added_mass",
+                              "backend '" + c.backend + "' gives no added-mass estimate (use none)");
+    added.on = true;
+    added.last.assign(model.bodies.size(), mbd::Vec6::Zero());
+    for (int k = 0; k < model.size(); ++k) {
+      double m[36];
+      backend.added_mass(order.of_model[static_cast<std::size_t>(k)], m);
+      added.matrix.push_back(Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(m));
+      data.added_mass[k] = added.matrix.back();
+    }
+  }
   std::vector<fish_wrench> loads(model.bodies.size(), fish_wrench{});
   // The initial motion (backend contract: solve with dt = 0, then accept) and the loads at t = 0.
   {
     mbd::forward_kinematics(model, data, state, 0.0);
     std::vector<fish_body_motion> motion = body_motion(model, data);
     deform(surfaces, data, 0.0, motion);
-    backend.solve(0.0, 0.0, motion, loads);
+    loads = solve_in_model_order(backend, order, 0.0, 0.0, motion);
     backend.accept();
     check_finite(model, state, loads, 0, 0.0);
-    set_loads(model, data, loads);
+    set_loads(model, data, loads, added);
   }
   std::ofstream series_file(options.output / "series.csv", std::ios::binary);
   SeriesWriter series(series_file, model, c.dimension);
@@ -257,8 +315,16 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   for (; step < total; ++step) {
     t = step * dt;
     const double next = (step + 1) * dt;
-    const StepResult r = coupled_step(c, model, data, backend, surfaces, accelerator, state, loads, t, dt);
+    if (added.on) {
+      mbd::forward_kinematics(model, data, state, t);
+      added.before = data.twist;
+    }
+    const StepResult r = coupled_step(c, model, data, backend, order, surfaces, accelerator, added, state, loads, t, dt);
     backend.accept();
+    if (added.on) {
+      mbd::forward_kinematics(model, data, state, next);
+      for (int k = 0; k < model.size(); ++k) added.last[k] = (data.twist[k] - added.before[k]) / dt;
+    }
     iterations += r.iterations;
     if (r.iterations >= c.coupling.max_iterations && c.coupling.scheme == "implicit" && r.residual > c.coupling.tolerance) {
       if (capped++ == 0 && options.warning)
@@ -268,7 +334,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
                         "); the series marks every such step by its coupling.iterations");
     }
     check_finite(model, state, loads, step + 1, next);
-    set_loads(model, data, loads);
+    set_loads(model, data, loads, added);
     if ((step + 1) % c.output.series_every == 0 || step + 1 == total) {
       mbd::hybrid_dynamics(model, data, state, next);
       series.write(next, model, data, state, loads, r.iterations, r.residual);
