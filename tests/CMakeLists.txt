@@ -8,7 +8,7 @@ add_executable(unit_tests ${unit_sources})
 target_link_libraries(unit_tests PRIVATE fishrun_lib fishmesh_lib fishpost_lib fishopt_lib fishkit_cli fishkit_mbd fishkit_kinematics fishkit_fsi fishkit_geometry GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE
   FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FISHKIT_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
-add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_abi_mismatch fishkit_plugin_probe)
+add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_abi_mismatch fishkit_plugin_probe fishkit_plugin_nan)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 set(golden_env FISHKIT_SOURCE=${PROJECT_SOURCE_DIR} FISHKIT_BUILD=${CMAKE_BINARY_DIR})

@@ -3,3 +3,6 @@ fishkit_add_plugin(NAME abi_mismatch SCHEMA ${PROJECT_SOURCE_DIR}/schemas/backen
                    SOURCES abi_mismatch.cpp OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/plugins NO_INSTALL)
 fishkit_add_plugin(NAME probe SCHEMA ${PROJECT_SOURCE_DIR}/schemas/backends/vacuum.schema.json
                    SOURCES probe.cpp OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/plugins NO_INSTALL)
+fishkit_add_plugin(NAME nan SCHEMA ${CMAKE_CURRENT_SOURCE_DIR}/nan.schema.json
+                   SOURCES nan.cpp OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/plugins NO_INSTALL)
+target_link_libraries(fishkit_plugin_nan PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,60 @@
+// A test backend that returns zero loads, then a NaN force on one body once `after` steps have
+// been accepted: fishrun must stop with a diagnosis (step, time, body, quantity) and exit 1.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "fish/backend.h"
+#include "fishkit_plugin_schema.h"
+
+struct fish_backend {
+  int bodies = 0, after = 10, body = 0;
+  long accepted = 0;
+  std::string error;
+};
+
+namespace {
+
+fish_backend* create(const char* config_json, const fish_model_desc* model, char* error, size_t error_size) {
+  const auto config = nlohmann::json::parse(config_json);
+  auto* self = new fish_backend;
+  self->bodies = model->body_count;
+  self->after = config.value("after", 10);
+  self->body = config.value("body", 0);
+  if (self->body >= self->bodies) {
+    std::snprintf(error, error_size, "body %d: the model has %d bodies", self->body, self->bodies);
+    delete self;
+    return nullptr;
+  }
+  return self;
+}
+
+int solve(fish_backend* self, double, double, const fish_body_motion*, fish_wrench* loads) {
+  for (int i = 0; i < self->bodies; ++i) loads[i] = fish_wrench{};
+  if (self->accepted > self->after) loads[self->body].force[1] = std::numeric_limits<double>::quiet_NaN();
+  return FISH_OK;
+}
+
+int accept(fish_backend* self) {
+  ++self->accepted;
+  return FISH_OK;
+}
+
+int write_fields(fish_backend*, const char*, int64_t) { return FISH_OK; }
+int save(fish_backend*, const char*) { return FISH_OK; }
+int load(fish_backend*, const char*) { return FISH_OK; }
+const char* last_error(const fish_backend* self) { return self->error.c_str(); }
+void destroy(fish_backend* self) { delete self; }
+
+const fish_backend_api api = {
+    FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "nan", "1.0.0",
+    "test: zero loads, then a NaN force after some steps", fishkit_plugin_config_schema, create, solve, accept,
+    write_fields, save, load, nullptr, nullptr, last_error, destroy,
+};
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const fish_backend_api* fish_backend_entry(void) { return &api; }
