@@ -13,6 +13,7 @@
 
 #include "fish/backend.h"
 #include "fishkit_plugin_schema.h"
+#include "stateless_plugin.hpp"
 
 struct fish_backend {
   struct Body {
@@ -95,17 +96,8 @@ int accept(fish_backend* self) {
   return FISH_OK;
 }
 
-int write_fields(fish_backend*, const char*, int64_t) { return FISH_OK; }
-int save(fish_backend*, const char*) { return FISH_OK; }
-int load(fish_backend*, const char*) { return FISH_OK; }
-const char* last_error(const fish_backend* self) { return self->error.c_str(); }
-void destroy(fish_backend* self) { delete self; }
-
-const fish_backend_api api = {
-    FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "probe", "1.0.0",
-    "test: checks poses, vertices and velocities it is given; zero loads", fishkit_plugin_config_schema, create, solve,
-    accept, write_fields, save, load, nullptr, nullptr, last_error, destroy,
-};
+const fish_backend_api api =
+    fish::test_plugin::table("probe", "test: checks poses, vertices and velocities it is given; zero loads", fishkit_plugin_config_schema, create, solve, accept);
 
 }  // namespace
 

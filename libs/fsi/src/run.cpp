@@ -211,7 +211,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
   // MBD step with the given loads held (in the body frames of the state at t), then the backend.
   auto trial = [&](const std::vector<fish_wrench>& used, mbd::State& out) {
     out = state;
-    mbd::hybrid_dynamics(model, data, state, t);
+    mbd::forward_kinematics(model, data, state, t);  // the poses the loads are turned with
     set_loads(model, data, used, added);
     mbd::rk4_step(model, data, out, t, dt);
     mbd::forward_kinematics(model, data, out, next);
@@ -231,7 +231,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
   for (int k = 1;; ++k) {
     const std::vector<fish_wrench> answer = trial(unflatten(x), candidate);
     // Convergence on the free accelerations of the new state with the backend's answer.
-    mbd::hybrid_dynamics(model, data, candidate, next);
+    mbd::forward_kinematics(model, data, candidate, next);
     set_loads(model, data, answer, added);
     mbd::hybrid_dynamics(model, data, candidate, next);
     const Eigen::VectorXd a = free_accelerations(model, data);
