@@ -11,7 +11,7 @@ target_link_libraries(unit_tests PRIVATE fishrun_lib fishmesh_lib fishpost_lib f
 target_include_directories(unit_tests SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_compile_definitions(unit_tests PRIVATE
   FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FISHKIT_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
-add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_analytic fishkit_plugin_hydro fishkit_plugin_abi_mismatch fishkit_plugin_probe fishkit_plugin_nan fishkit_plugin_optimum)
+add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_analytic fishkit_plugin_hydro fishkit_plugin_ib fishkit_plugin_abi_mismatch fishkit_plugin_probe fishkit_plugin_nan fishkit_plugin_optimum)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 set(golden_env FISHKIT_SOURCE=${PROJECT_SOURCE_DIR} FISHKIT_BUILD=${CMAKE_BINARY_DIR})

@@ -1,5 +1,13 @@
-# The ib backend's solver core (issue 7, in progress): the staggered grid, the multigrid Poisson
-# solver and the periodic Navier-Stokes step, 2D and 3D. Not a plugin yet: bodies, boundaries,
-# fields and the backend table come next; the unit tests exercise the core.
+# The ib backend: the solver core (staggered grid, multigrid Poisson, Navier-Stokes step, bodies)
+# as a static library the unit tests and validation cases use, and the plugin around it.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(fishkit_ib_core STATIC poisson.cpp flow.cpp)
 target_include_directories(fishkit_ib_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fishkit_ib_core PUBLIC OpenMP::OpenMP_CXX)
+set_target_properties(fishkit_ib_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_sources(fishkit_ib_core PRIVATE body.cpp vti.cpp)
+find_package(ZLIB REQUIRED)
+target_link_libraries(fishkit_ib_core PUBLIC ZLIB::ZLIB)
+
+fishkit_add_plugin(NAME ib SCHEMA ${PROJECT_SOURCE_DIR}/schemas/backends/ib.schema.json SOURCES ib.cpp)
+target_link_libraries(fishkit_plugin_ib PRIVATE fishkit_ib_core)

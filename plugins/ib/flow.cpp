@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fish::ib {
 
@@ -9,56 +10,162 @@ namespace {
 template <int D>
 std::array<bool, D> periodic_axes(const std::array<Boundary<D>, D>& b) {
   std::array<bool, D> p;
-  for (int d = 0; d < D; ++d) p[d] = b[d].periodic;
+  for (int d = 0; d < D; ++d) p[d] = b[d].periodic();
   return p;
+}
+
+template <int D>
+void axpy_all(std::vector<double>& y, double a, const std::vector<double>& x) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(y.size());
+#pragma omp parallel for schedule(static) if (n >= 16384)
+  for (std::ptrdiff_t k = 0; k < n; ++k) y[k] += a * x[k];
 }
 }  // namespace
 
 template <int D>
-Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries)
-    : grid_(g), nu_(viscosity), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), phi_(g), div_(g),
-      poisson_(g, periodic_axes<D>(boundaries)) {}
+Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance)
+    : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), phi_(g),
+      div_(g), poisson_(g, periodic_axes<D>(boundaries)) {
+  for (int a = 0; a < D; ++a) {
+    const Boundary<D>& b = boundaries_[a];
+    if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
+      throw std::invalid_argument("an axis is periodic at both ends or at neither");
+    for_each_in_slab(g, a, 0, [&](const Cell<D>& c, std::size_t k) {
+      bool interior = true;
+      for (int d = 0; d < D; ++d) interior = interior && (d == a || (c[d] >= 0 && c[d] < g.n[d]));
+      slab_[a].push_back(k);
+      slab_interior_[a].push_back(interior);
+    });
+    for (int s = 0; s < 2; ++s) {
+      const End<D>& e = s == 0 ? b.low : b.high;
+      for (int d = 0; d < D; ++d) {
+        std::vector<double>& v = value_[a][s][d];
+        v.assign(slab_[a].size(), 0.0);
+        if (e.type == Side::periodic || e.type == Side::slip) continue;
+        if (e.type == Side::wall && d == a && e.velocity[a] != 0)
+          throw std::invalid_argument("a wall moves in its own plane only (its velocity along the axis must be 0)");
+        if (e.type == Side::outlet) continue;  // normal: the state, from the initial field
+        std::size_t i = 0;
+        for_each_in_slab(g, a, 0, [&](const Cell<D>& c, std::size_t) {
+          // The boundary point: on the wall along a; at the component's own position across.
+          std::array<double, D> x;
+          for (int q = 0; q < D; ++q) x[q] = g.origin[q] + (c[q] + (q == d ? 0.0 : 0.5)) * g.h;
+          x[a] = g.origin[a] + (s == 0 ? 0.0 : g.n[a] * g.h);
+          v[i++] = e.type == Side::inlet && e.profile ? e.profile(x)[d] : e.velocity[d];
+        });
+      }
+    }
+  }
+}
 
-// The ghosts (and the wall faces) of every component, axis by axis. Periodic: the sample a period
-// away. Walls: the normal component is the wall's on the wall faces (index 0 and n) and
-// extended oddly about them; a tangential component is reflected about the wall so that its
-// linear interpolation there is the wall's velocity (u_ghost = 2 U - u_inside).
+// The ghosts (and the boundary faces) of every component, axis by axis (corners take the later
+// axes' rule). Periodic: the sample a period away. The normal component on its boundary face is
+// the wall's, inlet's or outlet's value (0 for slip walls) and its ghosts are extended oddly
+// about it (an outlet's: evenly). A tangential component is reflected so that its linear
+// interpolation on the boundary is the given value (no-slip walls, inlets: u_ghost = 2 U -
+// u_inside) or its normal derivative vanishes (slip walls, outlets: u_ghost = u_inside).
 template <int D>
 void Flow<D>::fill(Staggered<D>& u) const {
   const Grid<D>& g = grid_;
+  constexpr int G = Grid<D>::ghosts;
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     const int n = g.n[a];
     const std::ptrdiff_t s = g.stride[a];
+    const std::vector<std::size_t>& slab = slab_[a];
     for (int d = 0; d < D; ++d) {
-      std::vector<double>& f = u.u[d];
-      for_each_sample(g, [&](const Cell<D>& c, std::size_t k) {
-        const int m = c[a];
-        if (b.periodic) {
-          if (m < 0) f[k] = f[k + n * s];
-          else if (m >= n) f[k] = f[k - n * s];
-        } else if (d == a) {
-          if (m == 0) f[k] = b.low[a];
-          else if (m == n) f[k] = b.high[a];
-          else if (m < 0) f[k] = 2 * b.low[a] - f[k - 2 * m * s];
-          else if (m > n) f[k] = 2 * b.high[a] - f[k - 2 * (m - n) * s];
-        } else {
-          if (m < 0) f[k] = 2 * b.low[d] - f[k + (-2 * m - 1) * s];
-          else if (m >= n) f[k] = 2 * b.high[d] - f[k - (2 * (m - n) + 1) * s];
+      double* f = u.u[d].data();
+      if (b.periodic()) {
+        for (std::size_t k0 : slab)
+          for (int m = 1; m <= G; ++m) f[k0 - m * s] = f[k0 + (n - m) * s], f[k0 + (n - 1 + m) * s] = f[k0 + (m - 1) * s];
+        continue;
+      }
+      for (int side = 0; side < 2; ++side) {
+        const End<D>& e = side == 0 ? b.low : b.high;
+        const std::vector<double>& v = value_[a][side][d];
+        const int dir = side == 0 ? -1 : 1;  // outward
+        for (std::size_t i = 0; i < slab.size(); ++i) {
+          const std::ptrdiff_t k0 = static_cast<std::ptrdiff_t>(slab[i]);
+          if (d == a) {
+            const std::ptrdiff_t face = k0 + (side == 0 ? 0 : n) * s;
+            const double value = e.type == Side::slip ? 0.0 : v[i];
+            f[face] = value;
+            // Ghosts: -1, -2 below face 0; n + 1 above face n (itself the first high ghost).
+            for (int m = 1; m <= (side == 0 ? G : G - 1); ++m)
+              f[face + dir * m * s] = e.type == Side::outlet ? value : 2 * value - f[face - dir * m * s];
+          } else {
+            // The cells next to the boundary: index 0 (low) or n - 1 (high); ghost m mirrors inside m.
+            const std::ptrdiff_t edge = k0 + (side == 0 ? 0 : n - 1) * s;
+            const bool dirichlet = e.type == Side::wall || e.type == Side::inlet;
+            for (int m = 1; m <= G; ++m) {
+              const double inside = f[edge - dir * (m - 1) * s];
+              f[edge + dir * m * s] = dirichlet ? 2 * v[i] - inside : inside;
+            }
+          }
         }
-      });
+      }
     }
   }
+}
+
+// Convective outlets: du/dt + U_c du/dn = 0 on the normal component by an upwind step, U_c the
+// face's mean outward speed relative to the grid (none when it flows in), then every outlet
+// face shifted alike so that the net flux through the boundary is zero.
+template <int D>
+void Flow<D>::advance_outlets(double dt) {
+  const Grid<D>& g = grid_;
+  double net = 0;      // outward flux through every non-periodic end, per face area
+  std::size_t outlet_faces = 0;
+  for (int a = 0; a < D; ++a) {
+    const Boundary<D>& b = boundaries_[a];
+    if (b.periodic()) continue;
+    const std::ptrdiff_t s = g.stride[a];
+    const std::vector<double>& f = u_.u[a];
+    for (int side = 0; side < 2; ++side) {
+      const End<D>& e = side == 0 ? b.low : b.high;
+      const double sign = side == 0 ? -1 : 1;
+      const std::ptrdiff_t offset = (side == 0 ? 0 : g.n[a]) * s;
+      std::vector<double>& v = value_[a][side][a];
+      if (e.type == Side::outlet) {
+        double mean = 0;
+        std::size_t count = 0;
+        for (std::size_t i = 0; i < slab_[a].size(); ++i)
+          if (slab_interior_[a][i]) mean += v[i], ++count;
+        mean /= static_cast<double>(std::max<std::size_t>(count, 1));
+        const double grid_velocity = a == 0 ? frame_velocity_ : 0;
+        const double uc = std::max(0.0, sign * (mean - grid_velocity));
+        const double c = std::min(1.0, dt * uc / g.h);
+        for (std::size_t i = 0; i < slab_[a].size(); ++i) {
+          const std::ptrdiff_t face = static_cast<std::ptrdiff_t>(slab_[a][i]) + offset;
+          v[i] -= c * (v[i] - f[face - static_cast<std::ptrdiff_t>(sign) * s]);
+        }
+        outlet_faces += count;
+      }
+      for (std::size_t i = 0; i < slab_[a].size(); ++i)
+        if (slab_interior_[a][i])
+          net += sign * (e.type == Side::outlet ? v[i] : e.type == Side::slip ? 0.0 : value_[a][side][a][i]);
+    }
+  }
+  if (outlet_faces == 0) return;
+  const double shift = net / static_cast<double>(outlet_faces);
+  for (int a = 0; a < D; ++a)
+    for (int side = 0; side < 2; ++side) {
+      const End<D>& e = side == 0 ? boundaries_[a].low : boundaries_[a].high;
+      if (e.type != Side::outlet) continue;
+      const double sign = side == 0 ? -1 : 1;
+      for (double& x : value_[a][side][a]) x -= sign * shift;
+    }
 }
 
 template <int D>
 void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
   const Grid<D>& g = grid_;
-  const double inv_h = 1 / g.h, inv_h2 = inv_h * inv_h;
+  const double inv_h = 1 / g.h, inv_h2 = inv_h * inv_h, ale = frame_velocity_ * 0.5 * inv_h;
   for (int d = 0; d < D; ++d) {
-    const std::vector<double>& ud = u.u[d];
-    const std::ptrdiff_t sd = g.stride[d];
-    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+    const double* ud = u.u[d].data();
+    double* rd = r.u[d].data();
+    const std::ptrdiff_t sd = g.stride[d], s0 = g.stride[0];
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
       // -d(u_d u_d)/dx_d from the cell-centre products on either side of the face.
       const double high = 0.5 * (ud[k] + ud[k + sd]), low = 0.5 * (ud[k - sd] + ud[k]);
       double convection = -(high * high - low * low) * inv_h;
@@ -68,12 +175,12 @@ void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
         diffusion += ud[k + se] + ud[k - se] - 2 * ud[k];
         if (e == d) continue;
         // -d(u_e u_d)/dx_e from the products on the edges at the face's low and high e sides.
-        const std::vector<double>& ue = u.u[e];
+        const double* ue = u.u[e].data();
         const double top = 0.5 * (ue[k + se] + ue[k + se - sd]) * 0.5 * (ud[k + se] + ud[k]);
         const double bottom = 0.5 * (ue[k] + ue[k - sd]) * 0.5 * (ud[k] + ud[k - se]);
         convection -= (top - bottom) * inv_h;
       }
-      r.u[d][k] = convection + nu_ * diffusion * inv_h2;
+      rd[k] = convection + ale * (ud[k + s0] - ud[k - s0]) + nu_ * diffusion * inv_h2;
     });
   }
 }
@@ -83,37 +190,63 @@ void Flow<D>::project(Staggered<D>& u, double dt) {
   fill(u);
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+  parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
     double div = 0;
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
-  poisson_.solve(phi_.v, div_.v, 1e-12, 100);
-  for (int d = 0; d < D; ++d)
-    for_each_cell(g, [&](const Cell<D>&, std::size_t k) { u.u[d][k] -= (phi_[k] - phi_[k - g.stride[d]]) * inv_h; });
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_[k] / dt; });
+  cycles_ += poisson_.solve(phi_.v, div_.v, tolerance_, 100);
+  for (int d = 0; d < D; ++d) {
+    double* ud = u.u[d].data();
+    const double* phi = phi_.v.data();
+    const std::ptrdiff_t sd = g.stride[d];
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ud[k] -= (phi[k] - phi[k - sd]) * inv_h; });
+  }
+  parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_[k] / dt; });
   fill(u);
 }
 
 template <int D>
-void Flow<D>::step(double dt) {
+void Flow<D>::step(double dt, const Forcing& forcing) {
+  cycles_ = 0;
+  if (!outlets_set_) {
+    for (int a = 0; a < D; ++a)
+      for (int side = 0; side < 2; ++side) {
+        const End<D>& e = side == 0 ? boundaries_[a].low : boundaries_[a].high;
+        if (e.type != Side::outlet) continue;
+        const std::ptrdiff_t offset = (side == 0 ? 0 : grid_.n[a]) * grid_.stride[a];
+        for (std::size_t i = 0; i < slab_[a].size(); ++i) value_[a][side][a][i] = u_.u[a][slab_[a][i] + offset];
+      }
+    outlets_set_ = true;
+  }
   fill(u_);  // the velocity may have been set from outside; after each projection it is filled
-  u0_ = u_;
+  advance_outlets(dt);
+  fill(u_);
+  for (int d = 0; d < D; ++d) u0_.u[d] = u_.u[d];
   rhs(u_, r_);
-  for (int d = 0; d < D; ++d)
-    for (std::size_t k = 0; k < u_.u[d].size(); ++k) u_.u[d][k] += dt * r_.u[d][k];
+  for (int d = 0; d < D; ++d) axpy_all<D>(u_.u[d], dt, r_.u[d]);
+  if (forcing) forcing(u_, 0.5);
   project(u_, dt);
   rhs(u_, r_);
-  for (int d = 0; d < D; ++d)
-    for (std::size_t k = 0; k < u_.u[d].size(); ++k) u_.u[d][k] = 0.5 * (u0_.u[d][k] + u_.u[d][k] + dt * r_.u[d][k]);
+  for (int d = 0; d < D; ++d) {
+    double* x = u_.u[d].data();
+    const double *x0 = u0_.u[d].data(), *r = r_.u[d].data();
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(u_.u[d].size());
+#pragma omp parallel for schedule(static) if (n >= 16384)
+    for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = 0.5 * (x0[k] + x[k] + dt * r[k]);
+  }
+  if (forcing) forcing(u_, 1.0);
   project(u_, dt / 2);
 }
 
 template <int D>
-double Flow<D>::stable_dt(double cfl) const {
-  double umax = 0;
-  for (int d = 0; d < D; ++d)
-    for_each_cell(grid_, [&](const Cell<D>&, std::size_t k) { umax = std::max(umax, std::abs(u_.u[d][k])); });
+double Flow<D>::stable_dt(double cfl, double extra_speed) const {
+  double umax = extra_speed;
+  for (int d = 0; d < D; ++d) {
+    const double shift = d == 0 ? frame_velocity_ : 0;
+    const double* ud = u_.u[d].data();
+    umax = std::max(umax, parallel_max(grid_, [&](const Cell<D>&, std::size_t k) { return std::abs(ud[k] - shift); }));
+  }
   double dt = nu_ > 0 ? grid_.h * grid_.h / (2 * D * nu_) : HUGE_VAL;
   if (umax > 0) dt = std::min(dt, grid_.h / umax);
   return cfl * dt;
@@ -121,13 +254,42 @@ double Flow<D>::stable_dt(double cfl) const {
 
 template <int D>
 double Flow<D>::max_divergence() const {
-  double worst = 0;
-  for_each_cell(grid_, [&](const Cell<D>&, std::size_t k) {
+  return parallel_max(grid_, [&](const Cell<D>&, std::size_t k) {
     double div = 0;
     for (int d = 0; d < D; ++d) div += u_.u[d][k + grid_.stride[d]] - u_.u[d][k];
-    worst = std::max(worst, std::abs(div) / grid_.h);
+    return std::abs(div) / grid_.h;
   });
-  return worst;
+}
+
+template <int D>
+std::vector<double> Flow<D>::state() const {
+  std::vector<double> s;
+  for (int d = 0; d < D; ++d) s.insert(s.end(), u_.u[d].begin(), u_.u[d].end());
+  s.insert(s.end(), p_.v.begin(), p_.v.end());
+  s.insert(s.end(), phi_.v.begin(), phi_.v.end());
+  for (int a = 0; a < D; ++a)
+    for (int side = 0; side < 2; ++side) s.insert(s.end(), value_[a][side][a].begin(), value_[a][side][a].end());
+  s.push_back(frame_velocity_);
+  return s;
+}
+
+template <int D>
+void Flow<D>::set_state(const std::vector<double>& s) {
+  std::size_t expected = (D + 2) * grid_.size + 1;
+  for (int a = 0; a < D; ++a) expected += 2 * value_[a][0][a].size();
+  if (s.size() != expected) throw std::invalid_argument("the flow state has " + std::to_string(s.size()) + " numbers, this grid needs " + std::to_string(expected));
+  auto it = s.begin();
+  const auto take = [&](std::vector<double>& v) {
+    std::copy(it, it + static_cast<std::ptrdiff_t>(v.size()), v.begin());
+    it += static_cast<std::ptrdiff_t>(v.size());
+  };
+  for (int d = 0; d < D; ++d) take(u_.u[d]);
+  take(p_.v);
+  take(phi_.v);
+  for (int a = 0; a < D; ++a)
+    for (int side = 0; side < 2; ++side) take(value_[a][side][a]);
+  frame_velocity_ = *it;
+  outlets_set_ = true;
 }
 
 template class Flow<2>;

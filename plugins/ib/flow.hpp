@@ -1,55 +1,97 @@
 // Incompressible Navier-Stokes on the staggered grid: du/dt + div(u u) = -grad p + nu lap u,
 // div u = 0. Second order in space (energy-conserving central convection, the standard
 // Laplacian) and in time (Heun's predictor-corrector, each stage projected onto div u = 0 by the
-// multigrid Poisson solver), as WaterLily.jl's mom_step. Each axis is periodic or closed by two
-// no-slip walls, each moving in its own plane at a given velocity (a lid); inlets and outlets of
-// issue 7 come next.
+// multigrid Poisson solver), as WaterLily.jl's mom_step. The grid may translate along x at a
+// velocity U_f (a frame following a swimmer): the velocity stays the earth-frame one and the
+// convection becomes div(u u) - U_f du/dx (the ALE form for a uniform grid velocity).
+//
+// Each end of each axis is periodic (both ends), a no-slip wall moving in its own plane, a slip
+// wall, a velocity inlet (any profile) or a convective outlet (du/dt + U_c du/dn = 0, U_c the mean
+// outflow speed relative to the grid; its flux then corrected so that the domain's net inflow is
+// zero, which the all-Neumann pressure problem needs).
 #pragma once
 
 #include <array>
+#include <functional>
 
 #include "grid.hpp"
 #include "poisson.hpp"
 
 namespace fish::ib {
 
-// An axis's boundaries: periodic, or walls at its two ends with their velocities (the component
-// along the axis must be 0: walls do not move through themselves).
+enum class Side { periodic, wall, slip, inlet, outlet };
+
+template <int D>
+struct End {
+  Side type = Side::periodic;
+  // wall: its velocity (the component along the axis must be 0); inlet: the inflow velocity at
+  // the boundary point x (profile), or uniform.
+  std::array<double, D> velocity{};
+  std::function<std::array<double, D>(const std::array<double, D>& x)> profile;
+};
+
 template <int D>
 struct Boundary {
-  bool periodic = true;
-  std::array<double, D> low{}, high{};
-  static Boundary wall(std::array<double, D> low = {}, std::array<double, D> high = {}) { return {false, low, high}; }
+  End<D> low, high;
+  bool periodic() const { return low.type == Side::periodic; }
+  static Boundary wall(std::array<double, D> lo = {}, std::array<double, D> hi = {}) {
+    return {{Side::wall, lo, {}}, {Side::wall, hi, {}}};
+  }
+  static Boundary of(Side lo, Side hi) { return {{lo, {}, {}}, {hi, {}, {}}}; }
 };
 
 template <int D>
 class Flow {
  public:
-  Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries = {});
+  // pressure_tolerance: each projection's multigrid stops at residual <= this x max|div u*|.
+  Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries = {}, double pressure_tolerance = 1e-10);
 
   const Grid<D>& grid() const { return grid_; }
   Staggered<D>& velocity() { return u_; }
   const Staggered<D>& velocity() const { return u_; }
   const std::vector<double>& pressure() const { return p_.v; }  // kinematic, p / rho, m^2/s^2
+  // The grid's velocity along x (the frame's), constant over a step.
+  void set_frame_velocity(double uf) { frame_velocity_ = uf; }
+  double frame_velocity() const { return frame_velocity_; }
+  // The whole state a restart needs (velocity, pressure, the projection's last potential as the
+  // next first guess, the outlets' normal velocities), flat, and back.
+  std::vector<double> state() const;
+  void set_state(const std::vector<double>& s);
 
-  // One step of dt: predictor u* = P(u + dt R(u)), corrector u = P((u + u* + dt R(u*)) / 2).
-  void step(double dt);
-  // The largest step with CFL number cfl for convection (h / max|u|) and for diffusion (h^2 / (2 D nu)).
-  double stable_dt(double cfl) const;
+  // Called after each stage's explicit update and before its projection with that stage's
+  // weight in the step's momentum (1/2 for the predictor, 1 for the corrector, see step()).
+  using Forcing = std::function<void(Staggered<D>& u, double weight)>;
+  // One step of dt: predictor u* = P(F(u + dt R(u))), corrector u = P(F((u + u* + dt R(u*)) / 2)).
+  void step(double dt, const Forcing& forcing = {});
+  // The largest step with CFL number cfl for convection (h / max|u - U_f|) and for diffusion
+  // (h^2 / (2 D nu)); body velocities given as extra_speed.
+  double stable_dt(double cfl, double extra_speed = 0) const;
   double max_divergence() const;   // max |div u| over the cells, 1/s
+  int last_cycles() const { return cycles_; }  // V-cycles of the last step's two projections
 
   // Convection and diffusion of u into r (component by component, at u's faces); u's ghosts
   // must be filled.
   void rhs(const Staggered<D>& u, Staggered<D>& r) const;
   // u onto div u = 0 (u -= grad phi), its ghosts filled after; p = phi / dt.
   void project(Staggered<D>& u, double dt);
-
- private:
+  // Fills u's ghosts and boundary faces from the boundary conditions.
   void fill(Staggered<D>& u) const;
 
+ private:
+  void advance_outlets(double dt);
+
   Grid<D> grid_;
-  double nu_;
+  double nu_, tolerance_;
   std::array<Boundary<D>, D> boundaries_;
+  // Per axis: the flat index at coordinate 0 on that axis of every sample of the transverse
+  // slab (ghosts included), whether that sample is interior, and per end and component the
+  // boundary value there (outlets' normal component: the state).
+  std::array<std::vector<std::size_t>, D> slab_;
+  std::array<std::vector<char>, D> slab_interior_;
+  std::array<std::array<std::array<std::vector<double>, D>, 2>, D> value_;
+  double frame_velocity_ = 0;
+  bool outlets_set_ = false;  // the outlets' state is taken from the field at the first step
+  int cycles_ = 0;
   Staggered<D> u_, u0_, r_;
   Scalar<D> p_, phi_, div_;
   Multigrid<D> poisson_;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -83,6 +84,73 @@ void for_each_sample(const Grid<D>& g, F&& f) {
     for (int k = -G; k < g.n[2] + G; ++k)
       for (int j = -G; j < g.n[1] + G; ++j)
         for (int i = -G; i < g.n[0] + G; ++i) f(Cell<3>{i, j, k}, g.at({i, j, k}));
+  }
+}
+
+// The same over the interior, the rows of the outermost axis shared among OpenMP threads: f may
+// write only to its own cell's samples.
+template <int D, class F>
+void parallel_cells(const Grid<D>& g, F&& f) {
+  if constexpr (D == 2) {
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) f(Cell<2>{i, j}, g.at({i, j}));
+  } else {
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+    for (int k = 0; k < g.n[2]; ++k)
+      for (int j = 0; j < g.n[1]; ++j)
+        for (int i = 0; i < g.n[0]; ++i) f(Cell<3>{i, j, k}, g.at({i, j, k}));
+  }
+}
+
+// A reduction over the interior that gives the same bits for any number of threads: each row of
+// the outermost axis is reduced in order by one thread, then the rows in order. combine(a, b) is
+// + or max; f(c, k) returns the cell's term.
+template <int D, class F, class Combine>
+double parallel_reduce(const Grid<D>& g, double identity, Combine combine, F&& f) {
+  const int rows = g.n[D - 1];
+  std::vector<double> partial(static_cast<std::size_t>(rows), identity);
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+  for (int r = 0; r < rows; ++r) {
+    double acc = identity;
+    if constexpr (D == 2) {
+      for (int i = 0; i < g.n[0]; ++i) acc = combine(acc, f(Cell<2>{i, r}, g.at({i, r})));
+    } else {
+      for (int j = 0; j < g.n[1]; ++j)
+        for (int i = 0; i < g.n[0]; ++i) acc = combine(acc, f(Cell<3>{i, j, r}, g.at({i, j, r})));
+    }
+    partial[static_cast<std::size_t>(r)] = acc;
+  }
+  double total = identity;
+  for (double p : partial) total = combine(total, p);
+  return total;
+}
+
+template <int D, class F>
+double parallel_sum(const Grid<D>& g, F&& f) {
+  return parallel_reduce(g, 0.0, [](double a, double b) { return a + b; }, f);
+}
+
+template <int D, class F>
+double parallel_max(const Grid<D>& g, F&& f) {
+  return parallel_reduce(g, -HUGE_VAL, [](double a, double b) { return a > b ? a : b; }, f);
+}
+
+// Calls f(c, flat index) for every sample (ghosts included) whose coordinate on axis a is m.
+template <int D, class F>
+void for_each_in_slab(const Grid<D>& g, int a, int m, F&& f) {
+  const int G = Grid<D>::ghosts;
+  Cell<D> c;
+  for (int d = 0; d < D; ++d) c[d] = d == a ? m : -G;
+  while (true) {
+    f(c, g.at(c));
+    int d = 0;
+    for (; d < D; ++d) {
+      if (d == a) continue;
+      if (++c[d] < g.n[d] + G) break;
+      c[d] = -G;
+    }
+    if (d == D) break;
   }
 }
 

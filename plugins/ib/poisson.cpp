@@ -49,21 +49,39 @@ void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
   }
 }
 
+// Red-black Gauss-Seidel: within a colour every update reads only the other colour, so the rows
+// go to the threads and the result does not depend on their number.
 template <int D>
 void Multigrid<D>::smooth(Level& l, int sweeps) const {
   const Grid<D>& g = l.g;
   const double h2 = g.h * g.h;
+  double* p = l.p.data();
+  const double* b = l.b.data();
+  const std::ptrdiff_t s0 = g.stride[0];
   for (int s = 0; s < sweeps; ++s)
     for (int colour = 0; colour < 2; ++colour) {
       fill_ghosts(g, l.p);
-      for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
-        int parity = 0;
-        for (int d = 0; d < D; ++d) parity += c[d];
-        if ((parity & 1) != colour) return;
-        double sum = 0;
-        for (int d = 0; d < D; ++d) sum += l.p[k + g.stride[d]] + l.p[k - g.stride[d]];
-        l.p[k] = (sum - h2 * l.b[k]) / (2 * D);
-      });
+      const auto row = [&](int j, int k) {
+        const int first = (j + k + colour) & 1;
+        Cell<D> c;
+        c[0] = first, c[1] = j;
+        if constexpr (D == 3) c[2] = k;
+        const std::size_t start = g.at(c);
+        for (int i = first; i < g.n[0]; i += 2) {
+          const std::size_t q = start + static_cast<std::size_t>(i - first);
+          double sum = p[q + s0] + p[q - s0];
+          for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
+          p[q] = (sum - h2 * b[q]) / (2 * D);
+        }
+      };
+      if constexpr (D == 2) {
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+        for (int j = 0; j < g.n[1]; ++j) row(j, 0);
+      } else {
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+        for (int k = 0; k < g.n[2]; ++k)
+          for (int j = 0; j < g.n[1]; ++j) row(j, k);
+      }
     }
   fill_ghosts(g, l.p);
 }
@@ -73,7 +91,7 @@ void Multigrid<D>::compute_residual(Level& l) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
   fill_ghosts(g, l.p);
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+  parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
     double lap = -2 * D * l.p[k];
     for (int d = 0; d < D; ++d) lap += l.p[k + g.stride[d]] + l.p[k - g.stride[d]];
     l.r[k] = l.b[k] - lap * inv_h2;
@@ -134,7 +152,7 @@ void Multigrid<D>::vcycle(std::size_t k) {
   Level& coarse = levels_[k + 1];
   std::fill(coarse.p.begin(), coarse.p.end(), 0.0);
   const double share = 1.0 / (1 << D);
-  for_each_cell(coarse.g, [&](const Cell<D>& c, std::size_t kc) {
+  parallel_cells(coarse.g, [&](const Cell<D>& c, std::size_t kc) {
     double sum = 0;
     for (int child = 0; child < (1 << D); ++child) {
       Cell<D> f;
@@ -146,7 +164,7 @@ void Multigrid<D>::vcycle(std::size_t k) {
   vcycle(k + 1);
   fill_ghosts(coarse.g, coarse.p);
   // Linear prolongation: weights 3/4 (the parent) and 1/4 (its neighbour towards the child) per axis.
-  for_each_cell(fine.g, [&](const Cell<D>& f, std::size_t kf) {
+  parallel_cells(fine.g, [&](const Cell<D>& f, std::size_t kf) {
     Cell<D> parent, toward;
     for (int d = 0; d < D; ++d) parent[d] = f[d] >> 1, toward[d] = (f[d] & 1) ? 1 : -1;
     double value = 0;
@@ -169,21 +187,18 @@ template <int D>
 int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles) {
   Level& top = levels_.front();
   const Grid<D>& g = top.g;
+  const double cells = static_cast<double>(g.cells());
   // Singular (no fixed value anywhere): b's mean out.
-  double mean = 0, scale = 0;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { mean += b[k]; });
-  mean /= static_cast<double>(g.cells());
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+  const double mean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return b[k]; }) / cells;
+  const double scale = parallel_max(g, [&](const Cell<D>&, std::size_t k) {
     top.b[k] = b[k] - mean;
-    scale = std::max(scale, std::abs(top.b[k]));
+    return std::abs(top.b[k]);
   });
   top.p = p;
   int cycles = 0;
   const auto measure = [&] {
     compute_residual(top);
-    double worst = 0;
-    for_each_cell(g, [&](const Cell<D>&, std::size_t k) { worst = std::max(worst, std::abs(top.r[k])); });
-    return worst;
+    return parallel_max(g, [&](const Cell<D>&, std::size_t k) { return std::abs(top.r[k]); });
   };
   last_ = measure();
   while (last_ > tolerance * scale && cycles < max_cycles) {
@@ -191,10 +206,8 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
     ++cycles;
     last_ = measure();
   }
-  double pmean = 0;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { pmean += top.p[k]; });
-  pmean /= static_cast<double>(g.cells());
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { top.p[k] -= pmean; });
+  const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return top.p[k]; }) / cells;
+  parallel_cells(g, [&](const Cell<D>&, std::size_t k) { top.p[k] -= pmean; });
   fill_ghosts(g, top.p);
   p = top.p;
   return cycles;

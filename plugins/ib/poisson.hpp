@@ -1,5 +1,5 @@
-// The pressure Poisson equation L p = b on the cell centres of a Grid<D>, L the standard
-// second-order Laplacian (2D + 1 points), solved by geometric multigrid: V-cycles of red-black
+// The pressure Poisson equation L p = b on the cell centres of a Grid<D>, L the second-order
+// Laplacian (2D + 1 points), solved by geometric multigrid: V-cycles of red-black
 // Gauss-Seidel, restriction by the average of the 2^D children, cell-centred (bi/tri)linear
 // prolongation (orders 1 + 2 > 2, so the convergence factor does not degrade with the grid).
 // Each axis is periodic or has zero-gradient (Neumann) ends; with no other boundary the problem

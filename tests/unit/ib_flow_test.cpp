@@ -83,3 +83,88 @@ TEST(Flow, KineticEnergyDecaysAtTheViscousRate) {
 
 }  // namespace
 }  // namespace fish::ib
+
+using namespace fish::ib;
+
+// Boundaries: a uniform stream through an inlet and a convective outlet between slip walls is an
+// exact steady solution of the discrete equations (to round-off).
+TEST(FlowBoundaries, AUniformStreamPassesThrough) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::of(Side::slip, Side::slip)};
+  b[0].low.velocity = {0.7, 0};
+  Flow<2> f(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
+  for (auto& x : f.velocity().u[0]) x = 0.7;
+  for (int s = 0; s < 20; ++s) f.step(0.01);
+  double worst = 0;
+  for_each_cell(f.grid(), [&](const Cell<2>&, std::size_t k) {
+    worst = std::max({worst, std::abs(f.velocity().u[0][k] - 0.7), std::abs(f.velocity().u[1][k])});
+  });
+  EXPECT_LT(worst, 1e-10);
+  // In a grid translating at 0.3 along x (the ALE form), the same stream is still steady.
+  f.set_frame_velocity(0.3);
+  for (int s = 0; s < 20; ++s) f.step(0.01);
+  for_each_cell(f.grid(), [&](const Cell<2>&, std::size_t k) { worst = std::max(worst, std::abs(f.velocity().u[0][k] - 0.7)); });
+  EXPECT_LT(worst, 1e-10);
+}
+
+// Plane Poiseuille flow: a parabolic inlet between no-slip walls develops into the parabola at the
+// outlet, u_max = 1.5 x the mean; the outlet's flux equals the inlet's to round-off (the flux
+// correction), and the flow stays divergence-free. 16 cells across: the centre-line speed within
+// 1 % (second order: (h / H)^2 ~ 0.4 %).
+TEST(FlowBoundaries, PoiseuilleFlowDevelopsInAChannel) {
+  const int ny = 16;
+  const double H = 1, U = 1, nu = 0.1;
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::wall()};
+  b[0].low.profile = [&](const std::array<double, 2>& x) { return std::array<double, 2>{6 * U * x[1] * (H - x[1]) / (H * H), 0}; };
+  Flow<2> f(Grid<2>({32, ny}, H / ny), nu, b);
+  const double dt = f.stable_dt(0.4, 1.5 * U);
+  for (int s = 0; s < static_cast<int>(3.0 / dt); ++s) f.step(dt);
+  const Grid<2>& g = f.grid();
+  double in = 0, out = 0;
+  for (int j = 0; j < ny; ++j) in += f.velocity().u[0][g.at({0, j})], out += f.velocity().u[0][g.at({32, j})];
+  EXPECT_NEAR(out, in, 1e-10 * in);
+  EXPECT_NEAR(in * g.h, U * H, 2e-2);  // the discrete parabola's flux (midpoint rule)
+  const double centre = 0.5 * (f.velocity().u[0][g.at({28, ny / 2 - 1})] + f.velocity().u[0][g.at({28, ny / 2})]);
+  const double y = (ny / 2 - 0.5) * g.h;  // the two samples straddle the centre line
+  EXPECT_NEAR(centre, 6 * U * y * (H - y), 0.01 * 1.5 * U);
+  EXPECT_LT(f.max_divergence(), 1e-6);
+}
+
+// A convective outlet lets a disturbance leave: a vortex carried by a uniform stream out of the
+// domain leaves the stream behind it (the kinetic energy of the disturbance falls below 1 % of its
+// start once it has crossed the outlet).
+TEST(FlowBoundaries, AVortexLeavesThroughTheOutlet) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::of(Side::slip, Side::slip)};
+  b[0].low.velocity = {1, 0};
+  Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-3, b);
+  const Grid<2>& g = f.grid();
+  const auto vortex = [&](double x, double y, int d) {
+    const double dx = x - 0.8, dy = y - 0.5, e = 0.2 * std::exp(-(dx * dx + dy * dy) / 0.01);
+    return d == 0 ? 1 - e * dy / 0.1 : e * dx / 0.1;
+  };
+  for (int d = 0; d < 2; ++d)
+    for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
+      f.velocity().u[d][k] = vortex((c[0] + (d == 0 ? 0.0 : 0.5)) * g.h, (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h, d);
+    });
+  f.project(f.velocity(), 1);
+  const auto disturbance = [&] {
+    double e = 0;
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) { e += std::pow(f.velocity().u[0][k] - 1, 2) + std::pow(f.velocity().u[1][k], 2); });
+    return e;
+  };
+  const double start = disturbance();
+  const double dt = f.stable_dt(0.4, 1.2);
+  for (int s = 0; s < static_cast<int>(2.0 / dt); ++s) f.step(dt);
+  EXPECT_LT(disturbance(), 0.01 * start);
+}
+
+// The whole state round-trips: a flow restored from state() steps to the same bits.
+TEST(FlowBoundaries, StateRestoresBitForBit) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::wall()};
+  b[0].low.velocity = {1, 0.1};
+  Flow<2> a(Grid<2>({32, 16}, 1.0 / 16), 0.01, b), c(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
+  for (int s = 0; s < 5; ++s) a.step(0.01);
+  c.set_state(a.state());
+  a.step(0.01), c.step(0.01);
+  EXPECT_EQ(a.state(), c.state());
+  EXPECT_THROW(c.set_state({1, 2, 3}), std::invalid_argument);
+}

@@ -1,0 +1,375 @@
+#include "body.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace fish::ib {
+
+namespace {
+
+Vec sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec add(const Vec& a, const Vec& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+Vec scale(const Vec& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec cross(const Vec& a, const Vec& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+
+// The closest point of segment ab to p: its weights on a and b.
+std::array<double, 3> closest_on_segment(const Vec& p, const Vec& a, const Vec& b) {
+  const Vec ab = sub(b, a);
+  const double len2 = dot(ab, ab);
+  const double t = len2 > 0 ? std::clamp(dot(sub(p, a), ab) / len2, 0.0, 1.0) : 0.0;
+  return {1 - t, t, 0};
+}
+
+// The closest point of triangle abc to p: its barycentric weights (Ericson, Real-Time Collision
+// Detection, sec. 5.1.5, by Voronoi regions).
+std::array<double, 3> closest_on_triangle(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
+  const Vec ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
+  const Vec bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return {1 - v, v, 0};
+  }
+  const Vec cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return {1 - w, 0, w};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0, 1 - w, w};
+  }
+  const double denom = 1 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return {1 - v - w, v, w};
+}
+
+}  // namespace
+
+double smoothed_fraction(double phi, double eps) {
+  if (phi <= -eps) return 1;
+  if (phi >= eps) return 0;
+  const double x = -phi / eps;
+  return 0.5 * (1 + x + std::sin(M_PI * x) / M_PI);
+}
+
+Shape Shape::of(int dimension, std::vector<Vec> vertices, std::vector<std::array<std::int64_t, 3>> elements) {
+  Shape s;
+  s.dimension = dimension;
+  s.vertices = std::move(vertices);
+  s.elements = std::move(elements);
+  const int per = dimension == 2 ? 2 : 3;
+  for (const auto& e : s.elements)
+    for (int i = 0; i < per; ++i)
+      if (e[i] < 0 || e[i] >= static_cast<std::int64_t>(s.vertices.size())) throw std::invalid_argument("a surface element names a vertex the mesh lacks");
+  // Closed: 2D every vertex in two segments, 3D every edge in two triangles.
+  std::map<std::pair<std::int64_t, std::int64_t>, int> uses;
+  for (const auto& e : s.elements) {
+    if (per == 2) {
+      ++uses[{e[0], -1}], ++uses[{e[1], -1}];
+    } else {
+      for (int i = 0; i < 3; ++i) ++uses[{std::min(e[i], e[(i + 1) % 3]), std::max(e[i], e[(i + 1) % 3])}];
+    }
+  }
+  s.closed = !s.elements.empty();
+  for (const auto& [key, count] : uses) s.closed = s.closed && count == 2;
+  return s;
+}
+
+template <int D>
+Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness)
+    : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), boxes_(shapes_.size()), at_(shapes_.size()),
+      surfaces_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()) {
+  for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), us_[d].assign(g.size, 0.0), owner_[d].assign(g.size, -1);
+  for (const Shape& s : shapes_)
+    if (s.dimension != D) throw std::invalid_argument("a body's surface is " + std::to_string(s.dimension) + "D on a " + std::to_string(D) + "D grid");
+}
+
+template <int D>
+void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
+  const Shape& shape = shapes_[b];
+  const Grid<D>& g = grid_;
+  const double h = g.h, eps = h;
+  const bool open = !shape.closed;
+  const double half = open ? 0.5 * std::max(thickness_, 2 * h) : 0.0;
+  const std::size_t nv = shape.vertices.size();
+  // Vertices and their velocities, in grid coordinates (x - offset).
+  std::vector<Vec> x(nv), v(nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    Vec e;
+    if (p.vertices) {
+      e = {p.vertices[3 * i], p.vertices[3 * i + 1], p.vertices[3 * i + 2]};
+    } else {
+      const Vec& r = shape.vertices[i];
+      for (int a = 0; a < 3; ++a) e[a] = p.position[a] + p.rotation[3 * a] * r[0] + p.rotation[3 * a + 1] * r[1] + p.rotation[3 * a + 2] * r[2];
+    }
+    v[i] = p.vertex_velocities ? Vec{p.vertex_velocities[3 * i], p.vertex_velocities[3 * i + 1], p.vertex_velocities[3 * i + 2]}
+                               : add(p.velocity, cross(p.angular_velocity, sub(e, p.position)));
+    max_speed_ = std::max(max_speed_, std::sqrt(dot(v[i], v[i])));
+    e[0] -= offset;
+    x[i] = e;
+  }
+  surfaces_[b].vertices = x;
+  surfaces_[b].velocities = v;
+  Box& box = boxes_[b];
+  box.phi.clear();
+  box.vel.clear();
+  if (nv == 0) {
+    box.n.fill(0);
+    return;
+  }
+  const double margin = eps + half + 2 * h;
+  std::array<double, D> lo, hi;
+  lo.fill(HUGE_VAL), hi.fill(-HUGE_VAL);
+  for (const Vec& q : x)
+    for (int d = 0; d < D; ++d) lo[d] = std::min(lo[d], q[d]), hi[d] = std::max(hi[d], q[d]);
+  bool empty = false;
+  for (int d = 0; d < D; ++d) {
+    const int a = std::max(-1, static_cast<int>(std::floor((lo[d] - margin - g.origin[d]) / h - 0.5)) - 1);
+    const int z = std::min(g.n[d] - 1, static_cast<int>(std::ceil((hi[d] + margin - g.origin[d]) / h - 0.5)));
+    box.lo[d] = a, box.n[d] = std::max(0, z - a + 1);
+    empty = empty || box.n[d] == 0;
+  }
+  if (empty) {
+    box.n.fill(0);
+    return;
+  }
+  std::size_t count = 1;
+  for (int d = 0; d < D; ++d) count *= static_cast<std::size_t>(box.n[d]);
+  std::vector<double> dist(count, HUGE_VAL);
+  box.vel.assign(count, Vec{0, 0, 0});
+  const auto centre = [&](const Cell<D>& c) {
+    Vec q{0, 0, 0};
+    for (int d = 0; d < D; ++d) q[d] = g.origin[d] + (c[d] + 0.5) * h;
+    return q;
+  };
+  const int per = D == 2 ? 2 : 3;
+  // Unsigned distances in each element's neighbourhood.
+  for (const auto& e : shape.elements) {
+    std::array<int, D> a, z;
+    bool none = false;
+    for (int d = 0; d < D; ++d) {
+      double l = HUGE_VAL, u = -HUGE_VAL;
+      for (int i = 0; i < per; ++i) l = std::min(l, x[e[i]][d]), u = std::max(u, x[e[i]][d]);
+      a[d] = std::max(box.lo[d], static_cast<int>(std::floor((l - margin - g.origin[d]) / h - 0.5)));
+      z[d] = std::min(box.lo[d] + box.n[d] - 1, static_cast<int>(std::ceil((u + margin - g.origin[d]) / h - 0.5)));
+      none = none || z[d] < a[d];
+    }
+    if (none) continue;
+    Cell<D> c = a;
+    while (true) {
+      const Vec q = centre(c);
+      const auto w = per == 2 ? closest_on_segment(q, x[e[0]], x[e[1]]) : closest_on_triangle(q, x[e[0]], x[e[1]], x[e[2]]);
+      Vec cp{0, 0, 0}, cv{0, 0, 0};
+      for (int i = 0; i < per; ++i) cp = add(cp, scale(x[e[i]], w[i])), cv = add(cv, scale(v[e[i]], w[i]));
+      const Vec r = sub(q, cp);
+      const double dd = std::sqrt(dot(r, r));
+      const std::size_t k = box.at(c);
+      if (dd < dist[k]) dist[k] = dd, box.vel[k] = cv;
+      int d = 0;
+      for (; d < D; ++d) {
+        if (++c[d] <= z[d]) break;
+        c[d] = a[d];
+      }
+      if (d == D) break;
+    }
+  }
+  // Inside by ray parity along x: the crossings of each line of cell centres (fixed y, z) with
+  // the surface, the line nudged off the mesh's vertices by a fraction of a cell.
+  std::vector<char> inside(count, 0);
+  if (!open) {
+    std::size_t lines = 1;
+    for (int d = 1; d < D; ++d) lines *= static_cast<std::size_t>(box.n[d]);
+    std::vector<std::vector<double>> crossings(lines);
+    const double nudge[2] = {1.2345678e-7 * h, 2.3456789e-7 * h};
+    const auto line_coordinate = [&](int d, int m) { return g.origin[d] + (m + 0.5) * h + nudge[d - 1]; };
+    for (const auto& e : shape.elements) {
+      if constexpr (D == 2) {
+        const Vec &p0 = x[e[0]], &p1 = x[e[1]];
+        const int j0 = std::max(box.lo[1], static_cast<int>(std::floor((std::min(p0[1], p1[1]) - g.origin[1]) / h - 0.5)));
+        const int j1 = std::min(box.lo[1] + box.n[1] - 1, static_cast<int>(std::ceil((std::max(p0[1], p1[1]) - g.origin[1]) / h - 0.5)));
+        for (int j = j0; j <= j1; ++j) {
+          const double y = line_coordinate(1, j);
+          if ((p0[1] > y) == (p1[1] > y)) continue;
+          crossings[static_cast<std::size_t>(j - box.lo[1])].push_back(p0[0] + (y - p0[1]) * (p1[0] - p0[0]) / (p1[1] - p0[1]));
+        }
+      } else {
+        const Vec &p0 = x[e[0]], &p1 = x[e[1]], &p2 = x[e[2]];
+        int lo1 = box.lo[1] + box.n[1], hi1 = box.lo[1] - 1, lo2 = box.lo[2] + box.n[2], hi2 = box.lo[2] - 1;
+        lo1 = std::max(box.lo[1], static_cast<int>(std::floor((std::min({p0[1], p1[1], p2[1]}) - g.origin[1]) / h - 0.5)));
+        hi1 = std::min(box.lo[1] + box.n[1] - 1, static_cast<int>(std::ceil((std::max({p0[1], p1[1], p2[1]}) - g.origin[1]) / h - 0.5)));
+        lo2 = std::max(box.lo[2], static_cast<int>(std::floor((std::min({p0[2], p1[2], p2[2]}) - g.origin[2]) / h - 0.5)));
+        hi2 = std::min(box.lo[2] + box.n[2] - 1, static_cast<int>(std::ceil((std::max({p0[2], p1[2], p2[2]}) - g.origin[2]) / h - 0.5)));
+        for (int k = lo2; k <= hi2; ++k)
+          for (int j = lo1; j <= hi1; ++j) {
+            const double y = line_coordinate(1, j), zc = line_coordinate(2, k);
+            // Edge functions of (y, z) in the triangle's yz projection.
+            const auto edge = [&](const Vec& a, const Vec& b) { return (b[1] - a[1]) * (zc - a[2]) - (b[2] - a[2]) * (y - a[1]); };
+            const double w0 = edge(p1, p2), w1 = edge(p2, p0), w2 = edge(p0, p1);
+            if (!((w0 >= 0 && w1 >= 0 && w2 >= 0) || (w0 <= 0 && w1 <= 0 && w2 <= 0))) continue;
+            const double sum = w0 + w1 + w2;
+            if (sum == 0) continue;  // edge-on
+            const double xc = (w0 * p0[0] + w1 * p1[0] + w2 * p2[0]) / sum;
+            crossings[static_cast<std::size_t>(j - box.lo[1]) + static_cast<std::size_t>(k - box.lo[2]) * static_cast<std::size_t>(box.n[1])].push_back(xc);
+          }
+      }
+    }
+    for (std::size_t l = 0; l < lines; ++l) {
+      auto& cr = crossings[l];
+      if (cr.empty()) continue;
+      std::sort(cr.begin(), cr.end());
+      std::size_t next = 0;
+      bool in = false;
+      for (int i = 0; i < box.n[0]; ++i) {
+        const double xc = g.origin[0] + (box.lo[0] + i + 0.5) * h;
+        while (next < cr.size() && cr[next] < xc) in = !in, ++next;
+        if (in) inside[l * static_cast<std::size_t>(box.n[0]) + static_cast<std::size_t>(i)] = 1;
+      }
+    }
+  }
+  box.phi.resize(count);
+  for (std::size_t k = 0; k < count; ++k)
+    box.phi[k] = open ? dist[k] - half : inside[k] ? -dist[k] : dist[k];
+}
+
+template <int D>
+void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
+  if (at.size() != shapes_.size()) throw std::invalid_argument("a placement per body is needed");
+  const Grid<D>& g = grid_;
+  const double h = g.h, eps = h;
+  for (int d = 0; d < D; ++d) {
+    for (std::size_t k : touched_[d]) chi_[d][k] = 0, us_[d][k] = 0, owner_[d][k] = -1;
+    touched_[d].clear();
+  }
+  at_ = at;
+  offset_ = offset;
+  max_speed_ = 0;
+  for (std::size_t b = 0; b < shapes_.size(); ++b) {
+    rasterise(b, offset, at[b]);
+    const Box& box = boxes_[b];
+    const Placement& p = at[b];
+    for (int d = 0; d < D; ++d) {
+      Cell<D> c = box.lo;
+      if (box.phi.empty()) break;
+      c[d] += 1;  // the face's low neighbour must be in the box
+      const Cell<D> start = c;
+      while (true) {
+        bool in_grid = true;
+        for (int e = 0; e < D; ++e) in_grid = in_grid && c[e] >= 0 && c[e] < g.n[e];
+        if (in_grid) {
+          Cell<D> below = c;
+          below[d] -= 1;
+          const std::size_t ka = box.at(c), kb = box.at(below);
+          const double pa = box.phi[ka], pb = box.phi[kb];
+          const double phi = 0.5 * (pa + pb);
+          const double chi = std::isfinite(phi) ? smoothed_fraction(phi, eps) : (phi < 0 ? 1.0 : 0.0);
+          const std::size_t k = g.at(c);
+          if (chi > 0 && chi > chi_[d][k]) {
+            Vec xf{0, 0, 0};
+            for (int e = 0; e < D; ++e) xf[e] = g.origin[e] + (c[e] + (e == d ? 0.0 : 0.5)) * h;
+            xf[0] += offset;
+            double us;
+            if (at[b].vertex_velocities && std::isfinite(pa) && std::isfinite(pb)) {
+              us = 0.5 * (box.vel[ka][d] + box.vel[kb][d]);
+            } else {
+              us = add(p.velocity, cross(p.angular_velocity, sub(xf, p.position)))[d];
+            }
+            if (owner_[d][k] < 0) touched_[d].push_back(k);
+            chi_[d][k] = chi, us_[d][k] = us, owner_[d][k] = static_cast<std::int32_t>(b);
+          }
+        }
+        int e = 0;
+        for (; e < D; ++e) {
+          if (++c[e] < box.lo[e] + box.n[e]) break;
+          c[e] = start[e];
+        }
+        if (e == D) break;
+      }
+    }
+  }
+  const double cell = std::pow(h, D);
+  for (auto& o : occupied_) o = Occupied{};
+  for (auto& x : exchange_) x = Exchange{};
+  for (int d = 0; d < D; ++d)
+    for (std::size_t k : touched_[d]) {
+      Occupied& o = occupied_[static_cast<std::size_t>(owner_[d][k])];
+      Vec m{0, 0, 0};
+      m[d] = chi_[d][k] * us_[d][k] * cell;
+      o.momentum[d] += m[d];
+      o.moment = add(o.moment, cross(face_position(k, d), m));
+    }
+}
+
+// The earth position of face k of component d.
+template <int D>
+Vec Bodies<D>::face_position(std::size_t k, int d) const {
+  const Grid<D>& g = grid_;
+  Vec xf{0, 0, 0};
+  for (int a = D - 1; a >= 0; --a) {
+    const int ca = static_cast<int>(k / static_cast<std::size_t>(g.stride[a])) - Grid<D>::ghosts;
+    k %= static_cast<std::size_t>(g.stride[a]);
+    xf[a] = g.origin[a] + (ca + (a == d ? 0.0 : 0.5)) * g.h;
+  }
+  xf[0] += offset_;
+  return xf;
+}
+
+template <int D>
+void Bodies<D>::apply(Staggered<D>& u, double weight) {
+  const double cell = std::pow(grid_.h, D);
+  for (int d = 0; d < D; ++d) {
+    std::vector<double>& f = u.u[d];
+    for (std::size_t k : touched_[d]) {
+      const double du = chi_[d][k] * (us_[d][k] - f[k]);
+      f[k] += du;
+      const std::size_t b = static_cast<std::size_t>(owner_[d][k]);
+      Vec e{0, 0, 0};
+      e[d] = weight * du * cell;
+      exchange_[b].linear[d] += e[d];
+      exchange_[b].angular = add(exchange_[b].angular, cross(sub(face_position(k, d), at_[b].position), e));
+    }
+  }
+}
+
+template <int D>
+std::vector<double> Bodies<D>::mask() const {
+  const Grid<D>& g = grid_;
+  std::vector<double> m(g.size, 0.0);
+  for (const Box& box : boxes_) {
+    if (box.phi.empty()) continue;
+    Cell<D> c = box.lo;
+    while (true) {
+      bool in_grid = true;
+      for (int e = 0; e < D; ++e) in_grid = in_grid && c[e] >= 0 && c[e] < g.n[e];
+      if (in_grid) {
+        const double phi = box.phi[box.at(c)];
+        const double chi = std::isfinite(phi) ? smoothed_fraction(phi, g.h) : (phi < 0 ? 1.0 : 0.0);
+        double& slot = m[g.at(c)];
+        slot = std::max(slot, chi);
+      }
+      int e = 0;
+      for (; e < D; ++e) {
+        if (++c[e] < box.lo[e] + box.n[e]) break;
+        c[e] = box.lo[e];
+      }
+      if (e == D) break;
+    }
+  }
+  return m;
+}
+
+template class Bodies<2>;
+template class Bodies<3>;
+
+}  // namespace fish::ib

@@ -1,0 +1,134 @@
+// Immersed bodies on the grid by the boundary data immersion method in its zeroth-order form
+// (Weymouth & Yue, J. Comput. Phys. 230 (2011) 6233, eq. 21 with mu_1 = 0; the implicit limit of
+// Brinkman penalisation as in CUP2D, Gazzola et al. 2011): after each stage's explicit update,
+//   u <- u + chi (u_s - u),
+// chi the body's smoothed volume fraction at each velocity face and u_s the body's velocity
+// there, then the projection. Chosen because it needs nothing but a signed distance and a
+// velocity per face, so any number of rigid, articulated or deforming bodies cost the same, it
+// has no stiff penalty parameter.
+//
+// chi = H_eps(-phi), phi the signed distance to the surface (negative inside), smoothed over
+// eps = one cell each side: H(x) = (1 + x/eps + sin(pi x/eps)/pi)/2 (Weymouth & Yue's kernel
+// integral). Closed surfaces (every edge shared by two elements) have an inside, found by ray
+// parity along x; open ones (a fin as a sheet) are given a thickness: phi = |d| - t/2 with
+// t = max(thickness, 2 h), so a fin is always at least two cells thick.
+//
+// The projection follows (penalise, then project, as CUP2D), so the velocity inside a body is
+// its own again only to the projection's correction; the next stage's immersion restores it.
+//
+// The force on a body is its momentum exchange (Uhlmann, J. Comput. Phys. 209 (2005) 448, eq. 24,
+// with the rigid-body "internal fluid" term of Kempe & Froehlich, J. Comput. Phys. 231 (2012)
+// 3663, eq. 13):
+//   F = -rho/dt sum_stages w_s sum_faces chi (u_s - u*) h^D + rho d/dt sum_faces chi u_s h^D,
+// the first the momentum the body gave the fluid over the step (predictor weight 1/2, corrector
+// 1: the predictor's velocity enters the corrector halved, see Flow::step; the projection moves
+// no momentum inside the domain), the second the rate of change of the momentum of the fluid the
+// body occupies, which the immersion also moves but which is the body's own. The moment is the
+// same with r x, about the body's origin (the occupied fluid's angular momentum about a fixed
+// point: the origin at the step's end).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "flow.hpp"
+
+namespace fish::ib {
+
+using Vec = std::array<double, 3>;
+
+// A body's rest surface in its body frame: segments (2D) or triangles (3D).
+struct Shape {
+  int dimension = 2;
+  std::vector<Vec> vertices;
+  std::vector<std::array<std::int64_t, 3>> elements;  // 2 indices used in 2D
+  bool closed = false;                                // every edge in exactly two elements
+  static Shape of(int dimension, std::vector<Vec> vertices, std::vector<std::array<std::int64_t, 3>> elements);
+};
+
+// A body's motion at one instant (earth frame): pose, twist, and for a deforming body its vertices
+// and their velocities (vertex_count x 3 each).
+struct Placement {
+  Vec position{};
+  std::array<double, 9> rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};  // body to earth, row-major
+  Vec velocity{}, angular_velocity{};
+  const double* vertices = nullptr;
+  const double* vertex_velocities = nullptr;
+};
+
+// A placed body's surface: vertices and their velocities in grid coordinates (x - offset),
+// earth-frame velocities.
+struct Surface {
+  std::vector<Vec> vertices, velocities;
+};
+
+// Per body: the momentum the immersion gave the fluid over a step, and the momentum of the
+// fluid the body occupies.
+struct Exchange {
+  Vec linear{}, angular{};  // sum of w chi (u_s - u) h^D; angular: r x it, about the body origin
+};
+struct Occupied {
+  Vec momentum{};     // sum chi u_s h^D
+  Vec moment{};       // sum x x chi u_s h^D, about the earth origin
+};
+
+template <int D>
+class Bodies {
+ public:
+  Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness);
+
+  std::size_t size() const { return shapes_.size(); }
+  // Rasterises every body at its placement; the grid's x is earth x - offset.
+  void place(double offset, const std::vector<Placement>& at);
+  // u <- u + chi (u_s - u) on every face a body covers; each body's exchange gains weight x the
+  // momentum that gave the fluid.
+  void apply(Staggered<D>& u, double weight);
+  const std::vector<Exchange>& exchange() const { return exchange_; }
+  const std::vector<Occupied>& occupied() const { return occupied_; }
+
+  // chi per component at every face of the grid.
+  const std::array<std::vector<double>, D>& fractions() const { return chi_; }
+  const Shape& shape(std::size_t b) const { return shapes_[b]; }
+  const Surface& surface(std::size_t b) const { return surfaces_[b]; }
+  const Placement& placement(std::size_t b) const { return at_[b]; }
+  double offset() const { return offset_; }
+  double thickness() const { return thickness_; }
+  double max_speed() const { return max_speed_; }   // the fastest surface point, m/s
+  // The largest chi of any body at each cell centre (for the fields' mask), 0 elsewhere.
+  std::vector<double> mask() const;
+
+ private:
+  struct Box {  // a body's cells, lo .. lo + n - 1 on each axis, with one extra layer below
+    Cell<D> lo{}, n{};
+    std::vector<double> phi;  // signed distance at the cell centres
+    std::vector<Vec> vel;     // deforming: the surface velocity at the closest point
+    std::size_t at(const Cell<D>& c) const {
+      std::size_t k = 0, s = 1;
+      for (int d = 0; d < D; ++d) k += static_cast<std::size_t>(c[d] - lo[d]) * s, s *= static_cast<std::size_t>(n[d]);
+      return k;
+    }
+  };
+  void rasterise(std::size_t b, double offset, const Placement& p);
+  Vec face_position(std::size_t k, int d) const;
+
+  Grid<D> grid_;
+  std::vector<Shape> shapes_;
+  double thickness_;
+  std::vector<Box> boxes_;
+  std::vector<Placement> at_;
+  double offset_ = 0;
+  // Per component: chi, u_s, the owning body per face, and the faces touched (to clear them).
+  std::array<std::vector<double>, D> chi_, us_;
+  std::array<std::vector<std::int32_t>, D> owner_;
+  std::array<std::vector<std::size_t>, D> touched_;
+  std::vector<Surface> surfaces_;
+  std::vector<Exchange> exchange_;
+  std::vector<Occupied> occupied_;
+  double max_speed_ = 0;
+};
+
+// chi from the signed distance, smoothed over eps each side.
+double smoothed_fraction(double phi, double eps);
+
+}  // namespace fish::ib

@@ -1,0 +1,397 @@
+// The ib backend: the Navier-Stokes core (flow.hpp) with the bodies immersed (body.hpp), behind
+// the backend table. One instance holds a 2D or a 3D solver (Instance<D>); the driver's trial
+// steps restart from the accepted state, so implicit coupling may call solve again.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <omp.h>
+
+#include <nlohmann/json.hpp>
+
+#include "body.hpp"
+#include "fishkit_plugin_schema.h"
+#include "flow.hpp"
+#include "plugin_api.hpp"
+#include "point_vtp.hpp"
+#include "potential_flow.hpp"
+#include "vti.hpp"
+
+using namespace fish::ib;
+
+namespace {
+
+// A blow-up the backend detects (FISH_UNSTABLE).
+struct Unstable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Solver {
+  virtual ~Solver() = default;
+  virtual void solve(double t, double dt, const fish_body_motion* motion, fish_wrench* loads) = 0;
+  virtual void accept() = 0;
+  virtual void write_fields(const char* dir, std::int64_t frame) = 0;
+  virtual void save(const char* path) const = 0;
+  virtual void load(const char* path) = 0;
+  virtual void added_mass(int body, double out[36]) const = 0;
+  virtual double max_dt() const = 0;
+};
+
+Side side_of(const std::string& s) {
+  if (s == "periodic") return Side::periodic;
+  if (s == "wall") return Side::wall;
+  if (s == "slip") return Side::slip;
+  if (s == "inlet") return Side::inlet;
+  return Side::outlet;
+}
+
+std::array<double, 9> rotation_of(const double q[4]) {
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  const double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  return {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+          2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+          2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+}
+
+// The added mass of the body's equivalent ellipse (ellipsoid) from its mass and central moments,
+// about the body origin (the shift of the centre's diagonal matrices by r = centre of mass).
+std::array<double, 36> equivalent_added_mass(int dimension, const fish_body_desc& b, double rho) {
+  std::array<double, 36> m{};
+  std::array<double, 3> axes;
+  if (!fish::potential_flow::equivalent_semi_axes(dimension, b.mass, b.inertia[0], b.inertia[4], b.inertia[8], axes)) return m;
+  const auto am = dimension == 2 ? fish::potential_flow::ellipse(rho, axes[0], axes[1]) : fish::potential_flow::ellipsoid(rho, axes[0], axes[1], axes[2]);
+  const double* r = b.center_of_mass;
+  // [r]x
+  const double rx[3][3] = {{0, -r[2], r[1]}, {r[2], 0, -r[0]}, {-r[1], r[0], 0}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double T = i == j ? am.translation[i] : 0;
+      m[6 * i + j] = T;
+      m[6 * i + 3 + j] = -am.translation[i] * rx[i][j];           // -T [r]x
+      m[6 * (3 + i) + j] = rx[i][j] * am.translation[j];          // [r]x T
+      double s = i == j ? am.rotation[i] : 0;                     // R - [r]x T [r]x
+      for (int k = 0; k < 3; ++k) s -= rx[i][k] * am.translation[k] * rx[k][j];
+      m[6 * (3 + i) + 3 + j] = s;
+    }
+  return m;
+}
+
+template <int D>
+class Instance final : public Solver {
+ public:
+  Instance(const nlohmann::json& c, const fish_model_desc* model)
+      : rho_(model->fluid_density), nu_(model->fluid_viscosity), cfl_(c.value("cfl", 0.5)), follow_(c.value("follow", false)),
+        fields_(c.value("fields", std::vector<std::string>{"velocity", "pressure", "vorticity", "q_criterion", "mask"})) {
+    const auto cells = c.at("cells").get<std::vector<int>>();
+    if (static_cast<int>(cells.size()) != D)
+      throw std::invalid_argument("cells: " + std::to_string(cells.size()) + " counts for a " + std::to_string(D) + "D case (one per axis)");
+    Cell<D> n;
+    std::array<double, D> origin;
+    const auto o = c.value("origin", std::vector<double>{0, 0, 0});
+    for (int d = 0; d < D; ++d) n[d] = cells[static_cast<std::size_t>(d)], origin[d] = o[static_cast<std::size_t>(d)];
+    const double h = c.at("cell_size").get<double>();
+    const auto current = c.value("current", std::vector<double>{0, 0, 0});
+    const auto inlet = c.contains("inlet_velocity") ? c["inlet_velocity"].get<std::vector<double>>() : current;
+    std::array<Boundary<D>, D> bounds;
+    const char* axes[3] = {"x", "y", "z"};
+    const auto b = c.value("boundaries", nlohmann::json::object());
+    const bool parabolic = c.value("inlet_profile", std::string("uniform")) == "parabolic";
+    for (int d = 0; d < D; ++d) {
+      const std::vector<std::string> ends = b.contains(axes[d]) ? b[axes[d]].get<std::vector<std::string>>()
+                                            : d == 0 ? std::vector<std::string>{"inlet", "outlet"} : std::vector<std::string>{"slip", "slip"};
+      bounds[d] = Boundary<D>::of(side_of(ends[0]), side_of(ends[1]));
+      for (int e = 0; e < D; ++e) bounds[d].low.velocity[e] = bounds[d].high.velocity[e] = 0;
+      for (End<D>* end : {&bounds[d].low, &bounds[d].high}) {
+        if (end->type != Side::inlet) continue;
+        for (int e = 0; e < D; ++e) end->velocity[e] = inlet[static_cast<std::size_t>(e)];
+        if (parabolic) {
+          const std::array<double, D> peak = end->velocity;
+          end->profile = [=](const std::array<double, D>& x) {
+            double shape = 1;
+            for (int e = 0; e < D; ++e) {
+              if (e == d) continue;
+              const double s = (x[e] - origin[e]) / (n[e] * h);
+              shape *= std::max(0.0, 4 * s * (1 - s));
+            }
+            std::array<double, D> v = peak;
+            for (double& c : v) c *= shape;
+            return v;
+          };
+        }
+      }
+      if ((bounds[d].low.type == Side::periodic) != (bounds[d].high.type == Side::periodic))
+        throw std::invalid_argument(std::string("boundaries.") + axes[d] + ": periodic at one end only (both ends or neither)");
+    }
+    const Grid<D> g(n, h, origin);
+    flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-8));
+    for (int d = 0; d < D; ++d) std::fill(flow_->velocity().u[d].begin(), flow_->velocity().u[d].end(), current[static_cast<std::size_t>(d)]);
+    std::vector<Shape> shapes;
+    for (int k = 0; k < model->body_count; ++k) {
+      const fish_body_desc& body = model->bodies[k];
+      const fish_mesh& mesh = body.mesh;
+      if (mesh.vertex_count > 0 && mesh.dimension != D)
+        throw std::invalid_argument("body " + std::string(body.name) + ": its surface is " + std::to_string(mesh.dimension) + "D");
+      std::vector<Vec> vertices;
+      for (std::int64_t i = 0; i < mesh.vertex_count; ++i) vertices.push_back({mesh.vertices[3 * i], mesh.vertices[3 * i + 1], mesh.vertices[3 * i + 2]});
+      std::vector<std::array<std::int64_t, 3>> elements;
+      for (std::int64_t e = 0; e < mesh.element_count; ++e) {
+        std::array<std::int64_t, 3> el{0, 0, 0};
+        for (int i = 0; i < mesh.dimension; ++i) el[static_cast<std::size_t>(i)] = mesh.elements[mesh.dimension * e + i];
+        elements.push_back(el);
+      }
+      shapes.push_back(Shape::of(D, std::move(vertices), std::move(elements)));
+      added_.push_back(equivalent_added_mass(D, body, rho_));
+      deforming_.push_back(body.deforming != 0);
+    }
+    bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0));
+    previous_.resize(bodies_->size());
+    accepted_ = flow_->state();
+  }
+
+  void solve(double, double dt, const fish_body_motion* motion, fish_wrench* loads) override {
+    std::vector<Placement> at(bodies_->size());
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      const fish_body_motion& m = motion[k];
+      Placement& p = at[k];
+      for (int i = 0; i < 3; ++i) p.position[i] = m.position[i], p.velocity[i] = m.linear_velocity[i], p.angular_velocity[i] = m.angular_velocity[i];
+      p.rotation = rotation_of(m.orientation);
+      if (deforming_[k]) p.vertices = m.vertex_positions, p.vertex_velocities = m.vertex_velocities;
+      loads[k] = fish_wrench{};
+    }
+    reference_velocity_ = at.empty() ? 0 : at[0].velocity[0];
+    if (dt == 0) {  // the initial motion: nothing advances
+      bodies_->place(offset_, at);
+      trial_offset_ = offset_;
+      previous_ = bodies_->occupied();
+      return;
+    }
+    if (trial_) flow_->set_state(accepted_);
+    trial_offset_ = offset_ + flow_->frame_velocity() * dt;
+    bodies_->place(trial_offset_, at);
+    flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
+    trial_ = true;
+    if (std::getenv("FISHKIT_IB_DEBUG")) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
+    // The momentum exchange and the occupied fluid's momentum change (body.hpp).
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      const Exchange& x = bodies_->exchange()[k];
+      const Occupied &now = bodies_->occupied()[k], &before = previous_[k];
+      const Vec& P = at[k].position;
+      const auto about = [&](const Occupied& o) {  // the occupied fluid's angular momentum about P
+        Vec h = o.moment;
+        h[0] -= P[1] * o.momentum[2] - P[2] * o.momentum[1];
+        h[1] -= P[2] * o.momentum[0] - P[0] * o.momentum[2];
+        h[2] -= P[0] * o.momentum[1] - P[1] * o.momentum[0];
+        return h;
+      };
+      const Vec h1 = about(now), h0 = about(before);
+      for (int i = 0; i < 3; ++i) {
+        loads[k].force[i] = rho_ * (-x.linear[i] + now.momentum[i] - before.momentum[i]) / dt;
+        loads[k].moment[i] = rho_ * (-x.angular[i] + h1[i] - h0[i]) / dt;
+      }
+      if (!std::isfinite(loads[k].force[0] + loads[k].force[1] + loads[k].force[2] + loads[k].moment[0] + loads[k].moment[1] + loads[k].moment[2]))
+        throw Unstable("the flow blew up (non-finite load on body " + std::to_string(k) + "); a smaller time.dt or cfl may help");
+    }
+  }
+
+  void accept() override {
+    offset_ = trial_offset_;
+    previous_ = bodies_->occupied();
+    if (follow_) flow_->set_frame_velocity(reference_velocity_);
+    accepted_ = flow_->state();
+    trial_ = false;
+  }
+
+  double max_dt() const override { return flow_->stable_dt(cfl_, bodies_->max_speed()); }
+
+  void write_fields(const char* dir, std::int64_t frame) override {
+    const Grid<D>& g = flow_->grid();
+    const Staggered<D>& u = flow_->velocity();
+    // Cell-centre velocities on the interior and one layer around (faces up to n + 1 exist).
+    Cell<D> big;
+    for (int d = 0; d < D; ++d) big[d] = g.n[d];
+    std::size_t count = g.cells();
+    std::array<std::vector<double>, D> uc;
+    for (auto& x : uc) x.assign(g.size, 0.0);
+    for_each_sample(g, [&](const Cell<D>& c, std::size_t k) {
+      for (int d = 0; d < D; ++d)
+        if (c[d] < -1 || c[d] > g.n[d]) return;
+      for (int d = 0; d < D; ++d) uc[d][k] = 0.5 * (u.u[d][k] + u.u[d][k + g.stride[d]]);
+    });
+    const std::vector<double> mask = bodies_->mask();
+    std::vector<VtiArray> arrays;
+    const auto wants = [&](const char* name) { return std::find(fields_.begin(), fields_.end(), name) != fields_.end(); };
+    VtiArray vel{"velocity", 3, {}}, pressure{"pressure", 1, {}}, vort{"vorticity", D == 2 ? 1 : 3, {}}, q{"q_criterion", 1, {}}, m{"mask", 1, {}};
+    for (VtiArray* a : {&vel, &pressure, &vort, &q, &m}) a->values.reserve(count * static_cast<std::size_t>(a->components));
+    const double inv = 0.5 / g.h;
+    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+      double grad[3][3] = {};  // grad[i][j] = du_i / dx_j
+      for (int i = 0; i < D; ++i)
+        for (int j = 0; j < D; ++j) grad[i][j] = (uc[i][k + g.stride[j]] - uc[i][k - g.stride[j]]) * inv;
+      for (int d = 0; d < 3; ++d) vel.values.push_back(static_cast<float>(d < D ? uc[d][k] : 0.0));
+      pressure.values.push_back(static_cast<float>(rho_ * flow_->pressure()[k]));
+      const double wx = grad[2][1] - grad[1][2], wy = grad[0][2] - grad[2][0], wz = grad[1][0] - grad[0][1];
+      if (D == 2) vort.values.push_back(static_cast<float>(wz));
+      else vort.values.insert(vort.values.end(), {static_cast<float>(wx), static_cast<float>(wy), static_cast<float>(wz)});
+      // Q = (|Omega|^2 - |S|^2) / 2.
+      double qq = 0;
+      for (int i = 0; i < D; ++i)
+        for (int j = 0; j < D; ++j) {
+          const double s = 0.5 * (grad[i][j] + grad[j][i]), w = 0.5 * (grad[i][j] - grad[j][i]);
+          qq += 0.5 * (w * w - s * s);
+        }
+      q.values.push_back(static_cast<float>(qq));
+      m.values.push_back(static_cast<float>(mask[k]));
+    });
+    if (wants("velocity")) arrays.push_back(std::move(vel));
+    if (wants("pressure")) arrays.push_back(std::move(pressure));
+    if (wants("vorticity")) arrays.push_back(std::move(vort));
+    if (D == 3 && wants("q_criterion")) arrays.push_back(std::move(q));
+    if (wants("mask")) arrays.push_back(std::move(m));
+    std::array<int, 3> points{1, 1, 1};
+    std::array<double, 3> origin{0, 0, 0};
+    for (int d = 0; d < D; ++d) points[d] = g.n[d], origin[d] = g.origin[d] + 0.5 * g.h;
+    origin[0] += offset_;
+    std::string error;
+    if (!write_vti(fish::plugin::frame_file(dir, "ib", frame, "vti"), points, origin, g.h, arrays, &error)) throw std::runtime_error(error);
+  }
+
+  // Checkpoint: a text line naming the format and the grid, then the accepted state's doubles raw.
+  void save(const char* path) const override {
+    std::FILE* f = std::fopen(path, "wb");
+    if (!f) throw std::runtime_error(std::string("cannot write ") + path);
+    const Grid<D>& g = flow_->grid();
+    std::fprintf(f, "fishkit-ib 1 %d", D);
+    for (int d = 0; d < D; ++d) std::fprintf(f, " %d", g.n[d]);
+    std::fprintf(f, " %zu %zu\n", accepted_.size(), previous_.size());
+    std::vector<double> extra{offset_, trial_offset_, reference_velocity_};
+    for (const Occupied& o : previous_) {
+      extra.insert(extra.end(), o.momentum.begin(), o.momentum.end());
+      extra.insert(extra.end(), o.moment.begin(), o.moment.end());
+    }
+    const bool ok = std::fwrite(accepted_.data(), sizeof(double), accepted_.size(), f) == accepted_.size() &&
+                    std::fwrite(extra.data(), sizeof(double), extra.size(), f) == extra.size();
+    if (std::fclose(f) != 0 || !ok) throw std::runtime_error(std::string("cannot write ") + path);
+  }
+
+  void load(const char* path) override {
+    std::FILE* f = std::fopen(path, "rb");
+    if (!f) throw std::runtime_error(std::string("cannot read ") + path);
+    const Grid<D>& g = flow_->grid();
+    char expected[160];
+    int len = std::snprintf(expected, sizeof expected, "fishkit-ib 1 %d", D);
+    for (int d = 0; d < D; ++d) len += std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %d", g.n[d]);
+    std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %zu %zu\n", accepted_.size(), previous_.size());
+    std::string head;
+    for (int ch; (ch = std::fgetc(f)) != EOF;) {
+      head.push_back(static_cast<char>(ch));
+      if (ch == '\n' || head.size() > 200) break;
+    }
+    std::vector<double> state(accepted_.size()), extra(3 + 6 * previous_.size());
+    const bool ok = head == expected && std::fread(state.data(), sizeof(double), state.size(), f) == state.size() &&
+                    std::fread(extra.data(), sizeof(double), extra.size(), f) == extra.size();
+    std::fclose(f);
+    if (!ok) throw std::runtime_error(std::string("not an ib checkpoint of this grid and model (or truncated): ") + path);
+    accepted_ = state;
+    flow_->set_state(accepted_);
+    offset_ = extra[0], trial_offset_ = extra[1], reference_velocity_ = extra[2];
+    for (std::size_t k = 0; k < previous_.size(); ++k) {
+      const double* x = extra.data() + 3 + 6 * k;
+      previous_[k].momentum = {x[0], x[1], x[2]};
+      previous_[k].moment = {x[3], x[4], x[5]};
+    }
+    trial_ = false;
+  }
+
+  void added_mass(int body, double out[36]) const override {
+    std::copy(added_[static_cast<std::size_t>(body)].begin(), added_[static_cast<std::size_t>(body)].end(), out);
+  }
+
+ private:
+  double rho_, nu_, cfl_;
+  bool follow_;
+  std::vector<std::string> fields_;
+  std::unique_ptr<Flow<D>> flow_;
+  std::unique_ptr<Bodies<D>> bodies_;
+  std::vector<std::array<double, 36>> added_;
+  std::vector<bool> deforming_;
+  std::vector<Occupied> previous_;  // the occupied fluid at the accepted step
+  std::vector<double> accepted_;    // the flow's accepted state
+  double offset_ = 0, trial_offset_ = 0, reference_velocity_ = 0;
+  bool trial_ = false;
+};
+
+}  // namespace
+
+struct fish_backend {
+  std::unique_ptr<Solver> solver;
+  std::string error;
+};
+
+namespace {
+
+template <class F>
+int guarded(fish_backend* self, F&& f) {
+  try {
+    f();
+    return FISH_OK;
+  } catch (const Unstable& e) {
+    self->error = e.what();
+    return FISH_UNSTABLE;
+  } catch (const std::exception& e) {
+    self->error = e.what();
+    return FISH_ERROR;
+  }
+}
+
+fish_backend* create(const char* config_json, const fish_model_desc* model, char* error, size_t error_size) {
+  try {
+    const auto config = nlohmann::json::parse(config_json);
+    if (const int threads = config.value("threads", 0); threads > 0) omp_set_num_threads(threads);
+    auto self = std::make_unique<fish_backend>();
+    if (model->dimension == 2) self->solver = std::make_unique<Instance<2>>(config, model);
+    else self->solver = std::make_unique<Instance<3>>(config, model);
+    return self.release();
+  } catch (const std::exception& e) {
+    std::snprintf(error, error_size, "%s", e.what());
+    return nullptr;
+  }
+}
+
+int solve(fish_backend* self, double t, double dt, const fish_body_motion* motion, fish_wrench* loads) {
+  return guarded(self, [&] { self->solver->solve(t, dt, motion, loads); });
+}
+int accept(fish_backend* self) {
+  return guarded(self, [&] { self->solver->accept(); });
+}
+int write_fields(fish_backend* self, const char* dir, int64_t frame) {
+  return guarded(self, [&] { self->solver->write_fields(dir, frame); });
+}
+int save(fish_backend* self, const char* path) {
+  return guarded(self, [&] { self->solver->save(path); });
+}
+int load(fish_backend* self, const char* path) {
+  return guarded(self, [&] { self->solver->load(path); });
+}
+int added_mass(fish_backend* self, int32_t body, double out[36]) {
+  return guarded(self, [&] { self->solver->added_mass(body, out); });
+}
+int max_dt(fish_backend* self, double* dt) {
+  return guarded(self, [&] { *dt = self->solver->max_dt(); });
+}
+
+const fish_backend_api api = {
+    FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "ib", "0.1.0",
+    "Cartesian immersed-boundary incompressible Navier-Stokes (2D and 3D, staggered grid, multigrid, BDIM bodies)",
+    fishkit_plugin_config_schema, create, solve, accept, write_fields, save, load, added_mass, max_dt,
+    fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>,
+};
+
+}  // namespace
+
+FISH_BACKEND_EXPORT(api)

@@ -1,0 +1,124 @@
+// The ib backend's immersed bodies (plugins/ib/body.*): closedness, the rasterised volume
+// fraction's integral against the exact area and volume, sheets' least thickness, and the
+// immersion's velocity.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "body.hpp"
+
+using namespace fish::ib;
+
+namespace {
+
+Shape circle(double r, int n) {
+  std::vector<Vec> v;
+  std::vector<std::array<std::int64_t, 3>> e;
+  for (int i = 0; i < n; ++i) {
+    v.push_back({r * std::cos(2 * M_PI * i / n), r * std::sin(2 * M_PI * i / n), 0});
+    e.push_back({i, (i + 1) % n, 0});
+  }
+  return Shape::of(2, v, e);
+}
+
+// A UV sphere, triangles counter-clockwise seen from outside.
+Shape sphere(double r, int rings, int segments) {
+  std::vector<Vec> v{{0, 0, r}};
+  std::vector<std::array<std::int64_t, 3>> t;
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
+      v.push_back({r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th)});
+    }
+  v.push_back({0, 0, -r});
+  const auto at = [&](int i, int j) { return static_cast<std::int64_t>(1 + (i - 1) * segments + (j % segments)); };
+  const std::int64_t south = static_cast<std::int64_t>(v.size() - 1);
+  for (int j = 0; j < segments; ++j) t.push_back({0, at(1, j), at(1, j + 1)});
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      t.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      t.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  for (int j = 0; j < segments; ++j) t.push_back({at(rings - 1, j), south, at(rings - 1, j + 1)});
+  return Shape::of(3, v, t);
+}
+
+template <int D>
+double integral(const Bodies<D>& b, const Grid<D>& g, int component) {
+  double sum = 0;
+  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { sum += b.fractions()[component][k]; });
+  return sum * std::pow(g.h, D);
+}
+
+}  // namespace
+
+TEST(IbBody, ClosedSurfacesAreRecognised) {
+  EXPECT_TRUE(circle(1, 12).closed);
+  EXPECT_TRUE(sphere(1, 6, 8).closed);
+  const Shape segment = Shape::of(2, {{0, 0, 0}, {1, 0, 0}}, {{0, 1, 0}});
+  EXPECT_FALSE(segment.closed);
+  EXPECT_THROW(Shape::of(2, {{0, 0, 0}}, {{0, 1, 0}}), std::invalid_argument);
+}
+
+// The smoothed fraction integrates to the enclosed area to O(h^2) (the kernel is odd about the
+// surface); tolerance 0.5 % at R = 10 h, the polygon's own area deficit (256 sides) is 0.01 %.
+TEST(IbBody, ACircleOccupiesItsArea) {
+  const Grid<2> g({64, 64}, 1.0 / 64);
+  Bodies<2> b(g, {circle(0.15, 256)}, 0);
+  Placement p;
+  p.position = {0.5, 0.5, 0};
+  b.place(0, {p});
+  const double exact = M_PI * 0.15 * 0.15;
+  for (int d = 0; d < 2; ++d) EXPECT_NEAR(integral(b, g, d), exact, 5e-3 * exact);
+  // Turned and moved by a grid offset (the following frame): the same area.
+  p.position = {0.8, 0.5, 0};
+  p.rotation = {std::cos(0.3), -std::sin(0.3), 0, std::sin(0.3), std::cos(0.3), 0, 0, 0, 1};
+  b.place(0.3, {p});
+  EXPECT_NEAR(integral(b, g, 0), exact, 5e-3 * exact);
+}
+
+TEST(IbBody, ASphereOccupiesItsVolume) {
+  const Grid<3> g({32, 32, 32}, 1.0 / 32);
+  Bodies<3> b(g, {sphere(0.3, 24, 48)}, 0);
+  Placement p;
+  p.position = {0.5, 0.5, 0.5};
+  b.place(0, {p});
+  // The UV mesh itself holds 0.6 % less than the sphere; 2 % covers both.
+  const double exact = 4.0 / 3.0 * M_PI * 0.027;
+  EXPECT_NEAR(integral(b, g, 0), exact, 0.02 * exact);
+  EXPECT_NEAR(integral(b, g, 2), exact, 0.02 * exact);
+}
+
+// An open polyline (a fin as a sheet) is two cells thick however thin it was given.
+TEST(IbBody, ASheetIsAtLeastTwoCellsThick) {
+  const Grid<2> g({64, 64}, 1.0 / 64);
+  Bodies<2> b(g, {Shape::of(2, {{-0.2, 0, 0}, {0.2, 0, 0}}, {{0, 1, 0}})}, 0);
+  Placement p;
+  p.position = {0.5, 0.5, 0};
+  b.place(0, {p});
+  // Length x 2 h plus the two half-disc ends.
+  const double t = 2 * g.h, exact = 0.4 * t + M_PI * t * t / 4;
+  EXPECT_NEAR(integral(b, g, 0), exact, 0.05 * exact);
+}
+
+// The immersion sets a rigid body's velocity where it is solid: u_s = v + omega x r.
+TEST(IbBody, TheImmersionImposesTheRigidVelocity) {
+  const Grid<2> g({48, 48}, 1.0 / 48);
+  Bodies<2> b(g, {circle(0.2, 128)}, 0);
+  Placement p;
+  p.position = {0.5, 0.5, 0};
+  p.velocity = {0.3, -0.1, 0};
+  p.angular_velocity = {0, 0, 2};
+  b.place(0, {p});
+  EXPECT_GT(b.max_speed(), 0.3);
+  Staggered<2> u(g);
+  b.apply(u, 1.0);
+  int solid = 0;
+  for_each_cell(g, [&](const Cell<2>& c, std::size_t k) {
+    if (b.fractions()[0][k] < 1) return;
+    ++solid;
+    const double y = (c[1] + 0.5) * g.h;
+    EXPECT_NEAR(u.u[0][k], 0.3 - 2 * (y - 0.5), 1e-12);
+  });
+  EXPECT_GT(solid, 200);  // pi (R - h)^2 / h^2 = 231 faces are wholly inside
+}

@@ -1,0 +1,198 @@
+// The ib backend through the plugin contract (plugins/ib/ib.cpp): loads of bodies at rest and
+// accelerated, trial steps repeated, checkpoint and restart bit for bit, the fields files.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "fish/backend/loader.hpp"
+#include "fish/post/image_data.hpp"
+
+namespace fs = std::filesystem;
+using fish::backend::ModelDescription;
+
+namespace {
+
+const fish::backend::Plugin& ib_plugin() {
+  static const fish::backend::Registry registry = fish::backend::Registry::discover(fish::backend::plugin_search_path({}));
+  return registry.get("ib");
+}
+
+// A neutrally buoyant circle of radius r (2D, n sides) or a UV sphere (3D).
+ModelDescription ball(int dimension, double r, double rho = 1000, double nu = 1e-6) {
+  ModelDescription d;
+  d.dimension = dimension;
+  d.fluid_density = rho;
+  d.fluid_viscosity = nu;
+  ModelDescription::Body b;
+  b.name = "ball";
+  if (dimension == 2) {
+    const int n = 128;
+    for (int i = 0; i < n; ++i) {
+      b.vertices.insert(b.vertices.end(), {r * std::cos(2 * M_PI * i / n), r * std::sin(2 * M_PI * i / n), 0});
+      b.elements.insert(b.elements.end(), {i, (i + 1) % n});
+    }
+    b.mass = rho * M_PI * r * r;
+    b.inertia[0] = b.inertia[4] = b.mass * r * r / 4, b.inertia[8] = b.mass * r * r / 2;
+  } else {
+    const int rings = 12, segments = 24;
+    b.vertices.insert(b.vertices.end(), {0, 0, r});
+    for (int i = 1; i < rings; ++i)
+      for (int j = 0; j < segments; ++j) {
+        const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
+        b.vertices.insert(b.vertices.end(), {r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th)});
+      }
+    b.vertices.insert(b.vertices.end(), {0, 0, -r});
+    const auto at = [&](int i, int j) { return static_cast<int64_t>(1 + (i - 1) * segments + (j % segments)); };
+    const int64_t south = static_cast<int64_t>(b.vertices.size() / 3 - 1);
+    for (int j = 0; j < segments; ++j) b.elements.insert(b.elements.end(), {0, at(1, j), at(1, j + 1)});
+    for (int i = 1; i + 1 < rings; ++i)
+      for (int j = 0; j < segments; ++j) {
+        b.elements.insert(b.elements.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+        b.elements.insert(b.elements.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+    for (int j = 0; j < segments; ++j) b.elements.insert(b.elements.end(), {at(rings - 1, j), south, at(rings - 1, j + 1)});
+    b.mass = rho * 4.0 / 3.0 * M_PI * r * r * r;
+    b.inertia[0] = b.inertia[4] = b.inertia[8] = 0.4 * b.mass * r * r;
+  }
+  d.bodies.push_back(b);
+  return d;
+}
+
+fish_body_motion at(double x, double y, double z, double vx = 0, double vy = 0) {
+  fish_body_motion m{};
+  m.position[0] = x, m.position[1] = y, m.position[2] = z;
+  m.orientation[0] = 1;
+  m.linear_velocity[0] = vx, m.linear_velocity[1] = vy;
+  return m;
+}
+
+nlohmann::json config(int n, double h, nlohmann::json extra = nlohmann::json::object()) {
+  nlohmann::json c = {{"cells", {n, n}}, {"cell_size", h}, {"boundaries", {{"x", {"slip", "slip"}}, {"y", {"slip", "slip"}}}}};
+  c.update(extra);
+  return c;
+}
+
+std::string bytes(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+}  // namespace
+
+TEST(IbBackend, ABodyAtRestInStillWaterFeelsNothing) {
+  fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
+  std::vector<fish_wrench> loads;
+  ib.solve(0, 0, {at(0.5, 0.5, 0)}, loads);
+  ib.accept();
+  for (int s = 0; s < 3; ++s) {
+    ib.solve(0.01 * s, 0.01, {at(0.5, 0.5, 0)}, loads);
+    ib.accept();
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(loads[0].force[i], 0.0);
+      EXPECT_EQ(loads[0].moment[i], 0.0);
+    }
+  }
+}
+
+// A cylinder accelerated from rest in (nearly) inviscid fluid feels its added mass,
+// F = -rho pi R^2 a (potential flow, Lamb, Hydrodynamics sec. 72; the slip walls 8 R away add
+// about 1 %). The immersion's smoothing makes the body act a little larger (zeroth-order BDIM:
+// first order in h): measured F / (rho pi R^2 a) = 1.21 at R = 8 h and 1.11 at R = 16 h. The
+// test asks for the error to fall by at least 1.6 under refinement and stay below 25 %.
+TEST(IbBackend, AnAcceleratedCylinderFeelsItsAddedMass) {
+  const double R = 0.05, a = 1, rho = 1000;
+  std::vector<double> error;
+  for (int n : {128, 256}) {
+    fish::backend::Instance ib(ib_plugin(), config(n, 0.8 / n), ball(2, R, rho));
+    std::vector<fish_wrench> loads;
+    ib.solve(0, 0, {at(0.4, 0.4, 0)}, loads);
+    ib.accept();
+    const double dt = 0.002;
+    for (int s = 1; s <= 5; ++s) {
+      const double t = s * dt;
+      ib.solve(t - dt, dt, {at(0.4 + 0.5 * a * t * t, 0.4, 0, a * t)}, loads);
+      ib.accept();
+    }
+    const double ratio = -loads[0].force[0] / (rho * M_PI * R * R * a);
+    std::printf("R / h = %d: F / (rho pi R^2 a) = %.4f\n", static_cast<int>(R * n / 0.8), ratio);
+    EXPECT_GT(ratio, 1.0);
+    EXPECT_LT(ratio, 1.25);
+    EXPECT_NEAR(loads[0].force[1], 0, 1e-6 * std::abs(loads[0].force[0]));
+    error.push_back(ratio - 1);
+  }
+  EXPECT_GT(error[0] / error[1], 1.6);
+}
+
+// Checkpoint after some steps, restore into a fresh instance, step both: the same loads and the
+// same field bytes (a 2D cylinder in a channel with an inlet and an outlet, and a 3D sphere).
+TEST(IbBackend, ARestartIsBitForBit) {
+  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_restart";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "a"), fs::create_directories(dir / "b");
+  for (int dimension : {2, 3}) {
+    nlohmann::json c = dimension == 2 ? nlohmann::json{{"cells", {48, 24}}, {"cell_size", 1.0 / 24}, {"current", {1, 0, 0}},
+                                                       {"boundaries", {{"x", {"inlet", "outlet"}}, {"y", {"wall", "wall"}}}}}
+                                      : nlohmann::json{{"cells", {24, 16, 16}}, {"cell_size", 1.0 / 16}, {"current", {1, 0, 0}}};
+    const ModelDescription d = ball(dimension, 0.2, 1000, 1e-3);
+    fish::backend::Instance a(ib_plugin(), c, d), b(ib_plugin(), c, d);
+    std::vector<fish_wrench> la, lb;
+    const auto motion = [](double t) { return at(0.5 + 0.1 * t, 0.5, 0.5, 0.1, 0.05 * std::cos(t)); };
+    a.solve(0, 0, {motion(0)}, la);
+    a.accept();
+    for (int s = 0; s < 4; ++s) {
+      a.solve(0.02 * s, 0.02, {motion(0.02 * (s + 1))}, la);
+      a.accept();
+    }
+    a.save(dir / "checkpoint");
+    b.load(dir / "checkpoint");
+    for (int s = 4; s < 7; ++s) {
+      a.solve(0.02 * s, 0.02, {motion(0.02 * (s + 1))}, la);
+      // A trial repeated (implicit coupling) gives the same loads.
+      std::vector<fish_wrench> again;
+      a.solve(0.02 * s, 0.02, {motion(0.02 * (s + 1))}, again);
+      b.solve(0.02 * s, 0.02, {motion(0.02 * (s + 1))}, lb);
+      a.accept(), b.accept();
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(la[0].force[i], lb[0].force[i]) << dimension << "D step " << s;
+        EXPECT_EQ(la[0].moment[i], lb[0].moment[i]);
+        EXPECT_EQ(la[0].force[i], again[0].force[i]);
+      }
+    }
+    EXPECT_NE(la[0].force[0], 0.0);
+    a.write_fields(dir / "a", 7), b.write_fields(dir / "b", 7);
+    EXPECT_EQ(bytes(dir / "a" / "ib_000007.vti"), bytes(dir / "b" / "ib_000007.vti")) << dimension << "D";
+    // The fields read back: the mask is 1 at the body's centre and 0 far from it; 3D has Q.
+    const auto fields = fish::post::read_vti(dir / "a" / "ib_000007.vti");
+    for (const char* name : {"velocity", "pressure", "vorticity", "mask"}) EXPECT_TRUE(fields.count(name)) << name;
+    EXPECT_EQ(fields.count("q_criterion"), dimension == 3 ? 1u : 0u);
+    const auto& mask = fields.at("mask");
+    const auto sample = [&](double x, double y, double z) {
+      const int i = static_cast<int>(std::lround((x - mask.origin[0]) / mask.spacing[0]));
+      const int j = static_cast<int>(std::lround((y - mask.origin[1]) / mask.spacing[1]));
+      const int k = dimension == 3 ? static_cast<int>(std::lround((z - mask.origin[2]) / mask.spacing[2])) : 0;
+      return mask.values[static_cast<std::size_t>(i + mask.size[0] * (j + mask.size[1] * k))];
+    };
+    EXPECT_EQ(sample(0.514, 0.5, 0.5), 1.0);
+    EXPECT_EQ(sample(1.5, 0.1, 0.1), 0.0);
+  }
+  // A checkpoint of another grid is refused.
+  fish::backend::Instance other(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
+  EXPECT_THROW(other.load(dir / "checkpoint"), fish::backend::BackendError);
+  fs::remove_all(dir);
+}
+
+TEST(IbBackend, ABadGridIsRefusedWithItsReason) {
+  try {
+    fish::backend::Instance ib(ib_plugin(), {{"cells", {16, 16, 16}}, {"cell_size", 0.1}}, ball(2, 0.2));
+    FAIL() << "accepted three counts for a 2D case";
+  } catch (const fish::backend::BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("cells: 3 counts for a 2D case"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(fish::backend::Instance(ib_plugin(), {{"cells", {16, 16}}, {"cell_size", 0.1}, {"boundaries", {{"x", {"periodic", "wall"}}}}}, ball(2, 0.2)),
+               fish::backend::BackendError);
+}

@@ -1,0 +1,112 @@
+// Validation checker (make validate): reads a finished run folder and checks quantities of its
+// series (and last field frame) against reference intervals, one line each, and writes them as
+// JSON entries for scripts/validation-report.
+//
+//   ib_check RUN CASE SOURCE OUT.json CHECK...
+//   CHECK := KIND COLUMN SCALE FROM LOW HIGH QUANTITY
+//     mean       time mean of SCALE x COLUMN over t >= FROM
+//     max, min   largest, smallest of SCALE x COLUMN over t >= FROM
+//     amplitude  (max - min) / 2 of SCALE x COLUMN over t >= FROM
+//     strouhal   SCALE x the frequency of COLUMN's oscillation over t >= FROM (mean upward
+//                crossings of its mean, interpolated; SCALE = D / U gives St)
+//     pdiff      SCALE x (p(a) - p(b)) in the last field frame, COLUMN = "xa,ya;xb,yb"
+//                (bilinear between cell centres)
+//     final      SCALE x COLUMN at the last row
+// The reference's source is the SOURCE argument (the case file names it in full).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fish/post/image_data.hpp"
+#include "fish/post/series.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double frequency(const std::vector<double>& t, const std::vector<double>& y, double from) {
+  std::vector<double> tt, yy;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= from) tt.push_back(t[i]), yy.push_back(y[i]);
+  if (tt.size() < 3) return NAN;
+  const double mean = fish::post::time_mean(tt, yy, tt.front(), tt.back());
+  std::vector<double> up;
+  for (std::size_t i = 1; i < tt.size(); ++i)
+    if (yy[i - 1] < mean && yy[i] >= mean) up.push_back(tt[i - 1] + (mean - yy[i - 1]) / (yy[i] - yy[i - 1]) * (tt[i] - tt[i - 1]));
+  if (up.size() < 2) return NAN;
+  return static_cast<double>(up.size() - 1) / (up.back() - up.front());
+}
+
+double pressure_at(const fish::post::Field& p, double x, double y) {
+  const double s = (x - p.origin[0]) / p.spacing[0], r = (y - p.origin[1]) / p.spacing[1];
+  const int i = std::clamp(static_cast<int>(std::floor(s)), 0, p.size[0] - 2), j = std::clamp(static_cast<int>(std::floor(r)), 0, p.size[1] - 2);
+  const double a = s - i, b = r - j;
+  const auto at = [&](int ii, int jj) { return p.values[static_cast<std::size_t>(ii + p.size[0] * jj)]; };
+  return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) + a * b * at(i + 1, j + 1);
+}
+
+fs::path last_frame(const fs::path& run) {
+  fs::path best;
+  for (const auto& e : fs::directory_iterator(run / "fields"))
+    if (e.path().extension() == ".vti" && (best.empty() || e.path().filename() > best.filename())) best = e.path();
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 5 || (argc - 5) % 7 != 0) {
+    std::fprintf(stderr, "usage: ib_check RUN CASE SOURCE OUT.json [KIND COLUMN SCALE FROM LOW HIGH QUANTITY]...\n");
+    return 2;
+  }
+  const fs::path run = argv[1];
+  const std::string name = argv[2], source = argv[3];
+  try {
+    const fish::post::Series series = fish::post::read_series(run / "series.csv");
+    const std::vector<double>& t = series.time();
+    nlohmann::json out = nlohmann::json::array();
+    int failed = 0;
+    for (int a = 5; a < argc; a += 7) {
+      const std::string kind = argv[a], column = argv[a + 1], quantity = argv[a + 6];
+      const double scale = std::atof(argv[a + 2]), from = std::atof(argv[a + 3]), low = std::atof(argv[a + 4]), high = std::atof(argv[a + 5]);
+      double value = NAN;
+      if (kind == "pdiff") {
+        double xa, ya, xb, yb;
+        if (std::sscanf(column.c_str(), "%lf,%lf;%lf,%lf", &xa, &ya, &xb, &yb) != 4) throw std::invalid_argument("pdiff points: " + column);
+        const auto frame = last_frame(run);
+        const auto fields = fish::post::read_vti(frame);
+        const auto& p = fields.at("pressure");
+        value = scale * (pressure_at(p, xa, ya) - pressure_at(p, xb, yb));
+      } else {
+        std::vector<double> y = series.column(column);
+        for (double& v : y) v *= scale;
+        if (kind == "mean") value = fish::post::time_mean(t, y, std::max(from, t.front()), t.back());
+        else if (kind == "max") value = fish::post::range_over(t, y, std::max(from, t.front()), t.back()).second;
+        else if (kind == "min") value = fish::post::range_over(t, y, std::max(from, t.front()), t.back()).first;
+        else if (kind == "amplitude") {
+          const auto r = fish::post::range_over(t, y, std::max(from, t.front()), t.back());
+          value = 0.5 * (r.second - r.first);
+        } else if (kind == "strouhal") value = scale * frequency(t, series.column(column), from);
+        else if (kind == "final") value = y.back();
+        else throw std::invalid_argument("unknown check kind " + kind);
+      }
+      const bool pass = std::isfinite(value) && value >= low && value <= high;
+      failed += !pass;
+      std::printf("%s: %s = %.5g, reference [%.5g, %.5g] (%s): %s\n", name.c_str(), quantity.c_str(), value, low, high, source.c_str(), pass ? "pass" : "FAIL");
+      out.push_back({{"case", name}, {"quantity", quantity}, {"value", std::isfinite(value) ? nlohmann::json(value) : nlohmann::json()},
+                     {"low", low}, {"high", high}, {"source", source}, {"pass", pass}});
+    }
+    std::ofstream(argv[4]) << out.dump(1) << "\n";
+    return failed ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ib_check: %s\n", e.what());
+    return 2;
+  }
+}
