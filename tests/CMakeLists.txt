@@ -78,7 +78,46 @@ endforeach()
 add_executable(ib_cavity validate/ib_cavity.cpp)
 target_link_libraries(ib_cavity PRIVATE fishkit_ib_core nlohmann_json::nlohmann_json)
 add_test(NAME validate.ib.cavity_re100 COMMAND ib_cavity 100 64 0.02 ${CMAKE_BINARY_DIR}/validation/ib_cavity_re100.json)
-set_tests_properties(validate.ib.cavity_re100 PROPERTIES LABELS validate)
+add_test(NAME validate.ib.cavity_re1000 COMMAND ib_cavity 1000 128 0.02 ${CMAKE_BINARY_DIR}/validation/ib_cavity_re1000.json)
+set_tests_properties(validate.ib.cavity_re100 validate.ib.cavity_re1000 PROPERTIES LABELS validate)
+
+# The ib cases run through fishrun (tests/validate/ib/<name>.yaml, the references in each file's
+# header), checked by ib_check: KIND COLUMN SCALE FROM LOW HIGH QUANTITY per check.
+add_executable(ib_check validate/ib_check.cpp)
+target_link_libraries(ib_check PRIVATE fishkit_post nlohmann_json::nlohmann_json)
+function(fishkit_ib_validation name source)
+  cmake_parse_arguments(V "" "AFTER" "" ${ARGN})
+  add_test(NAME validate.ib.${name} COMMAND ${PROJECT_SOURCE_DIR}/scripts/ib-validation $<TARGET_FILE:fishrun> $<TARGET_FILE:ib_check>
+    ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/${name}.yaml ${CMAKE_BINARY_DIR}/validation/runs/${name}
+    ${CMAKE_BINARY_DIR}/validation/ib_${name}.json ${name} ${source} ${V_UNPARSED_ARGUMENTS})
+  set_tests_properties(validate.ib.${name} PROPERTIES LABELS validate)
+  if(V_AFTER)
+    set_tests_properties(validate.ib.${name} PROPERTIES DEPENDS validate.ib.${V_AFTER})
+  endif()
+endfunction()
+set(vruns ${CMAKE_BINARY_DIR}/validation/runs)
+fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
+  mean cylinder.Fx 500 4 5.57 5.59 c_D
+  mean cylinder.Fy 500 4 0.0104 0.0110 c_L
+  pdiff "0.15,0.2;0.25,0.2" 1 0 0.1172 0.1176 delta_p)
+fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4"
+  max cylinder.Fx 20 10 3.22 3.24 c_D_max
+  max cylinder.Fy 20 10 0.99 1.01 c_L_max
+  strouhal cylinder.Fy 0.1 10 0.295 0.305 St)
+fishkit_ib_validation(cylinder-re100 "Williamson-1996;Park-Kwon-Choi-1998;Henderson-1995"
+  strouhal cylinder.Fy 1 150 0.160 0.170 St
+  mean cylinder.Fx 2 150 1.30 1.40 C_D)
+fishkit_ib_validation(cylinder-re40-fixed "Tritton-1959;Dennis-Chang-1970;Fornberg-1980"
+  mean cylinder.Fx 2 15 1.48 1.62 C_D)
+fishkit_ib_validation(cylinder-re40-towed "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed
+  ratio "cylinder.Fx;${vruns}/cylinder-re40-fixed;cylinder.Fx" 1 15 0.97 1.03 drag_over_fixed)
+fishkit_ib_validation(cylinder-re40-following "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed
+  ratio "cylinder.Fx;${vruns}/cylinder-re40-fixed;cylinder.Fx" 1 15 0.97 1.03 drag_over_fixed)
+fishkit_ib_validation(oscillating-cylinder "Duetsch-Durst-Becker-Lienhart-1998"
+  morison_drag "cylinder.Fx;ref.vx;1" 1 5 1.99 2.19 C_d
+  morison_inertia "cylinder.Fx;ref.vx;1" 1 5 1.38 1.52 C_i)
+fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1;Fornberg-1988"
+  mean sphere.Fx 2.546479089 25 1.05 1.13 C_D)
 
 # Man pages: mandoc -T lint reports nothing.
 find_program(MANDOC mandoc REQUIRED)

@@ -90,7 +90,7 @@ Shape Shape::of(int dimension, std::vector<Vec> vertices, std::vector<std::array
 template <int D>
 Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness)
     : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), boxes_(shapes_.size()), at_(shapes_.size()),
-      surfaces_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()) {
+      surfaces_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0) {
   for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), us_[d].assign(g.size, 0.0), owner_[d].assign(g.size, -1);
   for (const Shape& s : shapes_)
     if (s.dimension != D) throw std::invalid_argument("a body's surface is " + std::to_string(s.dimension) + "D on a " + std::to_string(D) + "D grid");
@@ -104,6 +104,7 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   const bool open = !shape.closed;
   const double half = open ? 0.5 * std::max(thickness_, 2 * h) : 0.0;
   const std::size_t nv = shape.vertices.size();
+  radius_[b] = 0;
   // Vertices and their velocities, in grid coordinates (x - offset).
   std::vector<Vec> x(nv), v(nv);
   for (std::size_t i = 0; i < nv; ++i) {
@@ -116,7 +117,9 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     }
     v[i] = p.vertex_velocities ? Vec{p.vertex_velocities[3 * i], p.vertex_velocities[3 * i + 1], p.vertex_velocities[3 * i + 2]}
                                : add(p.velocity, cross(p.angular_velocity, sub(e, p.position)));
-    max_speed_ = std::max(max_speed_, std::sqrt(dot(v[i], v[i])));
+    if (p.vertex_velocities) max_speed_ = std::max(max_speed_, std::sqrt(dot(v[i], v[i])));
+    const Vec r = sub(e, p.position);
+    radius_[b] = std::max(radius_[b], std::sqrt(dot(r, r)));
     e[0] -= offset;
     x[i] = e;
   }
@@ -129,7 +132,9 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     box.n.fill(0);
     return;
   }
-  const double margin = eps + half + 2 * h;
+  // Distances are needed where a face's phi (the mean of two centres' phi, which differ by at
+  // most h) can be within eps of the surface.
+  const double margin = eps + half + h;
   std::array<double, D> lo, hi;
   lo.fill(HUGE_VAL), hi.fill(-HUGE_VAL);
   for (const Vec& q : x)
@@ -252,11 +257,23 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
     for (std::size_t k : touched_[d]) chi_[d][k] = 0, us_[d][k] = 0, owner_[d][k] = -1;
     touched_[d].clear();
   }
+  const std::vector<Placement> previous = at_;
+  const double previous_offset = offset_;
+  const bool placed = placed_;
   at_ = at;
   offset_ = offset;
   max_speed_ = 0;
+  placed_ = true;
   for (std::size_t b = 0; b < shapes_.size(); ++b) {
-    rasterise(b, offset, at[b]);
+    // A rigid body whose pose has not changed (a fixed one) keeps its distances.
+    const Placement& was = previous[b];
+    const bool same = !at[b].vertices && placed && offset == previous_offset && was.position == at[b].position && was.rotation == at[b].rotation;
+    if (!same) rasterise(b, offset, at[b]);
+    if (!at[b].vertex_velocities) {  // rigid: |v| + |omega| r_max
+      const Vec& v = at[b].velocity;
+      const Vec& w = at[b].angular_velocity;
+      max_speed_ = std::max(max_speed_, std::sqrt(dot(v, v)) + std::sqrt(dot(w, w)) * radius_[b]);
+    }
     const Box& box = boxes_[b];
     const Placement& p = at[b];
     for (int d = 0; d < D; ++d) {

@@ -125,6 +125,8 @@ class Bodies {
   std::vector<Surface> surfaces_;
   std::vector<Exchange> exchange_;
   std::vector<Occupied> occupied_;
+  std::vector<double> radius_;  // the farthest vertex from the body origin
+  bool placed_ = false;
   double max_speed_ = 0;
 };
 

@@ -10,7 +10,7 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
   Grid<D> level = g;
   while (true) {
     levels_.push_back({level, std::vector<double>(level.size, 0.0), std::vector<double>(level.size, 0.0),
-                       std::vector<double>(level.size, 0.0)});
+                       std::vector<double>(level.size, 0.0), shell(level)});
     bool halves = true;
     for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
     if (!halves) break;
@@ -20,12 +20,12 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
   }
 }
 
+// One ghost layer is enough for the operator and the prolongation. A ghost takes the sample
+// each of its outside coordinates maps to: wrapped on periodic axes, mirrored (zero gradient) on
+// the others; corners too. The (ghost, source) pairs of each level are listed once.
 template <int D>
-void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
-  // One ghost layer is enough for the operator and the prolongation. A ghost takes the sample
-  // each of its outside coordinates maps to: wrapped on periodic axes, mirrored (zero gradient)
-  // on the others; corners too. Only the shell is visited: along axis 0 an interior row jumps
-  // from its first ghost to its last.
+std::vector<std::pair<std::size_t, std::size_t>> Multigrid<D>::shell(const Grid<D>& g) const {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
   Cell<D> c;
   for (int d = 0; d < D; ++d) c[d] = -1;
   while (true) {
@@ -36,8 +36,8 @@ void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
       if (src[d] < 0) src[d] = periodic_[d] ? g.n[d] - 1 : 0;
       else if (src[d] >= g.n[d]) src[d] = periodic_[d] ? 0 : g.n[d] - 1;
     }
-    if (src != c) f[g.at(c)] = f[g.at(src)];
-    // Next cell of the shell.
+    if (src != c) pairs.emplace_back(g.at(c), g.at(src));
+    // Next cell of the shell: along axis 0 an interior row jumps from its first ghost to its last.
     if (!outside_rest && c[0] == -1) c[0] = g.n[0];
     else ++c[0];
     int d = 0;
@@ -47,6 +47,17 @@ void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
     }
     if (d == D) break;
   }
+  return pairs;
+}
+
+template <int D>
+void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
+  for (const Level& l : levels_)
+    if (l.g.size == g.size && l.g.n == g.n) {
+      for (const auto& [ghost, source] : l.shell) f[ghost] = f[source];
+      return;
+    }
+  for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
 }
 
 // Red-black Gauss-Seidel: within a colour every update reads only the other colour, so the rows
@@ -152,34 +163,62 @@ void Multigrid<D>::vcycle(std::size_t k) {
   Level& coarse = levels_[k + 1];
   std::fill(coarse.p.begin(), coarse.p.end(), 0.0);
   const double share = 1.0 / (1 << D);
+  // The children of a coarse cell: offsets from the first child's index.
+  std::array<std::ptrdiff_t, 1 << D> children;
+  for (int child = 0; child < (1 << D); ++child) {
+    children[child] = 0;
+    for (int d = 0; d < D; ++d) children[child] += ((child >> d) & 1) * fine.g.stride[d];
+  }
   parallel_cells(coarse.g, [&](const Cell<D>& c, std::size_t kc) {
+    Cell<D> f;
+    for (int d = 0; d < D; ++d) f[d] = 2 * c[d];
+    const std::size_t first = fine.g.at(f);
     double sum = 0;
-    for (int child = 0; child < (1 << D); ++child) {
-      Cell<D> f;
-      for (int d = 0; d < D; ++d) f[d] = 2 * c[d] + ((child >> d) & 1);
-      sum += fine.r[fine.g.at(f)];
-    }
+    for (int child = 0; child < (1 << D); ++child) sum += fine.r[first + children[child]];
     coarse.b[kc] = sum * share;
   });
   vcycle(k + 1);
   fill_ghosts(coarse.g, coarse.p);
-  // Linear prolongation: weights 3/4 (the parent) and 1/4 (its neighbour towards the child) per axis.
-  parallel_cells(fine.g, [&](const Cell<D>& f, std::size_t kf) {
-    Cell<D> parent, toward;
-    for (int d = 0; d < D; ++d) parent[d] = f[d] >> 1, toward[d] = (f[d] & 1) ? 1 : -1;
-    double value = 0;
+  // Linear prolongation: weights 3/4 (the parent) and 1/4 (its neighbour towards the child) per
+  // axis, so 27/64, 9/64, 3/64, 1/64 in 3D by how many axes a corner is shifted along.
+  std::array<double, 1 << D> weight;
+  for (int corner = 0; corner < (1 << D); ++corner) {
+    weight[corner] = 1;
+    for (int d = 0; d < D; ++d) weight[corner] *= ((corner >> d) & 1) ? 0.25 : 0.75;
+  }
+  // Per parity of the fine cell (which side of its parent it lies on, per axis): the corners'
+  // offsets from the parent's index.
+  std::array<std::array<std::ptrdiff_t, 1 << D>, 1 << D> offsets;
+  for (int parity = 0; parity < (1 << D); ++parity)
     for (int corner = 0; corner < (1 << D); ++corner) {
-      Cell<D> c = parent;
-      double w = 1;
-      for (int d = 0; d < D; ++d) {
-        const bool shifted = (corner >> d) & 1;
-        if (shifted) c[d] += toward[d];
-        w *= shifted ? 0.25 : 0.75;
-      }
-      value += w * coarse.p[coarse.g.at(c)];
+      offsets[parity][corner] = 0;
+      for (int d = 0; d < D; ++d)
+        if ((corner >> d) & 1) offsets[parity][corner] += (((parity >> d) & 1) ? 1 : -1) * coarse.g.stride[d];
     }
-    fine.p[kf] += value;
-  });
+  const double* cp = coarse.p.data();
+  double* fp = fine.p.data();
+  const auto row = [&](int j, int k) {
+    Cell<D> f{}, parent{};
+    f[1] = j, parent[1] = j >> 1;
+    if constexpr (D == 3) f[2] = k, parent[2] = k >> 1;
+    const int high = ((j & 1) << 1) | (D == 3 ? (k & 1) << 2 : 0);
+    const std::size_t first = fine.g.at(f), base = coarse.g.at(parent);
+    for (int i = 0; i < fine.g.n[0]; ++i) {
+      const auto& off = offsets[high | (i & 1)];
+      const double* c = cp + base + (i >> 1);
+      double value = 0;
+      for (int corner = 0; corner < (1 << D); ++corner) value += weight[corner] * c[off[corner]];
+      fp[first + i] += value;
+    }
+  };
+  if constexpr (D == 2) {
+#pragma omp parallel for schedule(static) if (fine.g.cells() >= 16384)
+    for (int j = 0; j < fine.g.n[1]; ++j) row(j, 0);
+  } else {
+#pragma omp parallel for schedule(static) if (fine.g.cells() >= 16384)
+    for (int k = 0; k < fine.g.n[2]; ++k)
+      for (int j = 0; j < fine.g.n[1]; ++j) row(j, k);
+  }
   smooth(fine, 2);
 }
 

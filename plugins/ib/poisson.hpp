@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "grid.hpp"
@@ -31,7 +32,9 @@ class Multigrid {
   struct Level {
     Grid<D> g;
     std::vector<double> p, b, r;
+    std::vector<std::pair<std::size_t, std::size_t>> shell;  // (ghost, its source)
   };
+  std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
   void compute_residual(Level& l) const;
   void vcycle(std::size_t k);

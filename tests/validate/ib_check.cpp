@@ -12,6 +12,11 @@
 //     pdiff      SCALE x (p(a) - p(b)) in the last field frame, COLUMN = "xa,ya;xb,yb"
 //                (bilinear between cell centres)
 //     final      SCALE x COLUMN at the last row
+//     ratio      the time mean of COLUMN over t >= FROM over that of another run's column,
+//                COLUMN = "COLUMN;OTHER_RUN;OTHER_COLUMN" (SCALE ignored)
+//     morison_drag, morison_inertia
+//                the least-squares fit F = -(rho D / 2) C_d u|u| - rho (pi D^2 / 4) C_i du/dt over
+//                t >= FROM (Morison et al. 1950), COLUMN = "FORCE;VELOCITY;RHO", SCALE = D
 // The reference's source is the SOURCE argument (the case file names it in full).
 #include <algorithm>
 #include <cmath>
@@ -52,6 +57,26 @@ double pressure_at(const fish::post::Field& p, double x, double y) {
   return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) + a * b * at(i + 1, j + 1);
 }
 
+// Morison's two coefficients by least squares: F = a u|u| + b du/dt (du/dt by central
+// differences of the samples), C_d = -2 a / (rho D), C_i = -b / (rho pi D^2 / 4).
+double morison(const fish::post::Series& s, const std::string& spec, double D, double from, bool drag) {
+  const auto first = spec.find(';'), second = spec.find(';', first + 1);
+  if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("morison: COLUMN is FORCE;VELOCITY;RHO");
+  const std::vector<double>& f = s.column(spec.substr(0, first));
+  const std::vector<double>& u = s.column(spec.substr(first + 1, second - first - 1));
+  const double rho = std::atof(spec.substr(second + 1).c_str());
+  const std::vector<double>& t = s.time();
+  double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0;
+  for (std::size_t i = 1; i + 1 < t.size(); ++i) {
+    if (t[i] < from) continue;
+    const double x1 = u[i] * std::abs(u[i]), x2 = (u[i + 1] - u[i - 1]) / (t[i + 1] - t[i - 1]);
+    s11 += x1 * x1, s12 += x1 * x2, s22 += x2 * x2, r1 += x1 * f[i], r2 += x2 * f[i];
+  }
+  const double det = s11 * s22 - s12 * s12;
+  const double a = (r1 * s22 - r2 * s12) / det, b = (s11 * r2 - s12 * r1) / det;
+  return drag ? -2 * a / (rho * D) : -b / (rho * M_PI * D * D / 4);
+}
+
 fs::path last_frame(const fs::path& run) {
   fs::path best;
   for (const auto& e : fs::directory_iterator(run / "fields"))
@@ -84,6 +109,16 @@ int main(int argc, char** argv) {
         const auto fields = fish::post::read_vti(frame);
         const auto& p = fields.at("pressure");
         value = scale * (pressure_at(p, xa, ya) - pressure_at(p, xb, yb));
+      } else if (kind == "ratio") {
+        const auto first = column.find(';'), second = column.find(';', first + 1);
+        if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("ratio: COLUMN is COLUMN;OTHER_RUN;OTHER_COLUMN");
+        const fish::post::Series other = fish::post::read_series(fs::path(column.substr(first + 1, second - first - 1)) / "series.csv");
+        const auto mean = [&](const fish::post::Series& x, const std::string& c) {
+          return fish::post::time_mean(x.time(), x.column(c), std::max(from, x.time().front()), x.time().back());
+        };
+        value = mean(series, column.substr(0, first)) / mean(other, column.substr(second + 1));
+      } else if (kind.rfind("morison", 0) == 0) {
+        value = morison(series, column, scale, from, kind == "morison_drag");
       } else {
         std::vector<double> y = series.column(column);
         for (double& v : y) v *= scale;

@@ -1,0 +1,36 @@
+// The ib backend end to end (fishrun in-process: the multibody loop, the moving body's immersion,
+// the flow step, the series): issue 7's benchmarks, a 2D case of 512 x 256 cells and a 3D case of
+// 128 x 64 x 64, each with a body moving across a stream. Args: dimension, OpenMP threads, steps.
+// Reports ns per cell per step (the target: <= 150 per core) and steps per second.
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "fishrun_lib.hpp"
+
+namespace {
+
+void BM_IbEndToEnd(benchmark::State& state) {
+  const long dimension = state.range(0), threads = state.range(1), steps = state.range(2);
+  const double cells = dimension == 2 ? 512.0 * 256 : 128.0 * 64 * 64;
+  const auto dir = std::filesystem::temp_directory_path() / ("ib_bench_" + std::to_string(::getpid()));
+  const std::vector<std::string> args = {std::string(FISHKIT_SOURCE_DIR) + "/bench/cases/ib-" + std::to_string(dimension) + "d.yaml",
+                                         "-q", "--force", "-o", dir.string(), "--steps", std::to_string(steps),
+                                         "-s", "backends.ib.threads=" + std::to_string(threads), "-s", "time.dt=0.001"};
+  for (auto _ : state) {
+    std::ostringstream out, err;
+    if (fish::apps::fishrun_main(args, out, err) != 0) state.SkipWithError(err.str().c_str());
+  }
+  state.counters["ns_per_cell_step"] =
+      benchmark::Counter(cells * static_cast<double>(steps) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["steps_per_second"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_IbEndToEnd)->Args({2, 1, 100})->Args({2, 2, 100})->Args({3, 1, 20})->Args({3, 2, 20})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

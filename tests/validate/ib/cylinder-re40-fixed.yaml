@@ -1,0 +1,25 @@
+# Validation (make validate): the Galilean check's fixed half. A cylinder at rest in a uniform
+# stream at Re = 40 (steady, two attached eddies); D = 1, U = 1, nu = 0.025; domain 36 x 16 D,
+# slip side walls, D / h = 16. Mean drag reference: 1.48-1.62 (Tritton, J. Fluid Mech. 6 (1959)
+# 547, measured 1.57 +- 0.05 read from his Fig. 7; Dennis & Chang, J. Fluid Mech. 42 (1970) 471:
+# 1.522; Fornberg, J. Fluid Mech. 98 (1980) 819: 1.498). Measured over t = 15-20.
+name: cylinder-re40-fixed
+dimension: 2
+fluid: {density: 1, viscosity: 0.025}
+time: {dt: 0.05, end: 20}
+bodies:
+  - name: cylinder
+    density: 1
+    shape: {ellipse: {length: 1, width: 1}, resolution: 256}
+reference:
+  body: cylinder
+  initial: {position: [10, 8, 0]}
+  dofs: {x: locked, y: locked, yaw: locked}
+backend: ib
+backends:
+  ib:
+    cells: [576, 256]
+    cell_size: 0.0625
+    current: [1, 0, 0]
+    boundaries: {x: [inlet, outlet], y: [slip, slip]}
+output: {series_every: 5, checkpoint_every: 0}

@@ -1,0 +1,27 @@
+# Validation (make validate): a cylinder oscillating in line in fluid at rest, Re = U_max D / nu
+# = 100, KC = U_max T / D = 5 (Duetsch, Durst, Becker & Lienhart, J. Fluid Mech. 360 (1998) 249):
+# x(t) = -A sin(2 pi f t), A = KC D / (2 pi), f = U_max / (KC D). Their Morison coefficients,
+# F = -(rho D / 2) C_d u|u| - rho (pi D^2 / 4) C_i du/dt, are C_d = 2.09 and C_i = 1.45 (their
+# computation; the Stokes-Wang small-KC theory gives C_i = 1 + 4 / sqrt(pi beta) = 1.50 at beta =
+# Re / KC = 20). Our intervals: +-5 %. D = 1, U_max = 1, nu = 0.01, rho = 1; domain 16 x 16 D,
+# slip walls, D / h = 24; periods 2-4 of 4 are fitted.
+name: oscillating-cylinder
+dimension: 2
+fluid: {density: 1, viscosity: 0.01}
+time: {dt: 0.02, end: 20}
+params: {A: "5 / (2 * pi)", w: "2 * pi / 5"}
+bodies:
+  - name: cylinder
+    density: 1
+    shape: {ellipse: {length: 1, width: 1}, resolution: 256}
+reference:
+  body: cylinder
+  initial: {position: [8, 8, 0]}
+  dofs: {x: {prescribed: {law: sine, amplitude: "-A", omega: w, offset: 8}}, y: locked, yaw: locked}
+backend: ib
+backends:
+  ib:
+    cells: [384, 384]
+    cell_size: 0.0416666666666666667
+    boundaries: {x: [slip, slip], y: [slip, slip]}
+output: {series_every: 2, checkpoint_every: 0}
