@@ -12,9 +12,10 @@ target_include_directories(unit_tests SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_compile_definitions(unit_tests PRIVATE
   FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FISHKIT_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
 add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_analytic fishkit_plugin_hydro fishkit_plugin_ib fishkit_plugin_abi_mismatch fishkit_plugin_probe fishkit_plugin_nan fishkit_plugin_optimum)
-gtest_discover_tests(unit_tests PROPERTIES LABELS unit WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# ctest runs two tests at once on two cores: one OpenMP thread each (the ib backend's loops).
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-set(golden_env FISHKIT_SOURCE=${PROJECT_SOURCE_DIR} FISHKIT_BUILD=${CMAKE_BINARY_DIR})
+set(golden_env FISHKIT_SOURCE=${PROJECT_SOURCE_DIR} FISHKIT_BUILD=${CMAKE_BINARY_DIR} OMP_NUM_THREADS=1)
 
 # Malformed cases: fishrun --check must exit 2 with the message stored beside each.
 file(GLOB bad_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad/*.yaml)
@@ -53,7 +54,7 @@ foreach(f ${example_cases})
   add_test(NAME example.${n}.check COMMAND fishrun --check -q ${f})
   set_tests_properties(example.${n}.check PROPERTIES LABELS golden)
   add_test(NAME example.${n}.run COMMAND fishrun -q ${f} -o ${CMAKE_CURRENT_BINARY_DIR}/example-runs/${n} --force --steps 200)
-  set_tests_properties(example.${n}.run PROPERTIES LABELS golden)
+  set_tests_properties(example.${n}.run PROPERTIES LABELS golden ENVIRONMENT OMP_NUM_THREADS=1)
   add_test(NAME example.${n}.hydro COMMAND fishrun -q ${f} --backend hydro -o ${CMAKE_CURRENT_BINARY_DIR}/example-runs/${n}-hydro --force --steps 200)
   set_tests_properties(example.${n}.hydro PROPERTIES LABELS golden FIXTURES_SETUP example.${n}.hydro)
   # fishpost on that run folder: the summary and a plot (fewer steps than a period: it says so).
@@ -99,28 +100,28 @@ set(vruns ${CMAKE_BINARY_DIR}/validation/runs)
 fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
   mean cylinder.Fx 500 4 5.57 5.59 c_D
   mean cylinder.Fy 500 4 0.0104 0.0110 c_L
-  pdiff "0.15,0.2;0.25,0.2" 1 0 0.1172 0.1176 delta_p)
+  psurface "0.15,0.2,-1,0|0.25,0.2,1,0" 1 0 0.1172 0.1176 delta_p)
 fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4"
   max cylinder.Fx 20 10 3.22 3.24 c_D_max
   max cylinder.Fy 20 10 0.99 1.01 c_L_max
   strouhal cylinder.Fy 0.1 10 0.295 0.305 St)
-fishkit_ib_validation(cylinder-re100 "Williamson-1996;Park-Kwon-Choi-1998;Henderson-1995"
+fishkit_ib_validation(cylinder-re100 "Williamson-1996,Park-Kwon-Choi-1998,Henderson-1995"
   strouhal cylinder.Fy 1 150 0.160 0.170 St
   mean cylinder.Fx 2 150 1.30 1.40 C_D)
-fishkit_ib_validation(cylinder-re40-fixed "Tritton-1959;Dennis-Chang-1970;Fornberg-1980"
+fishkit_ib_validation(cylinder-re40-fixed "Tritton-1959,Dennis-Chang-1970,Fornberg-1980"
   mean cylinder.Fx 2 15 1.48 1.62 C_D)
 fishkit_ib_validation(cylinder-re40-towed "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed
-  ratio "cylinder.Fx;${vruns}/cylinder-re40-fixed;cylinder.Fx" 1 15 0.97 1.03 drag_over_fixed)
+  ratio "cylinder.Fx|${vruns}/cylinder-re40-fixed|cylinder.Fx" 1 15 0.97 1.03 drag_over_fixed)
 fishkit_ib_validation(cylinder-re40-following "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed
-  ratio "cylinder.Fx;${vruns}/cylinder-re40-fixed;cylinder.Fx" 1 15 0.97 1.03 drag_over_fixed)
+  ratio "cylinder.Fx|${vruns}/cylinder-re40-fixed|cylinder.Fx" 1 15 0.97 1.03 drag_over_fixed)
 fishkit_ib_validation(oscillating-cylinder "Duetsch-Durst-Becker-Lienhart-1998"
-  morison_drag "cylinder.Fx;ref.vx;1" 1 5 1.99 2.19 C_d
-  morison_inertia "cylinder.Fx;ref.vx;1" 1 5 1.38 1.52 C_i)
-fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1;Fornberg-1988"
+  morison_drag "cylinder.Fx|ref.vx|1" 1 5 1.99 2.19 C_d
+  morison_inertia "cylinder.Fx|ref.vx|1" 1 5 1.38 1.52 C_i)
+fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1,Fornberg-1988"
   mean sphere.Fx 2.546479089 25 1.05 1.13 C_D)
 
 # Man pages: mandoc -T lint reports nothing.
 find_program(MANDOC mandoc REQUIRED)
-file(GLOB man_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/man/*.[15])
+file(GLOB man_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/man/*.[157])
 add_test(NAME man.lint COMMAND sh -c "out=$(${MANDOC} -T lint \"$@\" 2>&1); if [ -n \"$out\" ]; then echo \"$out\"; exit 1; fi; echo clean: $#" sh ${man_pages})
 set_tests_properties(man.lint PROPERTIES LABELS golden)

@@ -186,7 +186,7 @@ void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
 }
 
 template <int D>
-void Flow<D>::project(Staggered<D>& u, double dt) {
+void Flow<D>::solve_projection(Staggered<D>& u) {
   fill(u);
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h;
@@ -202,8 +202,13 @@ void Flow<D>::project(Staggered<D>& u, double dt) {
     const std::ptrdiff_t sd = g.stride[d];
     parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ud[k] -= (phi[k] - phi[k - sd]) * inv_h; });
   }
-  parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_[k] / dt; });
   fill(u);
+}
+
+template <int D>
+void Flow<D>::project(Staggered<D>& u, double dt) {
+  solve_projection(u);
+  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_[k] / dt; });
 }
 
 template <int D>
@@ -226,7 +231,8 @@ void Flow<D>::step(double dt, const Forcing& forcing) {
   rhs(u_, r_);
   for (int d = 0; d < D; ++d) axpy_all<D>(u_.u[d], dt, r_.u[d]);
   if (forcing) forcing(u_, 0.5);
-  project(u_, dt);
+  solve_projection(u_);
+  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_[k] / dt; });
   rhs(u_, r_);
   for (int d = 0; d < D; ++d) {
     double* x = u_.u[d].data();
@@ -236,7 +242,8 @@ void Flow<D>::step(double dt, const Forcing& forcing) {
     for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = 0.5 * (x0[k] + x[k] + dt * r[k]);
   }
   if (forcing) forcing(u_, 1.0);
-  project(u_, dt / 2);
+  solve_projection(u_);
+  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_[k] / dt; });
 }
 
 template <int D>

@@ -49,7 +49,11 @@ class Flow {
   const Grid<D>& grid() const { return grid_; }
   Staggered<D>& velocity() { return u_; }
   const Staggered<D>& velocity() const { return u_; }
-  const std::vector<double>& pressure() const { return p_.v; }  // kinematic, p / rho, m^2/s^2
+  // Kinematic pressure p / rho (m^2/s^2): after step(), the step's whole pressure impulse over dt,
+  // (phi_1 / 2 + phi_2) / dt (the predictor's potential enters the corrector halved). Taking the
+  // corrector's alone (2 phi_2 / dt, equal without bodies in a steady flow) mixes in the
+  // immersion's own correction near bodies: DFG 2D-1's delta p came out 20 % high that way.
+  const std::vector<double>& pressure() const { return p_.v; }
   // The grid's velocity along x (the frame's), constant over a step.
   void set_frame_velocity(double uf) { frame_velocity_ = uf; }
   double frame_velocity() const { return frame_velocity_; }
@@ -79,6 +83,7 @@ class Flow {
 
  private:
   void advance_outlets(double dt);
+  void solve_projection(Staggered<D>& u);  // u -= grad phi, phi_ the potential
 
   Grid<D> grid_;
   double nu_, tolerance_;

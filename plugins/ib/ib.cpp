@@ -129,7 +129,7 @@ class Instance final : public Solver {
         throw std::invalid_argument(std::string("boundaries.") + axes[d] + ": periodic at one end only (both ends or neither)");
     }
     const Grid<D> g(n, h, origin);
-    flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-8));
+    flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-6));
     for (int d = 0; d < D; ++d) std::fill(flow_->velocity().u[d].begin(), flow_->velocity().u[d].end(), current[static_cast<std::size_t>(d)]);
     std::vector<Shape> shapes;
     for (int k = 0; k < model->body_count; ++k) {

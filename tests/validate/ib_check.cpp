@@ -9,15 +9,18 @@
 //     amplitude  (max - min) / 2 of SCALE x COLUMN over t >= FROM
 //     strouhal   SCALE x the frequency of COLUMN's oscillation over t >= FROM (mean upward
 //                crossings of its mean, interpolated; SCALE = D / U gives St)
-//     pdiff      SCALE x (p(a) - p(b)) in the last field frame, COLUMN = "xa,ya;xb,yb"
-//                (bilinear between cell centres)
+//     psurface   SCALE x (p(a) - p(b)) in the last field frame, a and b on a body's surface, each
+//                pressure extrapolated to its point from outside the immersed body's smoothed
+//                band (linear, from 1.5 h and 2.5 h along the outward normal n; bilinear between
+//                cell centres), COLUMN = "xa,ya,nxa,nya|xb,yb,nxb,nyb"
 //     final      SCALE x COLUMN at the last row
 //     ratio      the time mean of COLUMN over t >= FROM over that of another run's column,
-//                COLUMN = "COLUMN;OTHER_RUN;OTHER_COLUMN" (SCALE ignored)
+//                COLUMN = "COLUMN|OTHER_RUN|OTHER_COLUMN" (SCALE ignored)
 //     morison_drag, morison_inertia
 //                the least-squares fit F = -(rho D / 2) C_d u|u| - rho (pi D^2 / 4) C_i du/dt over
-//                t >= FROM (Morison et al. 1950), COLUMN = "FORCE;VELOCITY;RHO", SCALE = D
-// The reference's source is the SOURCE argument (the case file names it in full).
+//                t >= FROM (Morison et al. 1950), COLUMN = "FORCE|VELOCITY|RHO", SCALE = D
+// The reference's source is the SOURCE argument (the case file names it in full). '|' separates
+// the parts of a COLUMN (CMake would split ';').
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -60,8 +63,8 @@ double pressure_at(const fish::post::Field& p, double x, double y) {
 // Morison's two coefficients by least squares: F = a u|u| + b du/dt (du/dt by central
 // differences of the samples), C_d = -2 a / (rho D), C_i = -b / (rho pi D^2 / 4).
 double morison(const fish::post::Series& s, const std::string& spec, double D, double from, bool drag) {
-  const auto first = spec.find(';'), second = spec.find(';', first + 1);
-  if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("morison: COLUMN is FORCE;VELOCITY;RHO");
+  const auto first = spec.find('|'), second = spec.find('|', first + 1);
+  if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("morison: COLUMN is FORCE|VELOCITY|RHO");
   const std::vector<double>& f = s.column(spec.substr(0, first));
   const std::vector<double>& u = s.column(spec.substr(first + 1, second - first - 1));
   const double rho = std::atof(spec.substr(second + 1).c_str());
@@ -102,16 +105,21 @@ int main(int argc, char** argv) {
       const std::string kind = argv[a], column = argv[a + 1], quantity = argv[a + 6];
       const double scale = std::atof(argv[a + 2]), from = std::atof(argv[a + 3]), low = std::atof(argv[a + 4]), high = std::atof(argv[a + 5]);
       double value = NAN;
-      if (kind == "pdiff") {
-        double xa, ya, xb, yb;
-        if (std::sscanf(column.c_str(), "%lf,%lf;%lf,%lf", &xa, &ya, &xb, &yb) != 4) throw std::invalid_argument("pdiff points: " + column);
-        const auto frame = last_frame(run);
-        const auto fields = fish::post::read_vti(frame);
+      if (kind == "psurface") {
+        double xa, ya, nxa, nya, xb, yb, nxb, nyb;
+        if (std::sscanf(column.c_str(), "%lf,%lf,%lf,%lf|%lf,%lf,%lf,%lf", &xa, &ya, &nxa, &nya, &xb, &yb, &nxb, &nyb) != 8)
+          throw std::invalid_argument("psurface points: " + column);
+        const auto fields = fish::post::read_vti(last_frame(run));
         const auto& p = fields.at("pressure");
-        value = scale * (pressure_at(p, xa, ya) - pressure_at(p, xb, yb));
+        const double h = p.spacing[0];
+        const auto surface = [&](double x, double y, double nx, double ny) {
+          const double p1 = pressure_at(p, x + 1.5 * h * nx, y + 1.5 * h * ny), p2 = pressure_at(p, x + 2.5 * h * nx, y + 2.5 * h * ny);
+          return p1 + 1.5 * (p1 - p2);
+        };
+        value = scale * (surface(xa, ya, nxa, nya) - surface(xb, yb, nxb, nyb));
       } else if (kind == "ratio") {
-        const auto first = column.find(';'), second = column.find(';', first + 1);
-        if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("ratio: COLUMN is COLUMN;OTHER_RUN;OTHER_COLUMN");
+        const auto first = column.find('|'), second = column.find('|', first + 1);
+        if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("ratio: COLUMN is COLUMN|OTHER_RUN|OTHER_COLUMN");
         const fish::post::Series other = fish::post::read_series(fs::path(column.substr(first + 1, second - first - 1)) / "series.csv");
         const auto mean = [&](const fish::post::Series& x, const std::string& c) {
           return fish::post::time_mean(x.time(), x.column(c), std::max(from, x.time().front()), x.time().back());

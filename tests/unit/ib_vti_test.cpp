@@ -1,0 +1,33 @@
+// The ib backend's .vti writer (plugins/ib/vti.*), read back by fishpost's reader: geometry and
+// values exact (Float32), several arrays in one appended, compressed section.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "fish/post/image_data.hpp"
+#include "vti.hpp"
+
+TEST(IbVti, ArraysReadBackExactly) {
+  const auto file = std::filesystem::temp_directory_path() / "fishkit_ib_vti_test.vti";
+  fish::ib::VtiArray scalar{"p", 1, {}}, vector{"u", 3, {}};
+  for (int k = 0; k < 6; ++k) {
+    scalar.values.push_back(0.25f * static_cast<float>(k) - 1);
+    for (int c = 0; c < 3; ++c) vector.values.push_back(static_cast<float>(10 * k + c));
+  }
+  std::string error;
+  ASSERT_TRUE(fish::ib::write_vti(file.string(), {3, 2, 1}, {0.5, -1, 0}, 0.25, {scalar, vector}, &error)) << error;
+  const auto data = fish::post::read_vti(file);
+  const auto& p = data.at("p");
+  EXPECT_EQ(p.size[0], 3);
+  EXPECT_EQ(p.size[1], 2);
+  EXPECT_EQ(p.origin[0], 0.5);
+  EXPECT_EQ(p.spacing[1], 0.25);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(p.values[static_cast<std::size_t>(k)], scalar.values[static_cast<std::size_t>(k)]);
+  EXPECT_EQ(data.at("u").components, 3);
+  EXPECT_EQ(data.at("u").values[17], 52.0);
+  // A wrong count is refused with the array's name.
+  fish::ib::VtiArray bad{"bad", 1, {1, 2}};
+  EXPECT_FALSE(fish::ib::write_vti(file.string(), {3, 2, 1}, {0, 0, 0}, 1, {bad}, &error));
+  EXPECT_NE(error.find("bad"), std::string::npos);
+  std::filesystem::remove(file);
+}
