@@ -75,16 +75,22 @@ void Flow<D>::fill(Staggered<D>& u) const {
     const std::vector<std::size_t>& slab = slab_[a];
     for (int d = 0; d < D; ++d) {
       double* f = u.u[d].data();
+      const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(slab.size());
       if (b.periodic()) {
-        for (std::size_t k0 : slab)
+#pragma omp parallel for schedule(static) if (count >= 4096)
+        for (std::ptrdiff_t i = 0; i < count; ++i) {
+          const std::ptrdiff_t k0 = static_cast<std::ptrdiff_t>(slab[static_cast<std::size_t>(i)]);
           for (int m = 1; m <= G; ++m) f[k0 - m * s] = f[k0 + (n - m) * s], f[k0 + (n - 1 + m) * s] = f[k0 + (m - 1) * s];
+        }
         continue;
       }
       for (int side = 0; side < 2; ++side) {
         const End<D>& e = side == 0 ? b.low : b.high;
         const std::vector<double>& v = value_[a][side][d];
         const int dir = side == 0 ? -1 : 1;  // outward
-        for (std::size_t i = 0; i < slab.size(); ++i) {
+#pragma omp parallel for schedule(static) if (count >= 4096)
+        for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
+          const std::size_t i = static_cast<std::size_t>(ii);
           const std::ptrdiff_t k0 = static_cast<std::ptrdiff_t>(slab[i]);
           if (d == a) {
             const std::ptrdiff_t face = k0 + (side == 0 ? 0 : n) * s;

@@ -148,6 +148,7 @@ class Instance final : public Solver {
       shapes.push_back(Shape::of(D, std::move(vertices), std::move(elements)));
       added_.push_back(equivalent_added_mass(D, body, rho_));
       deforming_.push_back(body.deforming != 0);
+      if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
     bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0));
     previous_.resize(bodies_->size());
@@ -164,7 +165,7 @@ class Instance final : public Solver {
       if (deforming_[k]) p.vertices = m.vertex_positions, p.vertex_velocities = m.vertex_velocities;
       loads[k] = fish_wrench{};
     }
-    reference_velocity_ = at.empty() ? 0 : at[0].velocity[0];
+    reference_velocity_ = at.empty() ? 0 : at[reference_].velocity[0];
     if (dt == 0) {  // the initial motion: nothing advances
       bodies_->place(offset_, at);
       trial_offset_ = offset_;
@@ -322,6 +323,7 @@ class Instance final : public Solver {
   std::vector<bool> deforming_;
   std::vector<Occupied> previous_;  // the occupied fluid at the accepted step
   std::vector<double> accepted_;    // the flow's accepted state
+  std::size_t reference_ = 0;  // the reference body (the tree's root), which a following grid tracks
   double offset_ = 0, trial_offset_ = 0, reference_velocity_ = 0;
   bool trial_ = false;
 };

@@ -54,7 +54,10 @@ template <int D>
 void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
   for (const Level& l : levels_)
     if (l.g.size == g.size && l.g.n == g.n) {
-      for (const auto& [ghost, source] : l.shell) f[ghost] = f[source];
+      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(l.shell.size());
+      const auto* pairs = l.shell.data();
+#pragma omp parallel for schedule(static) if (n >= 8192)
+      for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].first] = f[pairs[i].second];
       return;
     }
   for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];

@@ -196,3 +196,23 @@ TEST(IbBackend, ABadGridIsRefusedWithItsReason) {
   EXPECT_THROW(fish::backend::Instance(ib_plugin(), {{"cells", {16, 16}}, {"cell_size", 0.1}, {"boundaries", {{"x", {"periodic", "wall"}}}}}, ball(2, 0.2)),
                fish::backend::BackendError);
 }
+
+// The coupling's added-mass estimate: a circle's potential-flow added mass rho pi R^2 on both
+// translations (its equivalent ellipse from the mass and moments is the circle itself), and the
+// largest stable step: cfl x h / max|u| in a current.
+TEST(IbBackend, AddedMassAndStableStep) {
+  const double R = 0.2, rho = 1000;
+  fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32, {{"current", {2, 0, 0}}, {"cfl", 0.5}}), ball(2, R, rho));
+  ASSERT_TRUE(ib.has_added_mass());
+  double m[36];
+  ib.added_mass(0, m);
+  // The model's mass and moments are the disc's exactly.
+  EXPECT_NEAR(m[0], rho * M_PI * R * R, 1e-12 * rho * M_PI * R * R);
+  EXPECT_NEAR(m[7], rho * M_PI * R * R, 1e-12 * rho * M_PI * R * R);
+  EXPECT_NEAR(m[1], 0, 1e-9);
+  std::vector<fish_wrench> loads;
+  ib.solve(0, 0, {at(0.5, 0.5, 0)}, loads);
+  ib.accept();
+  ASSERT_TRUE(ib.has_max_dt());
+  EXPECT_DOUBLE_EQ(ib.max_dt(), 0.5 * (1.0 / 32) / 2);
+}
