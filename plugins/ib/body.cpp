@@ -88,10 +88,10 @@ Shape Shape::of(int dimension, std::vector<Vec> vertices, std::vector<std::array
 }
 
 template <int D>
-Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness)
+Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order)
     : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), boxes_(shapes_.size()), at_(shapes_.size()),
-      surfaces_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0) {
-  for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), us_[d].assign(g.size, 0.0), owner_[d].assign(g.size, -1);
+      surfaces_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order) {
+  for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), us_[d].assign(g.size, 0.0), owner_[d].assign(g.size, -1), slot_[d].assign(g.size, -1);
   for (const Shape& s : shapes_)
     if (s.dimension != D) throw std::invalid_argument("a body's surface is " + std::to_string(s.dimension) + "D on a " + std::to_string(D) + "D grid");
 }
@@ -254,8 +254,9 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
   const Grid<D>& g = grid_;
   const double h = g.h, eps = h;
   for (int d = 0; d < D; ++d) {
-    for (std::size_t k : touched_[d]) chi_[d][k] = 0, us_[d][k] = 0, owner_[d][k] = -1;
+    for (std::size_t k : touched_[d]) chi_[d][k] = 0, us_[d][k] = 0, owner_[d][k] = -1, slot_[d][k] = -1;
     touched_[d].clear();
+    mu1n_[d].clear();
   }
   const std::vector<Placement> previous = at_;
   const double previous_offset = offset_;
@@ -302,8 +303,34 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
             } else {
               us = add(p.velocity, cross(p.angular_velocity, sub(xf, p.position)))[d];
             }
-            if (owner_[d][k] < 0) touched_[d].push_back(k);
+            if (owner_[d][k] < 0) {
+              slot_[d][k] = static_cast<std::int32_t>(touched_[d].size());
+              touched_[d].push_back(k);
+              mu1n_[d].push_back(Vec{0, 0, 0});
+            }
             chi_[d][k] = chi, us_[d][k] = us, owner_[d][k] = static_cast<std::int32_t>(b);
+            if (order_ == 1 && std::isfinite(phi) && std::abs(phi) < eps) {
+              // mu_1 = eps kern_1(phi / eps) (WaterLily's kern1), n = grad phi at the face.
+              const double x = phi / eps;
+              const double mu1 = eps * (0.25 * (1 - x * x) - 0.5 * (x * std::sin(M_PI * x) + (1 + std::cos(M_PI * x)) / M_PI) / M_PI);
+              Vec n{0, 0, 0};
+              n[d] = (pa - pb) / h;
+              for (int e = 0; e < D; ++e) {
+                if (e == d) continue;
+                Cell<D> up = c, dn = c, up_b = below, dn_b = below;
+                up[e] += 1, dn[e] -= 1, up_b[e] += 1, dn_b[e] -= 1;
+                const auto inside = [&](const Cell<D>& q) {
+                  for (int a = 0; a < D; ++a)
+                    if (q[a] < box.lo[a] || q[a] >= box.lo[a] + box.n[a]) return false;
+                  return true;
+                };
+                if (!inside(up) || !inside(dn) || !inside(up_b) || !inside(dn_b)) continue;
+                const double g1 = box.phi[box.at(up)] - box.phi[box.at(dn)], g2 = box.phi[box.at(up_b)] - box.phi[box.at(dn_b)];
+                if (std::isfinite(g1) && std::isfinite(g2)) n[e] = 0.25 * (g1 + g2) / h;
+              }
+              const double norm = std::sqrt(dot(n, n));
+              mu1n_[d][static_cast<std::size_t>(slot_[d][k])] = norm > 0 && std::isfinite(norm) ? scale(n, mu1 / norm) : Vec{0, 0, 0};
+            }
           }
         }
         int e = 0;
@@ -344,11 +371,36 @@ Vec Bodies<D>::face_position(std::size_t k, int d) const {
 
 template <int D>
 void Bodies<D>::apply(Staggered<D>& u, double weight) {
-  const double cell = std::pow(grid_.h, D);
+  const Grid<D>& g = grid_;
+  const double cell = std::pow(g.h, D);
+  std::vector<double> change;
   for (int d = 0; d < D; ++d) {
     std::vector<double>& f = u.u[d];
-    for (std::size_t k : touched_[d]) {
-      const double du = chi_[d][k] * (us_[d][k] - f[k]);
+    change.assign(touched_[d].size(), 0.0);
+    for (std::size_t t = 0; t < touched_[d].size(); ++t) {
+      const std::size_t k = touched_[d][t];
+      double du = chi_[d][k] * (us_[d][k] - f[k]);
+      const Vec& m = mu1n_[d][t];
+      if (order_ == 1 && (m[0] != 0 || m[1] != 0 || m[2] != 0)) {
+        // + mu_1 n . grad (u - u_s), central differences; u_s beyond the touched faces from the
+        // owner's rigid motion.
+        const Placement& p = at_[static_cast<std::size_t>(owner_[d][k])];
+        const auto relative = [&](std::size_t j) {
+          if (slot_[d][j] >= 0) return f[j] - us_[d][j];
+          return f[j] - add(p.velocity, cross(p.angular_velocity, sub(face_position(j, d), p.position)))[d];
+        };
+        double ddn = 0;
+        for (int i = 0; i < D; ++i) {
+          const std::size_t s = static_cast<std::size_t>(g.stride[i]);
+          ddn += m[i] * (relative(k + s) - relative(k - s)) / (2 * g.h);
+        }
+        du += ddn;
+      }
+      change[t] = du;
+    }
+    for (std::size_t t = 0; t < touched_[d].size(); ++t) {
+      const std::size_t k = touched_[d][t];
+      const double du = change[t];
       f[k] += du;
       const std::size_t b = static_cast<std::size_t>(owner_[d][k]);
       Vec e{0, 0, 0};

@@ -76,7 +76,9 @@ struct Occupied {
 template <int D>
 class Bodies {
  public:
-  Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness);
+  // order 1 adds the first-moment correction of Weymouth & Yue (2011, eq. 21; WaterLily's
+  // mu_1 term): u = u_s + (1 - chi) f + mu_1 n . grad f, f = u* - u_s.
+  Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order = 0);
 
   std::size_t size() const { return shapes_.size(); }
   // Rasterises every body at its placement; the grid's x is earth x - offset.
@@ -122,12 +124,15 @@ class Bodies {
   std::array<std::vector<double>, D> chi_, us_;
   std::array<std::vector<std::int32_t>, D> owner_;
   std::array<std::vector<std::size_t>, D> touched_;
+  std::array<std::vector<Vec>, D> mu1n_;          // per touched face: mu_1 n (order 1)
+  std::array<std::vector<std::int32_t>, D> slot_;  // per face: its index in touched_, or -1
   std::vector<Surface> surfaces_;
   std::vector<Exchange> exchange_;
   std::vector<Occupied> occupied_;
   std::vector<double> radius_;  // the farthest vertex from the body origin
   bool placed_ = false;
   double max_speed_ = 0;
+  int order_ = 0;
 };
 
 // chi from the signed distance, smoothed over eps each side.

@@ -150,7 +150,7 @@ class Instance final : public Solver {
       deforming_.push_back(body.deforming != 0);
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
-    bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0));
+    bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0), c.value("bdim_order", 0));
     previous_.resize(bodies_->size());
     accepted_ = flow_->state();
   }

@@ -102,30 +102,34 @@ TEST(IbBackend, ABodyAtRestInStillWaterFeelsNothing) {
 // A cylinder accelerated from rest in (nearly) inviscid fluid feels its added mass,
 // F = -rho pi R^2 a (potential flow, Lamb, Hydrodynamics sec. 72; the slip walls 8 R away add
 // about 1 %). The immersion's smoothing makes the body act a little larger (zeroth-order BDIM:
-// first order in h): measured F / (rho pi R^2 a) = 1.21 at R = 8 h and 1.11 at R = 16 h. The
-// test asks for the error to fall by at least 1.6 under refinement and stay below 25 %.
+// first order in h): measured F / (rho pi R^2 a) = 1.21 at R = 8 h and 1.11 at R = 16 h; with
+// the first-moment term (bdim_order 1) 1.14 and 1.08. The test asks for the error to fall by at
+// least 1.6 under refinement, to stay below 25 %, and for order 1 to beat order 0 on both grids.
 TEST(IbBackend, AnAcceleratedCylinderFeelsItsAddedMass) {
   const double R = 0.05, a = 1, rho = 1000;
-  std::vector<double> error;
-  for (int n : {128, 256}) {
-    fish::backend::Instance ib(ib_plugin(), config(n, 0.8 / n), ball(2, R, rho));
-    std::vector<fish_wrench> loads;
-    ib.solve(0, 0, {at(0.4, 0.4, 0)}, loads);
-    ib.accept();
-    const double dt = 0.002;
-    for (int s = 1; s <= 5; ++s) {
-      const double t = s * dt;
-      ib.solve(t - dt, dt, {at(0.4 + 0.5 * a * t * t, 0.4, 0, a * t)}, loads);
+  std::array<std::vector<double>, 2> error;
+  for (int order : {0, 1})
+    for (int n : {128, 256}) {
+      fish::backend::Instance ib(ib_plugin(), config(n, 0.8 / n, {{"bdim_order", order}}), ball(2, R, rho));
+      std::vector<fish_wrench> loads;
+      ib.solve(0, 0, {at(0.4, 0.4, 0)}, loads);
       ib.accept();
+      const double dt = 0.002;
+      for (int s = 1; s <= 5; ++s) {
+        const double t = s * dt;
+        ib.solve(t - dt, dt, {at(0.4 + 0.5 * a * t * t, 0.4, 0, a * t)}, loads);
+        ib.accept();
+      }
+      const double ratio = -loads[0].force[0] / (rho * M_PI * R * R * a);
+      std::printf("order %d, R / h = %d: F / (rho pi R^2 a) = %.4f\n", order, static_cast<int>(R * n / 0.8), ratio);
+      EXPECT_GT(ratio, 1.0);
+      EXPECT_LT(ratio, 1.25);
+      EXPECT_NEAR(loads[0].force[1], 0, 1e-6 * std::abs(loads[0].force[0]));
+      error[static_cast<std::size_t>(order)].push_back(ratio - 1);
     }
-    const double ratio = -loads[0].force[0] / (rho * M_PI * R * R * a);
-    std::printf("R / h = %d: F / (rho pi R^2 a) = %.4f\n", static_cast<int>(R * n / 0.8), ratio);
-    EXPECT_GT(ratio, 1.0);
-    EXPECT_LT(ratio, 1.25);
-    EXPECT_NEAR(loads[0].force[1], 0, 1e-6 * std::abs(loads[0].force[0]));
-    error.push_back(ratio - 1);
-  }
-  EXPECT_GT(error[0] / error[1], 1.6);
+  for (const auto& e : error) EXPECT_GT(e[0] / e[1], 1.6);
+  EXPECT_LT(error[1][0], error[0][0]);
+  EXPECT_LT(error[1][1], error[0][1]);
 }
 
 // Checkpoint after some steps, restore into a fresh instance, step both: the same loads and the
