@@ -113,7 +113,7 @@ TEST(Case, BackendChoice) {
   LoadOptions o = with_plugins();
   o.backend = "nothere";
   const std::string msg = error_of(minimal, o);
-  EXPECT_NE(msg.find("unknown backend 'nothere'; available: analytic, hydro, vacuum"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown backend 'nothere'; available: analytic, hydro, ib, vacuum"), std::string::npos) << msg;
   // Without any plugin there is nothing to choose from.
   EXPECT_NE(error_of(minimal, LoadOptions{}).find("available: (none found)"), std::string::npos);
 }
