@@ -98,8 +98,8 @@ function(fishkit_ib_validation name source)
 endfunction()
 set(vruns ${CMAKE_BINARY_DIR}/validation/runs)
 fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
-  mean cylinder.Fx 500 4 5.57 5.59 c_D
-  mean cylinder.Fy 500 4 0.0104 0.0110 c_L
+  mean cylinder.Fx 500 3.5 5.57 5.59 c_D
+  mean cylinder.Fy 500 3.5 0.0104 0.0110 c_L
   psurface "0.15,0.2,-1,0|0.25,0.2,1,0" 1 0 0.1172 0.1176 delta_p)
 fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4"
   max cylinder.Fx 20 10 3.22 3.24 c_D_max

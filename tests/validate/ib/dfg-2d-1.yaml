@@ -1,14 +1,15 @@
 # Validation (make validate): DFG benchmark 2D-1, steady flow past a cylinder in a channel at
 # Re = 20 (Schaefer & Turek, "Benchmark computations of laminar flow around a cylinder", Notes on
 # Numerical Fluid Mechanics 52 (1996) 547-566, Table 4: c_D 5.57-5.59, c_L 0.0104-0.0110,
-# delta p 0.1172-0.1176). Channel 2.2 x 0.41 m (here 2.255 m long: 704 cells of 0.41/128),
+# delta p 0.1172-0.1176). Channel 2.2 x 0.41 m (here 2.255 m long: 1408 cells of 0.41/256),
 # cylinder D = 0.1 at (0.2, 0.2), parabolic inlet U_max = 0.3 (mean 0.2), nu = 1e-3, rho = 1;
 # c = 2 F / (rho U_mean^2 D) = F / 0.002; delta p = p(0.15, 0.2) - p(0.25, 0.2).
-# D / h = 31.2.
+# D / h = 62.4 (about 9 min on 2 cores; at 31.2: c_D 5.606, c_L 0.0143, delta p 0.1160). Measured
+# over t = 3.5-4 (steady).
 name: dfg-2d-1
 dimension: 2
 fluid: {density: 1, viscosity: 1.0e-3}
-time: {dt: 0.01, end: 5}
+time: {dt: 0.01, end: 4}
 bodies:
   - name: cylinder
     density: 1
@@ -20,10 +21,10 @@ reference:
 backend: ib
 backends:
   ib:
-    cells: [704, 128]
-    cell_size: 0.003203125
+    cells: [1408, 256]
+    cell_size: 0.0016015625
     inlet_velocity: [0.3, 0, 0]
     inlet_profile: parabolic
     boundaries: {x: [inlet, outlet], y: [wall, wall]}
     fields: [pressure, mask]
-output: {series_every: 10, fields_every: 500, checkpoint_every: 0}
+output: {series_every: 10, fields_every: 4000, checkpoint_every: 0}
