@@ -87,9 +87,12 @@ set_tests_properties(validate.ib.cavity_re100 validate.ib.cavity_re1000 PROPERTI
 add_executable(ib_check validate/ib_check.cpp)
 target_link_libraries(ib_check PRIVATE fishkit_post nlohmann_json::nlohmann_json)
 function(fishkit_ib_validation name source)
-  cmake_parse_arguments(V "" "AFTER" "" ${ARGN})
+  cmake_parse_arguments(V "" "AFTER;CASE" "" ${ARGN})
+  if(NOT V_CASE)
+    set(V_CASE ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/${name}.yaml)
+  endif()
   add_test(NAME validate.ib.${name} COMMAND ${PROJECT_SOURCE_DIR}/scripts/ib-validation $<TARGET_FILE:fishrun> $<TARGET_FILE:ib_check>
-    ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/${name}.yaml ${CMAKE_BINARY_DIR}/validation/runs/${name}
+    ${V_CASE} ${CMAKE_BINARY_DIR}/validation/runs/${name}
     ${CMAKE_BINARY_DIR}/validation/ib_${name}.json ${name} ${source} ${V_UNPARSED_ARGUMENTS})
   set_tests_properties(validate.ib.${name} PROPERTIES LABELS validate)
   if(V_AFTER)
@@ -119,6 +122,30 @@ fishkit_ib_validation(oscillating-cylinder "Duetsch-Durst-Becker-Lienhart-1998"
   morison_inertia "cylinder.Fx|ref.vx|1" 1 5 1.38 1.52 C_i)
 fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1,Fornberg-1988"
   mean sphere.Fx 2.546479089 25 1.05 1.13 C_D)
+
+# Self-propelled swimmers on ib (issue 8): the examples as shipped, the eel also on a coarser and
+# a finer grid. Carling et al. (1998): mean speed 0.77 x the wave speed l/T, within 10 % (the
+# issue's bar), over the last 3 of 10 periods (t >= 8.4 s; SCALE T/l = 15). Three-link (thesis
+# Fig. 4.3, Eldredge 2008): alpha between about -0.8 and 0.2 rad (+-0.1), mean U > 0, mean V < 0.
+# Passive flapping (thesis Sec. 4.2, Toomey and Eldredge 2008): the included angle within +-10 deg
+# over the first two cycles.
+set(eel ${PROJECT_SOURCE_DIR}/examples/carling-eel/case.yaml)
+foreach(grid "h1500;0.0015;320, 128" "h750;0.00075;640, 256" "h375;0.000375;1280, 512")
+  list(GET grid 0 tag)
+  list(GET grid 1 h)
+  list(GET grid 2 cells)
+  fishkit_ib_validation(carling-eel-${tag} "Carling-Reichert-Girard-1998" CASE ${eel}
+    -s backends.ib.cell_size=${h} -s "backends.ib.cells=[${cells}]"
+    mean ref.vx 15 8.4 0.693 0.847 U_over_wave_speed)
+endforeach()
+fishkit_ib_validation(three-link "Eldredge-2008,thesis-Fig-4.3" CASE ${PROJECT_SOURCE_DIR}/examples/three-link/case.yaml
+  min yaw:ref 1 0 -0.9 -0.7 alpha_min
+  max yaw:ref 1 0 0.1 0.3 alpha_max
+  mean ref.vx 1 0 0 1e9 mean_U
+  mean ref.vy 1 0 -1e9 0 mean_V)
+fishkit_ib_validation(passive-flapping "Toomey-Eldredge-2008,thesis-Sec-4.2" CASE ${PROJECT_SOURCE_DIR}/examples/passive-flapping/case.yaml
+  min hinge.angle 57.29577951 0 -10 10 theta_min_deg
+  max hinge.angle 57.29577951 0 -10 10 theta_max_deg)
 
 # Man pages: mandoc -T lint reports nothing.
 find_program(MANDOC mandoc REQUIRED)

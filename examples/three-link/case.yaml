@@ -50,6 +50,11 @@ joints:
     child: B1
     origin: [a/2 + gap/2, 0, 0]
     child_origin: [-(a/2 + gap/2), 0, 0]
+    # assumption: the front hinge's angle turns B1 about -z (cases.md gives theta1 without its
+    # sense; thesis Fig. 4.1's frames are not in cases.md). About +z the wave runs from the tail to
+    # the head and the swimmer goes backwards (on ib: mean U -0.077, V +0.020, alpha -0.65..0.31);
+    # about -z it swims as Fig. 4.3 shows (mean U > 0, V < 0, alpha about -0.8..0.2).
+    axis: [0, 0, -1]
     actuated: {angle: "cos(t - pi/2)"}
   - name: J2
     parent: B0
@@ -65,4 +70,15 @@ post:
 reference:
   body: B0                  # free in x, y and yaw (the 2D defaults)
 
-backend: vacuum
+# The Navier-Stokes backend (man 7 fishkit-ib): h = a/40 (4 cells across an ellipse's minor
+# axis b = a/10). cases.md: a 30a x 20a domain, the body 10a from the inlet and 8a from the upper
+# boundary, u = 0 on the left, top and bottom, ambient pressure on the right. assumption: a 10a x
+# 8a domain (the body 4a from the left and from the top and bottom) to keep the run short; the
+# swimmer moves less than a over two periods.
+backend: ib
+backends:
+  ib:
+    cells: [400, 320]
+    cell_size: 0.025
+    origin: [-4, -4, 0]
+    boundaries: {x: [wall, outlet], y: [wall, wall]}

@@ -355,6 +355,21 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
     }
 }
 
+template <int D>
+std::vector<Occupied> Bodies<D>::held(const Staggered<D>& u) const {
+  const double cell = std::pow(grid_.h, D);
+  std::vector<Occupied> held(occupied_.size());
+  for (int d = 0; d < D; ++d)
+    for (std::size_t k : touched_[d]) {
+      Occupied& o = held[static_cast<std::size_t>(owner_[d][k])];
+      Vec m{0, 0, 0};
+      m[d] = chi_[d][k] * u.u[d][k] * cell;
+      o.momentum[d] += m[d];
+      o.moment = add(o.moment, cross(face_position(k, d), m));
+    }
+  return held;
+}
+
 // The earth position of face k of component d.
 template <int D>
 Vec Bodies<D>::face_position(std::size_t k, int d) const {

@@ -88,6 +88,9 @@ class Bodies {
   void apply(Staggered<D>& u, double weight);
   const std::vector<Exchange>& exchange() const { return exchange_; }
   const std::vector<Occupied>& occupied() const { return occupied_; }
+  // The momentum the fluid field u itself holds where the bodies are, sum chi u h^D (per body):
+  // at the start, when the fluid need not move with the bodies yet.
+  std::vector<Occupied> held(const Staggered<D>& u) const;
 
   // chi per component at every face of the grid.
   const std::array<std::vector<double>, D>& fractions() const { return chi_; }

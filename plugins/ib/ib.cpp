@@ -169,7 +169,9 @@ class Instance final : public Solver {
     if (dt == 0) {  // the initial motion: nothing advances
       bodies_->place(offset_, at);
       trial_offset_ = offset_;
-      previous_ = bodies_->occupied();
+      // The fluid's own momentum there, not the bodies': a body started in fluid at rest sets that
+      // fluid moving during the first step, and its load carries that impulse (m v0 = (m + m_a) v1).
+      previous_ = bodies_->held(flow_->velocity());
       return;
     }
     if (trial_) flow_->set_state(accepted_);
@@ -202,7 +204,7 @@ class Instance final : public Solver {
 
   void accept() override {
     offset_ = trial_offset_;
-    previous_ = bodies_->occupied();
+    if (trial_) previous_ = bodies_->occupied();  // after the initial call: the fluid's own (solve)
     if (follow_) flow_->set_frame_velocity(reference_velocity_);
     accepted_ = flow_->state();
     trial_ = false;

@@ -191,7 +191,7 @@ TEST(Summary, MarkdownAndCsvCarryEveryRun) {
 TEST(Summary, SetupFromTheEelExample) {
   cases::LoadOptions o;
   o.backend_schemas = backend::Registry::discover(backend::plugin_search_path({})).config_schemas();
-  const cases::Case c = cases::load_case(std::string(FISHKIT_SOURCE_DIR) + "/examples/eel/case.yaml", o);
+  const cases::Case c = cases::load_case(std::string(FISHKIT_SOURCE_DIR) + "/examples/carling-eel/case.yaml", o);
   const SummarySetup s = summary_setup(c, {});
   EXPECT_EQ(s.propulsors.size(), c.bodies.size() - 1);
   EXPECT_NEAR(s.length, 0.08, 1e-12);

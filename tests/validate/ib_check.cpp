@@ -14,6 +14,7 @@
 //                band (linear, from 1.5 h and 2.5 h along the outward normal n; bilinear between
 //                cell centres), COLUMN = "xa,ya,nxa,nya|xb,yb,nxb,nyb"
 //     final      SCALE x COLUMN at the last row
+//   (mean to final: COLUMN "yaw:BODY" is that body's rotation angle about z, from its quaternion)
 //     ratio      the time mean of COLUMN over t >= FROM over that of another run's column,
 //                COLUMN = "COLUMN|OTHER_RUN|OTHER_COLUMN" (SCALE ignored)
 //     morison_drag, morison_inertia
@@ -50,6 +51,17 @@ double frequency(const std::vector<double>& t, const std::vector<double>& y, dou
     if (yy[i - 1] < mean && yy[i] >= mean) up.push_back(tt[i - 1] + (mean - yy[i - 1]) / (yy[i] - yy[i - 1]) * (tt[i] - tt[i - 1]));
   if (up.size() < 2) return NAN;
   return static_cast<double>(up.size() - 1) / (up.back() - up.front());
+}
+
+// A body's rotation angle about z (2D), 2 atan2(q_z, q_w) of its quaternion columns, unwrapped.
+std::vector<double> yaw(const fish::post::Series& series, const std::string& body) {
+  const std::vector<double>&qw = series.column(body + ".qw"), &qz = series.column(body + ".qz");
+  std::vector<double> a(qw.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    a[i] = 2 * std::atan2(qz[i], qw[i]);
+    if (i > 0) a[i] -= 2 * M_PI * std::round((a[i] - a[i - 1]) / (2 * M_PI));
+  }
+  return a;
 }
 
 double pressure_at(const fish::post::Field& p, double x, double y) {
@@ -128,7 +140,7 @@ int main(int argc, char** argv) {
       } else if (kind.rfind("morison", 0) == 0) {
         value = morison(series, column, scale, from, kind == "morison_drag");
       } else {
-        std::vector<double> y = series.column(column);
+        std::vector<double> y = column.rfind("yaw:", 0) == 0 ? yaw(series, column.substr(4)) : series.column(column);
         for (double& v : y) v *= scale;
         if (kind == "mean") value = fish::post::time_mean(t, y, std::max(from, t.front()), t.back());
         else if (kind == "max") value = fish::post::range_over(t, y, std::max(from, t.front()), t.back()).second;

@@ -2,7 +2,7 @@
 #
 # Continuous anguilliform swimmer (thesis Sec. 4.1.2; Carling et al. 1998), cases.md section 2.
 # 2D, serial: 8 equal segments of a slender body, 7 actuated hinges following a travelling wave.
-name: eel
+name: carling-eel
 description: >
   Carling's eel: l = 0.08 m cut into 8 equal segments of width
   w(s) = 0.0064 - 0.0048 (3 - 2 s/l) s^2/l^2, hinge angles from the midline wave of period
@@ -103,4 +103,19 @@ joints:
 reference:
   body: S1                  # the head: free in x, y and yaw (2D defaults)
 
-backend: vacuum
+# The Navier-Stokes backend (man 7 fishkit-ib): h = l/107 (8.5 cells across the head, 2 at the
+# tail), a grid that follows the head along x. cases.md: the body 5 l from the outlet, u = 0 on
+# three sides. assumption: a 6 l x 2.4 l domain (2 l ahead of the head, 3 l behind the tail),
+# slip side walls, the front end an inlet of still water (the earth frame's u = 0 as the domain
+# moves), the back end the convective outlet.
+backend: ib
+backends:
+  ib:
+    cells: [640, 256]
+    cell_size: 0.00075
+    origin: [-0.32, -0.096, 0]
+    follow: true
+    boundaries: {x: [outlet, inlet], y: [slip, slip]}
+
+output:
+  series_every: 5

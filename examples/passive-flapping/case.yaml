@@ -2,7 +2,7 @@
 #
 # Passive flapping wing (thesis Sec. 4.2; Toomey and Eldredge 2008), cases.md section 4. 2D, serial:
 # a driven leading ellipse B0 and a trailing ellipse B1 on a passive spring-damper hinge.
-name: passive-wing
+name: passive-flapping
 description: >
   Two ellipses of chord 0.051 m (aspect 5, density 5080 kg/m^3) joined by a passive hinge
   (K = 0.068 N m/rad, R = 0.0039 N m s/rad); the leading one translates and pitches with the
@@ -67,4 +67,17 @@ reference:
     # alpha(t) = -beta G_r(t)/G_r,max
     yaw: {prescribed: "-beta*tanh(sigma*cos(w*t))/Gr_max"}
 
-backend: vacuum
+# The Navier-Stokes backend (man 7 fishkit-ib): h = c/32 (6.4 cells across an ellipse's minor
+# axis c/5). cases.md: a 20c x 30c domain, the joint at the centre, u = 0 on three sides, ambient
+# pressure on the right. assumption: an 8c x 8c domain around the joint's start (the stroke spans
+# 1.4c, the two wings 2.1c) to keep the run short.
+backend: ib
+backends:
+  ib:
+    cells: [256, 256]
+    cell_size: c/32
+    origin: [-4*c, -4*c, 0]
+    boundaries: {x: [wall, outlet], y: [wall, wall]}
+
+output:
+  series_every: 5

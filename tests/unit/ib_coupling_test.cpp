@@ -1,0 +1,143 @@
+// Coupling the multibody core to the `ib` Navier-Stokes backend (libs/fsi coupling + plugins/ib
+// added-mass estimate): a free cylinder (D = 0.1 m, R/h = 8) started at v0 = 0.05 m/s in still
+// water in a closed 0.4 m box, density ratios rho_s/rho_f from 0.5 to 10.
+//
+// The physics checked: an impulsively started body in an ideal fluid at rest keeps the momentum
+// of body + fluid, m v0 = (m + m_a) v(0+), so one step after the start its speed has dropped to
+// m / (m + C_a rho pi R^2) of v0 whatever the coupling, with C_a the cylinder's added-mass
+// coefficient (potential flow 1; the zeroth-order immersion at R/h = 8 reads 1.21, see
+// ib_ib_test AnAcceleratedCylinderFeelsItsAddedMass). Plain explicit coupling sees that added
+// mass one step late and diverges once m_a > m (the classic added-mass instability, here at
+// ratio 0.25; at 0.5 its oscillation still decays); with the backend's added-mass estimate on the multibody side
+// (coupling.added_mass: backend, the default `auto` for explicit coupling) or with implicit
+// sub-iterations the same case holds at every ratio from 0.25 (measured figures: the tests print
+// them).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "fishrun_lib.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Series {
+  int code = -1;
+  std::string err;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  double at(std::size_t row, const std::string& name) const {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    EXPECT_NE(it, columns.end()) << name;
+    return rows.at(row).at(static_cast<std::size_t>(it - columns.begin()));
+  }
+};
+
+Series coast(double ratio, const std::string& coupling, const std::string& name, double end = 0.2) {
+  const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml")
+      << "name: coast\ndimension: 2\nfluid: {density: 1000, viscosity: 1.0e-4}\n"
+      << "time: {dt: 0.01, end: " << end << "}\n"
+      << "bodies:\n  - {name: B, density: " << 1000 * ratio
+      << ", shape: {ellipse: {length: 0.1, width: 0.1}, resolution: 128}}\n"
+      << "reference: {body: B, initial: {position: [0.2, 0.2, 0], velocity: [0.05, 0, 0]}, dofs: {yaw: locked}}\n"
+      << "backend: ib\nbackends: {ib: {cells: [64, 64], cell_size: 0.00625, threads: 1,"
+      << " boundaries: {x: [wall, wall], y: [wall, wall]}}}\n"
+      << "coupling: " << coupling << "\n";
+  std::ostringstream out, err;
+  Series s;
+  s.code = fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", (dir / "run").string()}, out, err);
+  s.err = err.str();
+  std::ifstream in(dir / "run" / "series.csv");
+  std::string line;
+  if (std::getline(in, line)) {
+    std::stringstream head(line);
+    for (std::string c; std::getline(head, c, ',');) s.columns.push_back(c);
+    std::getline(in, line);  // units
+    while (std::getline(in, line)) {
+      std::stringstream v(line);
+      std::vector<double> row;
+      for (std::string c; std::getline(v, c, ',');) row.push_back(std::stod(c));
+      s.rows.push_back(row);
+    }
+  }
+  fs::remove_all(dir);
+  return s;
+}
+
+// C_a from the momentum balance m v0 = (m + C_a rho pi R^2) v at the given row. The cylinder is a
+// 128-gon; its mass uses the polygon's area, the added mass the circle's (0.04 % apart).
+double added_mass_coefficient(const Series& s, double ratio, std::size_t row) {
+  const double r = 0.05, n = 128, area = 0.5 * n * r * r * std::sin(2 * std::numbers::pi / n);
+  const double m = 1000 * ratio * area, ma_unit = 1000 * std::numbers::pi * r * r;
+  return m / ma_unit * (0.05 / s.at(row, "ref.vx") - 1);
+}
+
+double mean_iterations(const Series& s) {
+  double sum = 0;
+  for (std::size_t i = 1; i < s.rows.size(); ++i) sum += s.at(i, "coupling.iterations");
+  return sum / static_cast<double>(s.rows.size() - 1);
+}
+
+// At density ratio 0.25 (m_a / m about 5.6) plain explicit coupling blows up within 0.15 s (the
+// speed grows until the CFL step falls below time.min_dt, or the loads stop being finite); the
+// stabilised explicit run of the same case holds and ends where the implicit one does.
+TEST(IbCoupling, PlainExplicitCouplingDivergesWhereTheStabilisedOneHolds) {
+  const Series plain = coast(0.25, "{scheme: explicit, added_mass: none}", "plain", 0.5);
+  EXPECT_EQ(plain.code, 1) << plain.err;
+  EXPECT_TRUE(plain.err.find("not finite") != std::string::npos || plain.err.find("below time.min_dt") != std::string::npos)
+      << plain.err;
+  const Series stabilised = coast(0.25, "{scheme: explicit, added_mass: backend}", "stabilised", 0.5);
+  ASSERT_EQ(stabilised.code, 0) << stabilised.err;
+  const Series implicit = coast(0.25, "{scheme: implicit, tolerance: 1.0e-8}", "implicit", 0.5);
+  ASSERT_EQ(implicit.code, 0) << implicit.err;
+  ASSERT_EQ(stabilised.rows.size(), implicit.rows.size());
+  const std::size_t last = implicit.rows.size() - 1;
+  std::printf("ratio 0.25: v(0.5 s) / v0 stabilised %.4f, implicit %.4f (%.2f sub-iterations per step)\n",
+              stabilised.at(last, "ref.vx") / 0.05, implicit.at(last, "ref.vx") / 0.05, mean_iterations(implicit));
+  for (std::size_t i = 0; i <= last; ++i) EXPECT_LE(std::abs(stabilised.at(i, "ref.vx")), 0.05 * (1 + 1e-9)) << i;
+  EXPECT_NEAR(stabilised.at(last, "ref.vx"), implicit.at(last, "ref.vx"), 0.01 * 0.05);
+}
+
+// Density ratios 0.5 to 10 (the range): the stabilised explicit run completes, never
+// speeds the body up, and once the start's oscillation has decayed (t >= 0.4 s) follows the
+// implicit run to 1 % of v0. The implicit run's momentum balance at t = 0.04 s gives the added mass: expected
+// C_a = 1.21 (the immersion at R/h 8, unconfined) x 1.13 (the box: (b^2 + R^2) / (b^2 - R^2) of
+// a cylinder in a concentric circle of the box's inscribed radius b = 4 R) = 1.37, within 10 %
+// (the box is a square, not that circle).
+TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensity) {
+  for (double ratio : {0.5, 1.0, 2.0, 10.0}) {
+    const std::string tag = std::to_string(ratio);
+    const Series s = coast(ratio, "{scheme: explicit, added_mass: backend}", "stabilised" + tag, 0.5);
+    ASSERT_EQ(s.code, 0) << "ratio " << ratio << ": " << s.err;
+    const Series implicit = coast(ratio, "{scheme: implicit, tolerance: 1.0e-8}", "implicit" + tag, 0.5);
+    ASSERT_EQ(implicit.code, 0) << "ratio " << ratio << ": " << implicit.err;
+    ASSERT_EQ(s.rows.size(), 51u);
+    ASSERT_EQ(implicit.rows.size(), 51u);
+    const double ca = added_mass_coefficient(implicit, ratio, 4);
+    double worst = 0;
+    for (std::size_t i = 0; i < s.rows.size(); ++i) {
+      EXPECT_LE(std::abs(s.at(i, "ref.vx")), 0.05 * (1 + 1e-9)) << "ratio " << ratio << " step " << i;
+      EXPECT_LT(std::abs(s.at(i, "ref.vy")), 1e-3 * 0.05) << "ratio " << ratio << " step " << i;
+      if (s.at(i, "t") >= 0.4 - 1e-9) worst = std::max(worst, std::abs(s.at(i, "ref.vx") - implicit.at(i, "ref.vx")));
+    }
+    std::printf("density ratio %4.1f: C_a %.3f (implicit, %.2f sub-iterations per step); v(0.5 s)/v0 %.4f, "
+                "stabilised - implicit after 0.4 s: %.2e v0\n",
+                ratio, ca, mean_iterations(implicit), s.at(50, "ref.vx") / 0.05, worst / 0.05);
+    EXPECT_LT(worst, 0.01 * 0.05) << ratio;
+    EXPECT_GT(ca, 1.37 * 0.9) << ratio;
+    EXPECT_LT(ca, 1.37 * 1.1) << ratio;
+  }
+}
+
+}  // namespace
