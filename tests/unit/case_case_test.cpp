@@ -52,7 +52,7 @@ TEST(Case, LoadsTheThreeLinkExample) {
   EXPECT_EQ(c.reference.dofs[0].mode, DofMode::free);
   EXPECT_EQ(c.reference.dofs[2].mode, DofMode::locked);
   EXPECT_EQ(c.reference.dofs[5].mode, DofMode::free);
-  EXPECT_EQ(c.backend, "vacuum");
+  EXPECT_EQ(c.backend, "ib");
 }
 
 TEST(Case, ResolvedCaseRoundTrips) {

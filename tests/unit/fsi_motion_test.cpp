@@ -46,7 +46,7 @@ void check_velocities(const std::string& example, double dt, const std::string& 
   std::ostringstream out, err;
   const std::string dt_text = "time.dt=" + std::to_string(dt);
   ASSERT_EQ(fish::apps::fishrun_main({std::string(FISHKIT_SOURCE_DIR) + "/examples/" + example + "/case.yaml", "-q", "-o",
-                                      dir.string(), "--steps", "3", "-s", dt_text, "-s", "output.surfaces_every=1"},
+                                      dir.string(), "--steps", "3", "--backend", "vacuum", "-s", dt_text, "-s", "output.surfaces_every=1"},
                                      out, err),
             0)
       << err.str();

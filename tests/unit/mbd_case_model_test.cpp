@@ -15,6 +15,7 @@ cases::Case load(const std::string& relative, std::vector<std::string> overrides
   cases::LoadOptions o;
   for (const auto& s : overrides) o.overrides.push_back(cases::parse_override(s));
   o.backend_schemas["vacuum"] = nlohmann::json::object();
+  o.backend_schemas["ib"] = nlohmann::json::object();  // the swimmers' examples run on ib
   return cases::load_case(std::string(FISHKIT_SOURCE_DIR) + "/" + relative, o);
 }
 
