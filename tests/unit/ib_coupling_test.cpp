@@ -23,6 +23,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "fish/post/image_data.hpp"
 #include "fishrun_lib.hpp"
 
 namespace {
@@ -138,6 +139,65 @@ TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensi
     EXPECT_GT(ca, 1.37 * 0.9) << ratio;
     EXPECT_LT(ca, 1.37 * 1.1) << ratio;
   }
+}
+
+// Conservation: the three-link swimmer (neutrally buoyant, examples/three-link at h = a/20) in a
+// box periodic on both axes, implicit coupling. Nothing outside acts, so swimmer + fluid keep the
+// momentum they start with: the fluid starts at rest, the swimmer with its hinges already turning
+// (theta1' = 1 at t = 0), P_s(0) = (0, -0.047). The grid's velocity covers the fluid and, inside
+// the bodies, fluid moving with them, which for a neutrally buoyant swimmer is the swimmer's own
+// momentum; so the grid's total rho sum u h^2 (read from the fields, Float32) must stay P_s(0)
+// while the swimmer's own momentum swings. Bound: 3 % of |P_s(0)| (measured 2.5 %: the ellipses are
+// 2 cells thick here, so rho sum chi h^2 is not quite their mass). With the stabilised explicit
+// coupling instead the total settles 23 % short of P_s(0) after the start, at h = a/40: the
+// lagged added-mass correction is not momentum-neutral over the impulsive start (the note of
+// issue 8).
+TEST(IbCoupling, ASwimmerInAPeriodicBoxKeepsTheTotalMomentum) {
+  const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_periodic");
+  fs::remove_all(dir);
+  std::ostringstream out, err;
+  const int code = fish::apps::fishrun_main(
+      {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "200",
+       "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s", "backends.ib.threads=1", "-s",
+       "backends.ib.boundaries={x: [periodic, periodic], y: [periodic, periodic]}", "-s", "output.fields_every=25", "-s",
+       "coupling={scheme: implicit, tolerance: 1.0e-6}"},
+      out, err);
+  ASSERT_EQ(code, 0) << err.str();
+  std::ifstream in(dir / "series.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> columns;
+  std::stringstream head(line);
+  for (std::string c; std::getline(head, c, ',');) columns.push_back(c);
+  std::getline(in, line);
+  const auto col = [&](const std::string& n) { return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), n) - columns.begin()); };
+  std::vector<std::array<double, 2>> swimmer;
+  while (std::getline(in, line)) {
+    std::stringstream v(line);
+    std::vector<double> row;
+    for (std::string c; std::getline(v, c, ',');) row.push_back(std::stod(c));
+    swimmer.push_back({row.at(col("sys.px")), row.at(col("sys.py"))});
+  }
+  ASSERT_EQ(swimmer.size(), 201u);
+  const std::array<double, 2> start = swimmer.front();
+  double largest_swimmer = 0, largest_drift = 0;
+  for (int frame = 0; frame <= 8; ++frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "ib_%06d.vti", frame);
+    const auto fields = fish::post::read_vti(dir / "fields" / name);
+    const fish::post::Field& u = fields.at("velocity");
+    double px = 0, py = 0;
+    for (std::size_t k = 0; k < u.samples(); ++k) px += u.values[k * u.components], py += u.values[k * u.components + 1];
+    const double cell = u.spacing[0] * u.spacing[1];  // fluid density 1
+    const auto& s = swimmer.at(static_cast<std::size_t>(25 * frame));
+    largest_swimmer = std::max(largest_swimmer, std::hypot(s[0], s[1]));
+    if (frame > 0) largest_drift = std::max(largest_drift, std::hypot(px * cell - start[0], py * cell - start[1]));
+    std::printf("step %3d: swimmer (%+.4e, %+.4e), grid's total (%+.4e, %+.4e)\n", 25 * frame, s[0], s[1], px * cell, py * cell);
+  }
+  std::printf("largest |grid's total - P_s(0)| / |P_s(0)| = %.3f\n", largest_drift / std::hypot(start[0], start[1]));
+  EXPECT_GT(std::hypot(start[0], start[1]), 0.04);
+  EXPECT_LT(largest_drift, 0.03 * std::hypot(start[0], start[1]));
+  fs::remove_all(dir);
 }
 
 }  // namespace
