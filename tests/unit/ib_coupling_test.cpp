@@ -24,25 +24,22 @@
 #include <sstream>
 
 #include "fish/post/image_data.hpp"
+#include "fish/post/series.hpp"
 #include "fishrun_lib.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Series {
+struct Coast {
   int code = -1;
   std::string err;
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  double at(std::size_t row, const std::string& name) const {
-    const auto it = std::find(columns.begin(), columns.end(), name);
-    EXPECT_NE(it, columns.end()) << name;
-    return rows.at(row).at(static_cast<std::size_t>(it - columns.begin()));
-  }
+  fish::post::Series series;
+  double at(std::size_t row, const std::string& name) const { return series.column(name).at(row); }
+  std::size_t rows() const { return series.rows(); }
 };
 
-Series coast(double ratio, const std::string& coupling, const std::string& name, double end = 0.2) {
+Coast coast(double ratio, const std::string& coupling, const std::string& name, double end = 0.2) {
   const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -56,54 +53,42 @@ Series coast(double ratio, const std::string& coupling, const std::string& name,
       << " boundaries: {x: [wall, wall], y: [wall, wall]}}}\n"
       << "coupling: " << coupling << "\n";
   std::ostringstream out, err;
-  Series s;
+  Coast s;
   s.code = fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", (dir / "run").string()}, out, err);
   s.err = err.str();
-  std::ifstream in(dir / "run" / "series.csv");
-  std::string line;
-  if (std::getline(in, line)) {
-    std::stringstream head(line);
-    for (std::string c; std::getline(head, c, ',');) s.columns.push_back(c);
-    std::getline(in, line);  // units
-    while (std::getline(in, line)) {
-      std::stringstream v(line);
-      std::vector<double> row;
-      for (std::string c; std::getline(v, c, ',');) row.push_back(std::stod(c));
-      s.rows.push_back(row);
-    }
-  }
+  if (fs::exists(dir / "run" / "series.csv")) s.series = fish::post::read_series(dir / "run" / "series.csv");
   fs::remove_all(dir);
   return s;
 }
 
 // C_a from the momentum balance m v0 = (m + C_a rho pi R^2) v at the given row. The cylinder is a
 // 128-gon; its mass uses the polygon's area, the added mass the circle's (0.04 % apart).
-double added_mass_coefficient(const Series& s, double ratio, std::size_t row) {
+double added_mass_coefficient(const Coast& s, double ratio, std::size_t row) {
   const double r = 0.05, n = 128, area = 0.5 * n * r * r * std::sin(2 * std::numbers::pi / n);
   const double m = 1000 * ratio * area, ma_unit = 1000 * std::numbers::pi * r * r;
   return m / ma_unit * (0.05 / s.at(row, "ref.vx") - 1);
 }
 
-double mean_iterations(const Series& s) {
+double mean_iterations(const Coast& s) {
   double sum = 0;
-  for (std::size_t i = 1; i < s.rows.size(); ++i) sum += s.at(i, "coupling.iterations");
-  return sum / static_cast<double>(s.rows.size() - 1);
+  for (std::size_t i = 1; i < s.rows(); ++i) sum += s.at(i, "coupling.iterations");
+  return sum / static_cast<double>(s.rows() - 1);
 }
 
 // At density ratio 0.25 (m_a / m about 5.6) plain explicit coupling blows up within 0.15 s (the
 // speed grows until the CFL step falls below time.min_dt, or the loads stop being finite); the
 // stabilised explicit run of the same case holds and ends where the implicit one does.
 TEST(IbCoupling, PlainExplicitCouplingDivergesWhereTheStabilisedOneHolds) {
-  const Series plain = coast(0.25, "{scheme: explicit, added_mass: none}", "plain", 0.5);
+  const Coast plain = coast(0.25, "{scheme: explicit, added_mass: none}", "plain", 0.5);
   EXPECT_EQ(plain.code, 1) << plain.err;
   EXPECT_TRUE(plain.err.find("not finite") != std::string::npos || plain.err.find("below time.min_dt") != std::string::npos)
       << plain.err;
-  const Series stabilised = coast(0.25, "{scheme: explicit, added_mass: backend}", "stabilised", 0.5);
+  const Coast stabilised = coast(0.25, "{scheme: explicit, added_mass: backend}", "stabilised", 0.5);
   ASSERT_EQ(stabilised.code, 0) << stabilised.err;
-  const Series implicit = coast(0.25, "{scheme: implicit, tolerance: 1.0e-8}", "implicit", 0.5);
+  const Coast implicit = coast(0.25, "{scheme: implicit, tolerance: 1.0e-8}", "implicit", 0.5);
   ASSERT_EQ(implicit.code, 0) << implicit.err;
-  ASSERT_EQ(stabilised.rows.size(), implicit.rows.size());
-  const std::size_t last = implicit.rows.size() - 1;
+  ASSERT_EQ(stabilised.rows(), implicit.rows());
+  const std::size_t last = implicit.rows() - 1;
   std::printf("ratio 0.25: v(0.5 s) / v0 stabilised %.4f, implicit %.4f (%.2f sub-iterations per step)\n",
               stabilised.at(last, "ref.vx") / 0.05, implicit.at(last, "ref.vx") / 0.05, mean_iterations(implicit));
   for (std::size_t i = 0; i <= last; ++i) EXPECT_LE(std::abs(stabilised.at(i, "ref.vx")), 0.05 * (1 + 1e-9)) << i;
@@ -119,15 +104,15 @@ TEST(IbCoupling, PlainExplicitCouplingDivergesWhereTheStabilisedOneHolds) {
 TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensity) {
   for (double ratio : {0.5, 1.0, 2.0, 10.0}) {
     const std::string tag = std::to_string(ratio);
-    const Series s = coast(ratio, "{scheme: explicit, added_mass: backend}", "stabilised" + tag, 0.5);
+    const Coast s = coast(ratio, "{scheme: explicit, added_mass: backend}", "stabilised" + tag, 0.5);
     ASSERT_EQ(s.code, 0) << "ratio " << ratio << ": " << s.err;
-    const Series implicit = coast(ratio, "{scheme: implicit, tolerance: 1.0e-8}", "implicit" + tag, 0.5);
+    const Coast implicit = coast(ratio, "{scheme: implicit, tolerance: 1.0e-8}", "implicit" + tag, 0.5);
     ASSERT_EQ(implicit.code, 0) << "ratio " << ratio << ": " << implicit.err;
-    ASSERT_EQ(s.rows.size(), 51u);
-    ASSERT_EQ(implicit.rows.size(), 51u);
+    ASSERT_EQ(s.rows(), 51u);
+    ASSERT_EQ(implicit.rows(), 51u);
     const double ca = added_mass_coefficient(implicit, ratio, 4);
     double worst = 0;
-    for (std::size_t i = 0; i < s.rows.size(); ++i) {
+    for (std::size_t i = 0; i < s.rows(); ++i) {
       EXPECT_LE(std::abs(s.at(i, "ref.vx")), 0.05 * (1 + 1e-9)) << "ratio " << ratio << " step " << i;
       EXPECT_LT(std::abs(s.at(i, "ref.vy")), 1e-3 * 0.05) << "ratio " << ratio << " step " << i;
       if (s.at(i, "t") >= 0.4 - 1e-9) worst = std::max(worst, std::abs(s.at(i, "ref.vx") - implicit.at(i, "ref.vx")));
@@ -163,21 +148,9 @@ TEST(IbCoupling, ASwimmerInAPeriodicBoxKeepsTheTotalMomentum) {
        "coupling={scheme: implicit, tolerance: 1.0e-6}"},
       out, err);
   ASSERT_EQ(code, 0) << err.str();
-  std::ifstream in(dir / "series.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> columns;
-  std::stringstream head(line);
-  for (std::string c; std::getline(head, c, ',');) columns.push_back(c);
-  std::getline(in, line);
-  const auto col = [&](const std::string& n) { return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), n) - columns.begin()); };
+  const fish::post::Series series = fish::post::read_series(dir / "series.csv");
   std::vector<std::array<double, 2>> swimmer;
-  while (std::getline(in, line)) {
-    std::stringstream v(line);
-    std::vector<double> row;
-    for (std::string c; std::getline(v, c, ',');) row.push_back(std::stod(c));
-    swimmer.push_back({row.at(col("sys.px")), row.at(col("sys.py"))});
-  }
+  for (std::size_t i = 0; i < series.rows(); ++i) swimmer.push_back({series.column("sys.px")[i], series.column("sys.py")[i]});
   ASSERT_EQ(swimmer.size(), 201u);
   const std::array<double, 2> start = swimmer.front();
   double largest_swimmer = 0, largest_drift = 0;
