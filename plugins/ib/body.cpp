@@ -172,8 +172,7 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
       none = none || z[d] < a[d];
     }
     if (none) continue;
-    Cell<D> c = a;
-    while (true) {
+    for_each_in_box<D>(a, z, [&](const Cell<D>& c) {
       const Vec q = centre(c);
       const auto w = per == 2 ? closest_on_segment(q, x[e[0]], x[e[1]]) : closest_on_triangle(q, x[e[0]], x[e[1]], x[e[2]]);
       Vec cp{0, 0, 0}, cv{0, 0, 0};
@@ -182,13 +181,7 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
       const double dd = std::sqrt(dot(r, r));
       const std::size_t k = box.at(c);
       if (dd < dist[k]) dist[k] = dd, box.vel[k] = cv;
-      int d = 0;
-      for (; d < D; ++d) {
-        if (++c[d] <= z[d]) break;
-        c[d] = a[d];
-      }
-      if (d == D) break;
-    }
+    });
   }
   // Inside by ray parity along x: the crossings of each line of cell centres (fixed y, z) with
   // the surface, the line nudged off the mesh's vertices by a fraction of a cell.
@@ -278,11 +271,11 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
     const Box& box = boxes_[b];
     const Placement& p = at[b];
     for (int d = 0; d < D; ++d) {
-      Cell<D> c = box.lo;
       if (box.phi.empty()) break;
-      c[d] += 1;  // the face's low neighbour must be in the box
-      const Cell<D> start = c;
-      while (true) {
+      Cell<D> start = box.lo, last;
+      start[d] += 1;  // the face's low neighbour must be in the box
+      for (int e = 0; e < D; ++e) last[e] = box.lo[e] + box.n[e] - 1;
+      for_each_in_box<D>(start, last, [&](const Cell<D>& c) {
         bool in_grid = true;
         for (int e = 0; e < D; ++e) in_grid = in_grid && c[e] >= 0 && c[e] < g.n[e];
         if (in_grid) {
@@ -333,13 +326,7 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
             }
           }
         }
-        int e = 0;
-        for (; e < D; ++e) {
-          if (++c[e] < box.lo[e] + box.n[e]) break;
-          c[e] = start[e];
-        }
-        if (e == D) break;
-      }
+      });
     }
   }
   const double cell = std::pow(h, D);
@@ -432,8 +419,9 @@ std::vector<double> Bodies<D>::mask() const {
   std::vector<double> m(g.size, 0.0);
   for (const Box& box : boxes_) {
     if (box.phi.empty()) continue;
-    Cell<D> c = box.lo;
-    while (true) {
+    Cell<D> last;
+    for (int e = 0; e < D; ++e) last[e] = box.lo[e] + box.n[e] - 1;
+    for_each_in_box<D>(box.lo, last, [&](const Cell<D>& c) {
       bool in_grid = true;
       for (int e = 0; e < D; ++e) in_grid = in_grid && c[e] >= 0 && c[e] < g.n[e];
       if (in_grid) {
@@ -442,13 +430,7 @@ std::vector<double> Bodies<D>::mask() const {
         double& slot = m[g.at(c)];
         slot = std::max(slot, chi);
       }
-      int e = 0;
-      for (; e < D; ++e) {
-        if (++c[e] < box.lo[e] + box.n[e]) break;
-        c[e] = box.lo[e];
-      }
-      if (e == D) break;
-    }
+    });
   }
   return m;
 }

@@ -277,13 +277,19 @@ double Flow<D>::max_divergence() const {
 template <int D>
 std::vector<double> Flow<D>::state() const {
   std::vector<double> s;
+  save_state(s);
+  return s;
+}
+
+template <int D>
+void Flow<D>::save_state(std::vector<double>& s) const {
+  s.clear();
   for (int d = 0; d < D; ++d) s.insert(s.end(), u_.u[d].begin(), u_.u[d].end());
   s.insert(s.end(), p_.v.begin(), p_.v.end());
   s.insert(s.end(), phi_.v.begin(), phi_.v.end());
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) s.insert(s.end(), value_[a][side][a].begin(), value_[a][side][a].end());
   s.push_back(frame_velocity_);
-  return s;
 }
 
 template <int D>

@@ -60,6 +60,7 @@ class Flow {
   // The whole state a restart needs (velocity, pressure, the projection's last potential as the
   // next first guess, the outlets' normal velocities), flat, and back.
   std::vector<double> state() const;
+  void save_state(std::vector<double>& s) const;  // the same into s, reusing its storage
   void set_state(const std::vector<double>& s);
 
   // Called after each stage's explicit update and before its projection with that stage's

@@ -136,6 +136,24 @@ double parallel_max(const Grid<D>& g, F&& f) {
   return parallel_reduce(g, -HUGE_VAL, [](double a, double b) { return a > b ? a : b; }, f);
 }
 
+// Calls f(c) for every cell c with lo <= c <= hi on each axis (inclusive; axis 0 fastest):
+// a box of cells, which may reach past the grid (f checks what it needs).
+template <int D, class F>
+void for_each_in_box(const Cell<D>& lo, const Cell<D>& hi, F&& f) {
+  for (int d = 0; d < D; ++d)
+    if (hi[d] < lo[d]) return;
+  Cell<D> c = lo;
+  while (true) {
+    f(static_cast<const Cell<D>&>(c));
+    int d = 0;
+    for (; d < D; ++d) {
+      if (++c[d] <= hi[d]) break;
+      c[d] = lo[d];
+    }
+    if (d == D) break;
+  }
+}
+
 // Calls f(c, flat index) for every sample (ghosts included) whose coordinate on axis a is m.
 template <int D, class F>
 void for_each_in_slab(const Grid<D>& g, int a, int m, F&& f) {

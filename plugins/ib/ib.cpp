@@ -179,7 +179,7 @@ class Instance final : public Solver {
     bodies_->place(trial_offset_, at);
     flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
     trial_ = true;
-    if (std::getenv("FISHKIT_IB_DEBUG")) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
+    if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
     // The momentum exchange and the occupied fluid's momentum change (body.hpp).
     for (std::size_t k = 0; k < at.size(); ++k) {
       const Exchange& x = bodies_->exchange()[k];
@@ -206,7 +206,7 @@ class Instance final : public Solver {
     offset_ = trial_offset_;
     if (trial_) previous_ = bodies_->occupied();  // after the initial call: the fluid's own (solve)
     if (follow_) flow_->set_frame_velocity(reference_velocity_);
-    accepted_ = flow_->state();
+    flow_->save_state(accepted_);  // every step: into the kept buffer
     trial_ = false;
   }
 
@@ -318,6 +318,7 @@ class Instance final : public Solver {
  private:
   double rho_, nu_, cfl_;
   bool follow_;
+  bool debug_ = std::getenv("FISHKIT_IB_DEBUG") != nullptr;  // V-cycles and divergence per step on stderr
   std::vector<std::string> fields_;
   std::unique_ptr<Flow<D>> flow_;
   std::unique_ptr<Bodies<D>> bodies_;
