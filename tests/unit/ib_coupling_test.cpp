@@ -126,6 +126,43 @@ TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensi
   }
 }
 
+// The articulated swimmer: examples/three-link (h = a/20) at link densities 0.5 to 10 times the
+// fluid's, 100 steps (a fifth of a period). Plain explicit coupling blows up at 0.5 (measured:
+// the speed reaches 45 a per unit time by step 29 and the CFL step falls below time.min_dt); with
+// the backend's added-mass estimate every ratio runs and the reference body's speed stays of the
+// swimming's order (measured 0.28 to 0.39; bound 1 a per unit time, the links' tips move at 1.6).
+TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
+  const auto run = [](double ratio, const std::string& added_mass, const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(dir);
+    std::ostringstream out, err;
+    Coast r;
+    r.code = fish::apps::fishrun_main(
+        {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "100", "-s",
+         "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s", "backends.ib.threads=1", "-s",
+         "params.rho_b=" + std::to_string(ratio), "-s", "coupling.added_mass=" + added_mass},
+        out, err);
+    r.err = err.str();
+    if (fs::exists(dir / "series.csv")) r.series = fish::post::read_series(dir / "series.csv");
+    fs::remove_all(dir);
+    return r;
+  };
+  const Coast plain = run(0.5, "none", "links-plain");
+  EXPECT_EQ(plain.code, 1) << plain.err;
+  EXPECT_TRUE(plain.err.find("not finite") != std::string::npos || plain.err.find("below time.min_dt") != std::string::npos)
+      << plain.err;
+  for (double ratio : {0.5, 1.0, 2.0, 10.0}) {
+    const Coast r = run(ratio, "backend", "links" + std::to_string(ratio));
+    ASSERT_EQ(r.code, 0) << "ratio " << ratio << ": " << r.err;
+    ASSERT_EQ(r.rows(), 101u);
+    double fastest = 0;
+    for (std::size_t i = 0; i < r.rows(); ++i) fastest = std::max(fastest, std::hypot(r.at(i, "ref.vx"), r.at(i, "ref.vy")));
+    std::printf("links at %4.1f x the fluid's density: fastest reference speed %.3f a per unit time\n", ratio, fastest);
+    EXPECT_LT(fastest, 1.0) << ratio;
+    EXPECT_GT(fastest, 0.01) << ratio;
+  }
+}
+
 // Conservation: the three-link swimmer (neutrally buoyant, examples/three-link at h = a/20) in a
 // box periodic on both axes, implicit coupling. Nothing outside acts, so swimmer + fluid keep the
 // momentum they start with: the fluid starts at rest, the swimmer with its hinges already turning
