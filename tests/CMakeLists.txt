@@ -47,13 +47,19 @@ set_tests_properties(resume.light_cylinder resume.pufferfish_flexible PROPERTIES
 
 # Every example is also a test: it validates as shipped, and its first 200 steps run, on its own
 # backend and on hydro.
+# (Under the sanitizers 20 steps: the Navier-Stokes examples' full grids would take minutes.)
+if(FISHKIT_SANITIZE)
+  set(example_steps 20)
+else()
+  set(example_steps 200)
+endif()
 file(GLOB example_cases CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*/case.yaml)
 foreach(f ${example_cases})
   get_filename_component(d ${f} DIRECTORY)
   get_filename_component(n ${d} NAME)
   add_test(NAME example.${n}.check COMMAND fishrun --check -q ${f})
   set_tests_properties(example.${n}.check PROPERTIES LABELS golden)
-  add_test(NAME example.${n}.run COMMAND fishrun -q ${f} -o ${CMAKE_CURRENT_BINARY_DIR}/example-runs/${n} --force --steps 200)
+  add_test(NAME example.${n}.run COMMAND fishrun -q ${f} -o ${CMAKE_CURRENT_BINARY_DIR}/example-runs/${n} --force --steps ${example_steps})
   set_tests_properties(example.${n}.run PROPERTIES LABELS golden ENVIRONMENT OMP_NUM_THREADS=1)
   add_test(NAME example.${n}.hydro COMMAND fishrun -q ${f} --backend hydro -o ${CMAKE_CURRENT_BINARY_DIR}/example-runs/${n}-hydro --force --steps 200)
   set_tests_properties(example.${n}.hydro PROPERTIES LABELS golden FIXTURES_SETUP example.${n}.hydro)

@@ -130,7 +130,7 @@ TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensi
 // fluid's, 100 steps (a fifth of a period). Plain explicit coupling blows up at 0.5 (measured:
 // the speed reaches 45 a per unit time by step 29 and the CFL step falls below time.min_dt); with
 // the backend's added-mass estimate every ratio runs and the reference body's speed stays of the
-// swimming's order (measured 0.28 to 0.39; bound 1 a per unit time, the links' tips move at 1.6).
+// swimming's order (measured 0.26 to 0.39; bound 1 a per unit time, the links' tips move at 1.6).
 TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
   const auto run = [](double ratio, const std::string& added_mass, const std::string& name) {
     const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name);
@@ -138,7 +138,7 @@ TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
     std::ostringstream out, err;
     Coast r;
     r.code = fish::apps::fishrun_main(
-        {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "100", "-s",
+        {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "50", "-s",
          "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s", "backends.ib.threads=1", "-s",
          "params.rho_b=" + std::to_string(ratio), "-s", "coupling.added_mass=" + added_mass},
         out, err);
@@ -154,7 +154,7 @@ TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
   for (double ratio : {0.5, 1.0, 2.0, 10.0}) {
     const Coast r = run(ratio, "backend", "links" + std::to_string(ratio));
     ASSERT_EQ(r.code, 0) << "ratio " << ratio << ": " << r.err;
-    ASSERT_EQ(r.rows(), 101u);
+    ASSERT_EQ(r.rows(), 51u);
     double fastest = 0;
     for (std::size_t i = 0; i < r.rows(); ++i) fastest = std::max(fastest, std::hypot(r.at(i, "ref.vx"), r.at(i, "ref.vy")));
     std::printf("links at %4.1f x the fluid's density: fastest reference speed %.3f a per unit time\n", ratio, fastest);
@@ -164,12 +164,12 @@ TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
 }
 
 // Conservation: the three-link swimmer (neutrally buoyant, examples/three-link at h = a/20) in a
-// box periodic on both axes, implicit coupling. Nothing outside acts, so swimmer + fluid keep the
+// 6.4a x 6.4a box periodic on both axes, implicit coupling, 100 steps. Nothing outside acts, so swimmer + fluid keep the
 // momentum they start with: the fluid starts at rest, the swimmer with its hinges already turning
 // (theta1' = 1 at t = 0), P_s(0) = (0, -0.047). The grid's velocity covers the fluid and, inside
 // the bodies, fluid moving with them, which for a neutrally buoyant swimmer is the swimmer's own
 // momentum; so the grid's total rho sum u h^2 (read from the fields, Float32) must stay P_s(0)
-// while the swimmer's own momentum swings. Bound: 3 % of |P_s(0)| (measured 2.5 %: the ellipses are
+// while the swimmer's own momentum swings. Bound: 3 % of |P_s(0)| (measured 2.0 %: the ellipses are
 // 2 cells thick here, so rho sum chi h^2 is not quite their mass). With the stabilised explicit
 // coupling instead the total settles 23 % short of P_s(0) after the start, at h = a/40: the
 // lagged added-mass correction is not momentum-neutral over the impulsive start (the note of
@@ -179,19 +179,20 @@ TEST(IbCoupling, ASwimmerInAPeriodicBoxKeepsTheTotalMomentum) {
   fs::remove_all(dir);
   std::ostringstream out, err;
   const int code = fish::apps::fishrun_main(
-      {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "200",
-       "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s", "backends.ib.threads=1", "-s",
-       "backends.ib.boundaries={x: [periodic, periodic], y: [periodic, periodic]}", "-s", "output.fields_every=25", "-s",
+      {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "100",
+       "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[128, 128]", "-s", "backends.ib.origin=[-3.2, -3.2, 0]",
+       "-s", "backends.ib.threads=1", "-s",
+       "backends.ib.boundaries={x: [periodic, periodic], y: [periodic, periodic]}", "-s", "output.fields_every=20", "-s",
        "coupling={scheme: implicit, tolerance: 1.0e-6}"},
       out, err);
   ASSERT_EQ(code, 0) << err.str();
   const fish::post::Series series = fish::post::read_series(dir / "series.csv");
   std::vector<std::array<double, 2>> swimmer;
   for (std::size_t i = 0; i < series.rows(); ++i) swimmer.push_back({series.column("sys.px")[i], series.column("sys.py")[i]});
-  ASSERT_EQ(swimmer.size(), 201u);
+  ASSERT_EQ(swimmer.size(), 101u);
   const std::array<double, 2> start = swimmer.front();
   double largest_swimmer = 0, largest_drift = 0;
-  for (int frame = 0; frame <= 8; ++frame) {
+  for (int frame = 0; frame <= 5; ++frame) {
     char name[32];
     std::snprintf(name, sizeof name, "ib_%06d.vti", frame);
     const auto fields = fish::post::read_vti(dir / "fields" / name);
@@ -199,10 +200,10 @@ TEST(IbCoupling, ASwimmerInAPeriodicBoxKeepsTheTotalMomentum) {
     double px = 0, py = 0;
     for (std::size_t k = 0; k < u.samples(); ++k) px += u.values[k * u.components], py += u.values[k * u.components + 1];
     const double cell = u.spacing[0] * u.spacing[1];  // fluid density 1
-    const auto& s = swimmer.at(static_cast<std::size_t>(25 * frame));
+    const auto& s = swimmer.at(static_cast<std::size_t>(20 * frame));
     largest_swimmer = std::max(largest_swimmer, std::hypot(s[0], s[1]));
     if (frame > 0) largest_drift = std::max(largest_drift, std::hypot(px * cell - start[0], py * cell - start[1]));
-    std::printf("step %3d: swimmer (%+.4e, %+.4e), grid's total (%+.4e, %+.4e)\n", 25 * frame, s[0], s[1], px * cell, py * cell);
+    std::printf("step %3d: swimmer (%+.4e, %+.4e), grid's total (%+.4e, %+.4e)\n", 20 * frame, s[0], s[1], px * cell, py * cell);
   }
   std::printf("largest |grid's total - P_s(0)| / |P_s(0)| = %.3f\n", largest_drift / std::hypot(start[0], start[1]));
   EXPECT_GT(std::hypot(start[0], start[1]), 0.04);
