@@ -127,7 +127,7 @@ TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensi
 }
 
 // The articulated swimmer: examples/three-link (h = a/20) at link densities 0.5 to 10 times the
-// fluid's, 100 steps (a fifth of a period). Plain explicit coupling blows up at 0.5 (measured:
+// fluid's, 50 steps (a tenth of a period). Plain explicit coupling blows up at 0.5 (measured:
 // the speed reaches 45 a per unit time by step 29 and the CFL step falls below time.min_dt); with
 // the backend's added-mass estimate every ratio runs and the reference body's speed stays of the
 // swimming's order (measured 0.26 to 0.39; bound 1 a per unit time, the links' tips move at 1.6).
@@ -164,8 +164,8 @@ TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
 }
 
 // Conservation: the three-link swimmer (neutrally buoyant, examples/three-link at h = a/20) in a
-// 6.4a x 6.4a box periodic on both axes, implicit coupling, 100 steps. Nothing outside acts, so swimmer + fluid keep the
-// momentum they start with: the fluid starts at rest, the swimmer with its hinges already turning
+// 6.4a x 6.4a box periodic on both axes, implicit coupling, 100 steps. Nothing outside acts, so
+// swimmer + fluid keep the momentum they start with: the fluid starts at rest, the swimmer with its hinges already turning
 // (theta1' = 1 at t = 0), P_s(0) = (0, -0.047). The grid's velocity covers the fluid and, inside
 // the bodies, fluid moving with them, which for a neutrally buoyant swimmer is the swimmer's own
 // momentum; so the grid's total rho sum u h^2 (read from the fields, Float32) must stay P_s(0)
