@@ -329,32 +329,23 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
       });
     }
   }
-  const double cell = std::pow(h, D);
-  for (auto& o : occupied_) o = Occupied{};
   for (auto& x : exchange_) x = Exchange{};
-  for (int d = 0; d < D; ++d)
-    for (std::size_t k : touched_[d]) {
-      Occupied& o = occupied_[static_cast<std::size_t>(owner_[d][k])];
-      Vec m{0, 0, 0};
-      m[d] = chi_[d][k] * us_[d][k] * cell;
-      o.momentum[d] += m[d];
-      o.moment = add(o.moment, cross(face_position(k, d), m));
-    }
+  occupied_ = momenta(us_);
 }
 
 template <int D>
-std::vector<Occupied> Bodies<D>::held(const Staggered<D>& u) const {
+std::vector<Occupied> Bodies<D>::momenta(const std::array<std::vector<double>, D>& velocity) const {
   const double cell = std::pow(grid_.h, D);
-  std::vector<Occupied> held(occupied_.size());
+  std::vector<Occupied> out(shapes_.size());
   for (int d = 0; d < D; ++d)
     for (std::size_t k : touched_[d]) {
-      Occupied& o = held[static_cast<std::size_t>(owner_[d][k])];
+      Occupied& o = out[static_cast<std::size_t>(owner_[d][k])];
       Vec m{0, 0, 0};
-      m[d] = chi_[d][k] * u.u[d][k] * cell;
+      m[d] = chi_[d][k] * velocity[d][k] * cell;
       o.momentum[d] += m[d];
       o.moment = add(o.moment, cross(face_position(k, d), m));
     }
-  return held;
+  return out;
 }
 
 // The earth position of face k of component d.

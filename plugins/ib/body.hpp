@@ -90,7 +90,7 @@ class Bodies {
   const std::vector<Occupied>& occupied() const { return occupied_; }
   // The momentum the fluid field u itself holds where the bodies are, sum chi u h^D (per body):
   // at the start, when the fluid need not move with the bodies yet.
-  std::vector<Occupied> held(const Staggered<D>& u) const;
+  std::vector<Occupied> held(const Staggered<D>& u) const { return momenta(u.u); }
 
   // chi per component at every face of the grid.
   const std::array<std::vector<double>, D>& fractions() const { return chi_; }
@@ -116,6 +116,8 @@ class Bodies {
   };
   void rasterise(std::size_t b, double offset, const Placement& p);
   Vec face_position(std::size_t k, int d) const;
+  // sum chi v h^D per body (and its moment about the earth origin) of a face velocity field v.
+  std::vector<Occupied> momenta(const std::array<std::vector<double>, D>& velocity) const;
 
   Grid<D> grid_;
   std::vector<Shape> shapes_;

@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <sstream>
 
@@ -39,11 +40,26 @@ struct Coast {
   std::size_t rows() const { return series.rows(); }
 };
 
-Coast coast(double ratio, const std::string& coupling, const std::string& name, double end = 0.2) {
+// fishrun on CASE with ARGS into a fresh folder; its exit code, stderr and series (if any).
+Coast run_fishrun(const std::string& name, std::vector<std::string> args, const std::function<void(const fs::path&)>& inspect = {}) {
   const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "case.yaml")
+  args.insert(args.end(), {"-q", "-o", (dir / "run").string()});
+  std::ostringstream out, err;
+  Coast s;
+  s.code = fish::apps::fishrun_main(args, out, err);
+  s.err = err.str();
+  if (fs::exists(dir / "run" / "series.csv")) s.series = fish::post::read_series(dir / "run" / "series.csv");
+  if (inspect) inspect(dir / "run");
+  fs::remove_all(dir);
+  return s;
+}
+
+const std::string three_link = std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml";
+
+Coast coast(double ratio, const std::string& coupling, const std::string& name, double end = 0.2) {
+  const fs::path file = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name + ".yaml");
+  std::ofstream(file)
       << "name: coast\ndimension: 2\nfluid: {density: 1000, viscosity: 1.0e-4}\n"
       << "time: {dt: 0.01, end: " << end << "}\n"
       << "bodies:\n  - {name: B, density: " << 1000 * ratio
@@ -52,12 +68,8 @@ Coast coast(double ratio, const std::string& coupling, const std::string& name, 
       << "backend: ib\nbackends: {ib: {cells: [64, 64], cell_size: 0.00625, threads: 1,"
       << " boundaries: {x: [wall, wall], y: [wall, wall]}}}\n"
       << "coupling: " << coupling << "\n";
-  std::ostringstream out, err;
-  Coast s;
-  s.code = fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", (dir / "run").string()}, out, err);
-  s.err = err.str();
-  if (fs::exists(dir / "run" / "series.csv")) s.series = fish::post::read_series(dir / "run" / "series.csv");
-  fs::remove_all(dir);
+  const Coast s = run_fishrun(name, {file.string()});
+  fs::remove(file);
   return s;
 }
 
@@ -133,19 +145,9 @@ TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensi
 // swimming's order (measured 0.26 to 0.39; bound 1 a per unit time, the links' tips move at 1.6).
 TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
   const auto run = [](double ratio, const std::string& added_mass, const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(dir);
-    std::ostringstream out, err;
-    Coast r;
-    r.code = fish::apps::fishrun_main(
-        {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "50", "-s",
-         "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s", "backends.ib.threads=1", "-s",
-         "params.rho_b=" + std::to_string(ratio), "-s", "coupling.added_mass=" + added_mass},
-        out, err);
-    r.err = err.str();
-    if (fs::exists(dir / "series.csv")) r.series = fish::post::read_series(dir / "series.csv");
-    fs::remove_all(dir);
-    return r;
+    return run_fishrun(name, {three_link, "--steps", "50", "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s",
+                              "backends.ib.threads=1", "-s", "params.rho_b=" + std::to_string(ratio), "-s",
+                              "coupling.added_mass=" + added_mass});
   };
   const Coast plain = run(0.5, "none", "links-plain");
   EXPECT_EQ(plain.code, 1) << plain.err;
@@ -175,40 +177,39 @@ TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
 // lagged added-mass correction is not momentum-neutral over the impulsive start (the note of
 // issue 8).
 TEST(IbCoupling, ASwimmerInAPeriodicBoxKeepsTheTotalMomentum) {
-  const fs::path dir = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_periodic");
-  fs::remove_all(dir);
-  std::ostringstream out, err;
-  const int code = fish::apps::fishrun_main(
-      {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "-o", dir.string(), "--steps", "100",
-       "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[128, 128]", "-s", "backends.ib.origin=[-3.2, -3.2, 0]",
-       "-s", "backends.ib.threads=1", "-s",
+  std::vector<std::array<double, 2>> grid;  // rho sum u h^2 per frame (fluid density 1)
+  const Coast r = run_fishrun(
+      "periodic",
+      {three_link, "--steps", "100", "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[128, 128]", "-s",
+       "backends.ib.origin=[-3.2, -3.2, 0]", "-s", "backends.ib.threads=1", "-s",
        "backends.ib.boundaries={x: [periodic, periodic], y: [periodic, periodic]}", "-s", "output.fields_every=20", "-s",
        "coupling={scheme: implicit, tolerance: 1.0e-6}"},
-      out, err);
-  ASSERT_EQ(code, 0) << err.str();
-  const fish::post::Series series = fish::post::read_series(dir / "series.csv");
-  std::vector<std::array<double, 2>> swimmer;
-  for (std::size_t i = 0; i < series.rows(); ++i) swimmer.push_back({series.column("sys.px")[i], series.column("sys.py")[i]});
-  ASSERT_EQ(swimmer.size(), 101u);
-  const std::array<double, 2> start = swimmer.front();
-  double largest_swimmer = 0, largest_drift = 0;
-  for (int frame = 0; frame <= 5; ++frame) {
-    char name[32];
-    std::snprintf(name, sizeof name, "ib_%06d.vti", frame);
-    const auto fields = fish::post::read_vti(dir / "fields" / name);
-    const fish::post::Field& u = fields.at("velocity");
-    double px = 0, py = 0;
-    for (std::size_t k = 0; k < u.samples(); ++k) px += u.values[k * u.components], py += u.values[k * u.components + 1];
-    const double cell = u.spacing[0] * u.spacing[1];  // fluid density 1
-    const auto& s = swimmer.at(static_cast<std::size_t>(20 * frame));
-    largest_swimmer = std::max(largest_swimmer, std::hypot(s[0], s[1]));
-    if (frame > 0) largest_drift = std::max(largest_drift, std::hypot(px * cell - start[0], py * cell - start[1]));
-    std::printf("step %3d: swimmer (%+.4e, %+.4e), grid's total (%+.4e, %+.4e)\n", 20 * frame, s[0], s[1], px * cell, py * cell);
+      [&](const fs::path& run) {
+        for (int frame = 0; frame <= 5; ++frame) {
+          char name[32];
+          std::snprintf(name, sizeof name, "ib_%06d.vti", frame);
+          if (!fs::exists(run / "fields" / name)) return;
+          const auto fields = fish::post::read_vti(run / "fields" / name);
+          const fish::post::Field& u = fields.at("velocity");
+          double px = 0, py = 0;
+          for (std::size_t k = 0; k < u.samples(); ++k) px += u.values[k * u.components], py += u.values[k * u.components + 1];
+          grid.push_back({px * u.spacing[0] * u.spacing[1], py * u.spacing[0] * u.spacing[1]});
+        }
+      });
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.rows(), 101u);
+  ASSERT_EQ(grid.size(), 6u);
+  const std::array<double, 2> start{r.at(0, "sys.px"), r.at(0, "sys.py")};
+  double largest_drift = 0;
+  for (std::size_t frame = 0; frame < grid.size(); ++frame) {
+    const std::size_t row = 20 * frame;
+    if (frame > 0) largest_drift = std::max(largest_drift, std::hypot(grid[frame][0] - start[0], grid[frame][1] - start[1]));
+    std::printf("step %3zu: swimmer (%+.4e, %+.4e), grid's total (%+.4e, %+.4e)\n", row, r.at(row, "sys.px"), r.at(row, "sys.py"),
+                grid[frame][0], grid[frame][1]);
   }
   std::printf("largest |grid's total - P_s(0)| / |P_s(0)| = %.3f\n", largest_drift / std::hypot(start[0], start[1]));
   EXPECT_GT(std::hypot(start[0], start[1]), 0.04);
   EXPECT_LT(largest_drift, 0.03 * std::hypot(start[0], start[1]));
-  fs::remove_all(dir);
 }
 
 }  // namespace
