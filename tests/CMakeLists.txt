@@ -13,7 +13,17 @@ target_compile_definitions(unit_tests PRIVATE
   FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FISHKIT_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
 add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_analytic fishkit_plugin_hydro fishkit_plugin_ib fishkit_plugin_abi_mismatch fishkit_plugin_probe fishkit_plugin_nan fishkit_plugin_optimum)
 # ctest runs two tests at once on two cores: one OpenMP thread each (the ib backend's loops).
-gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Under the sanitizers the long physics runs stay out (each 20-35 s there; they run in the release
+# build): the coupling at five density ratios, the articulated swimmer at four, the periodic-box
+# conservation run and the optimiser's constraint study. Their code paths run under the sanitizers
+# in the shorter tests beside them (IbCoupling.PlainExplicitCouplingDiverges..., IbBackend.*,
+# Optimise.FindsTheKnownOptimum...).
+set(unit_filter "*")
+if(FISHKIT_SANITIZE)
+  set(unit_filter "-IbCoupling.StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensity:IbCoupling.AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity:IbCoupling.ASwimmerInAPeriodicBoxKeepsTheTotalMomentum:Optimise.ConstraintsAreRespected")
+endif()
+gtest_discover_tests(unit_tests TEST_FILTER "${unit_filter}"
+                     PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 set(golden_env FISHKIT_SOURCE=${PROJECT_SOURCE_DIR} FISHKIT_BUILD=${CMAKE_BINARY_DIR} OMP_NUM_THREADS=1)
 
@@ -38,11 +48,20 @@ endforeach()
 # Kill-and-resume: runs stopped at random instants (kill -9, SIGTERM, SIGINT) and resumed write the
 # same bytes as an uninterrupted run. A stateful backend with fields and implicit coupling, and a
 # deforming case with surfaces.
+# Under the sanitizers a quarter (light cylinder) and half (pufferfish) of the steps, checkpoints
+# as dense: each is seven runs of the case, 130 s and 115 s there at full length.
+if(FISHKIT_SANITIZE)
+  set(light_cylinder_span --steps 12500 -s output.surfaces_every=3125)
+  set(pufferfish_span --steps 400 -s output.surfaces_every=100 -s output.checkpoint_every=20)
+else()
+  set(light_cylinder_span -s output.surfaces_every=12500)
+  set(pufferfish_span --steps 800 -s output.surfaces_every=200 -s output.checkpoint_every=40)
+endif()
 add_test(NAME resume.light_cylinder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/kill-and-resume examples/light-cylinder/case.yaml
          -s time.dt=4e-5 -s coupling.tolerance=1e-8 -s output.series_every=50 -s output.fields_every=1000
-         -s output.surfaces_every=12500 -s output.checkpoint_every=250)
+         -s output.checkpoint_every=250 ${light_cylinder_span})
 add_test(NAME resume.pufferfish_flexible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/kill-and-resume examples/pufferfish-flexible/case.yaml
-         --steps 800 -s output.series_every=5 -s output.surfaces_every=200 -s output.checkpoint_every=40)
+         -s output.series_every=5 ${pufferfish_span})
 set_tests_properties(resume.light_cylinder resume.pufferfish_flexible PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
 
 # Every example is also a test: it validates as shipped, and its first 200 steps run, on its own
@@ -131,7 +150,9 @@ fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1,Fornberg-1988"
 
 # Self-propelled swimmers on ib (issue 8): the examples as shipped, the eel also on a coarser and
 # a finer grid. Carling et al. (1998): mean speed 0.77 x the wave speed l/T, within 10 % (the
-# issue's bar), over the last 3 of 10 periods (t >= 8.4 s; SCALE T/l = 15). Three-link (thesis
+# issue's bar), over the last 3 of 10 periods (t >= 8.4 s; SCALE T/l = 15); in the ramp period
+# (t <= 1.2 s) no forward motion (thesis Fig. 4.8; the case holds x then, so this checks the hold
+# and the release: |U| / (l/T) below 1e-9 up to T, the first free period's mean speed positive). Three-link (thesis
 # Fig. 4.3, Eldredge 2008): alpha between about -0.8 and 0.2 rad (+-0.1), mean U > 0, mean V < 0.
 # Passive flapping (thesis Sec. 4.2, Toomey and Eldredge 2008): the included angle within +-10 deg
 # over the first two cycles.
@@ -142,7 +163,10 @@ foreach(grid "h1500;0.0015;320, 128" "h750;0.00075;640, 256" "h375;0.000375;1280
   list(GET grid 2 cells)
   fishkit_ib_validation(carling-eel-${tag} "Carling-Reichert-Girard-1998" CASE ${eel}
     -s backends.ib.cell_size=${h} -s "backends.ib.cells=[${cells}]"
-    mean ref.vx 15 8.4 0.693 0.847 U_over_wave_speed)
+    mean ref.vx 15 8.4 0.693 0.847 U_over_wave_speed
+    max ref.vx 15 0:1.2 -1e-9 1e-9 U_max_ramp_period
+    min ref.vx 15 0:1.2 -1e-9 1e-9 U_min_ramp_period
+    mean ref.vx 15 1.2:2.4 0 1e9 U_second_period)
 endforeach()
 fishkit_ib_validation(three-link "Eldredge-2008,thesis-Fig-4.3" CASE ${PROJECT_SOURCE_DIR}/examples/three-link/case.yaml
   min yaw:ref 1 0 -0.9 -0.7 alpha_min

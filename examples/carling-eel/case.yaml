@@ -100,8 +100,16 @@ joints:
     axis: [0, 0, -1]
     actuated: {midline: {length: l, period: T, segments: 8, hinge: 7, ramp: T}}
 
+# The head is the reference body, free in x, y and yaw (2D defaults), its forward motion held
+# through the ramp. Thesis Sec. 4.1.2 (Fig. 4.8): "as the first undulating period is taken as a
+# transition stage, only the body shape is modified. Thus, the FSI induced forward velocity remains
+# zero". assumption: only x is held; the text also says "no translational motion", but holding y
+# (or y and yaw) as well makes the eel turn when it is let go (measured at h = l/53: a heading of
+# 0.3 rad (x, y held) or 0.65 rad (x, y, yaw) by period 4, against 0.03 with x alone): the hold
+# takes up the lateral recoil of the ramping stroke and the fluid keeps the impulse.
 reference:
-  body: S1                  # the head: free in x, y and yaw (2D defaults)
+  body: S1
+  dofs: {x: {held_until: T}}
 
 # The Navier-Stokes backend (man 7 fishkit-ib): h = l/107 (8.5 cells across the head, 2 at the
 # tail), a grid that follows the head along x. cases.md: the body 5 l from the outlet, u = 0 on

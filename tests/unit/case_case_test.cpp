@@ -134,3 +134,25 @@ TEST(Case, TimeFunctionLawMapping) {
   EXPECT_DOUBLE_EQ(c.reference.dofs[0].motion.step(), 0.5e-3);  // derivative step from time.period
   EXPECT_NEAR(c.reference.dofs[0].motion.rate(0.0), 0.02 * 4 * M_PI, 1e-9);
 }
+
+// {held_until: t} keeps a DOF free but held until t (an expression of params); the time must be
+// positive, and a 2D case's out-of-plane DOFs stay locked.
+TEST(Case, HeldUntilHoldsAFreeDof) {
+  const std::string held = "name: m\ndimension: 2\ntime: {dt: 0.1, end: 1}\nparams: {T: 1.2}\n"
+                           "bodies: [{name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}]\n"
+                           "reference: {body: B0, dofs: {x: {held_until: T}, yaw: {held_until: 0.5}}}\n";
+  const Case c = load_case(parse_yaml_document(held, "h.yaml"), with_plugins());
+  EXPECT_EQ(c.reference.dofs[0].mode, DofMode::free);
+  EXPECT_DOUBLE_EQ(c.reference.dofs[0].held_until, 1.2);
+  EXPECT_DOUBLE_EQ(c.reference.dofs[5].held_until, 0.5);
+  EXPECT_EQ(c.reference.dofs[1].held_until, 0);
+  std::string bad = held;
+  bad.replace(bad.find("held_until: 0.5"), 15, "held_until: 0");
+  EXPECT_NE(error_of(bad).find("reference.dofs.yaw.held_until: expected a time > 0"), std::string::npos) << error_of(bad);
+  bad = held;
+  bad.replace(bad.find("yaw: {held_until: 0.5}"), 22, "roll: {held_until: 0.5}");
+  EXPECT_NE(error_of(bad).find("roll must be locked"), std::string::npos) << error_of(bad);
+  bad = held;
+  bad.replace(bad.find("{held_until: T}"), 15, "{held_until: T, prescribed: t}");
+  EXPECT_NE(error_of(bad).find("reference.dofs.x"), std::string::npos) << error_of(bad);
+}

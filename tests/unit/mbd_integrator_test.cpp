@@ -63,5 +63,33 @@ TEST(MbdIntegrator, FreeFallAndNeutralBuoyancy) {
   EXPECT_NEAR(state.position.norm(), 0, 1e-12);
 }
 
+// A free DOF held until t_h (ReferenceDof::held_until) stays exactly at rest up to t_h and then
+// falls. RK4 meets the release inside the step that starts at t_h: its first stage (t = t_h) still
+// sees the DOF held, the other three free, so that step ends at z = -g dt^2 / 3, v = -5 g dt / 6,
+// and the exact fall from there gives z(1 s) = -g dt^2 / 3 - 5 g dt s / 6 - g s^2 / 2 with
+// s = 1 - t_h - dt (to round-off, 1e-12 m): the release is sharp to within one step. x, free
+// throughout with no force along it, stays at 0.
+TEST(MbdIntegrator, AHeldDofIsLockedUntilItsTimeThenFree) {
+  ModelSpec spec;
+  spec.gravity = Vec3(0, 0, -9.81);
+  spec.fluid_density = 1000;
+  spec.bodies = {body("B0", "", 2, Vec3::Zero(), 0.1 * Mat3::Identity())};  // no moment about the hold
+  spec.reference.dofs[2].held_until = 0.5;
+  const Model model = build_model(spec);
+  Data data(model);
+  State state = initial_state(model);
+  int n = 0;
+  for (; n < 50; ++n) rk4_step(model, data, state, n * 0.01, 0.01);
+  EXPECT_EQ(state.position.z(), 0.0);
+  EXPECT_EQ(state.twist.head<3>().norm(), 0.0);
+  for (; n < 100; ++n) rk4_step(model, data, state, n * 0.01, 0.01);
+  const double g = 9.81, dt = 0.01, s = 1 - 0.5 - dt;
+  EXPECT_NEAR(state.position.z(), -g * dt * dt / 3 - 5 * g * dt * s / 6 - g * s * s / 2, 1e-12);
+  EXPECT_NEAR(state.position.x(), 0, 1e-12);
+
+  spec.reference.dofs[2].mode = DofMode::locked;  // only a free DOF can be held
+  EXPECT_THROW(build_model(spec), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace fish::mbd

@@ -4,6 +4,7 @@
 //
 //   ib_check RUN CASE SOURCE OUT.json CHECK...
 //   CHECK := KIND COLUMN SCALE FROM LOW HIGH QUANTITY
+//   (FROM may be a window FROM:TO for mean, max, min and amplitude: FROM <= t <= TO)
 //     mean       time mean of SCALE x COLUMN over t >= FROM
 //     max, min   largest, smallest of SCALE x COLUMN over t >= FROM
 //     amplitude  (max - min) / 2 of SCALE x COLUMN over t >= FROM
@@ -26,6 +27,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -116,6 +118,8 @@ int main(int argc, char** argv) {
     for (int a = 5; a < argc; a += 7) {
       const std::string kind = argv[a], column = argv[a + 1], quantity = argv[a + 6];
       const double scale = std::atof(argv[a + 2]), from = std::atof(argv[a + 3]), low = std::atof(argv[a + 4]), high = std::atof(argv[a + 5]);
+      const char* window = std::strchr(argv[a + 3], ':');
+      const double to = std::min(window ? std::atof(window + 1) : INFINITY, t.back());
       double value = NAN;
       if (kind == "psurface") {
         double xa, ya, nxa, nya, xb, yb, nxb, nyb;
@@ -142,11 +146,11 @@ int main(int argc, char** argv) {
       } else {
         std::vector<double> y = column.rfind("yaw:", 0) == 0 ? yaw(series, column.substr(4)) : series.column(column);
         for (double& v : y) v *= scale;
-        if (kind == "mean") value = fish::post::time_mean(t, y, std::max(from, t.front()), t.back());
-        else if (kind == "max") value = fish::post::range_over(t, y, std::max(from, t.front()), t.back()).second;
-        else if (kind == "min") value = fish::post::range_over(t, y, std::max(from, t.front()), t.back()).first;
+        if (kind == "mean") value = fish::post::time_mean(t, y, std::max(from, t.front()), to);
+        else if (kind == "max") value = fish::post::range_over(t, y, std::max(from, t.front()), to).second;
+        else if (kind == "min") value = fish::post::range_over(t, y, std::max(from, t.front()), to).first;
         else if (kind == "amplitude") {
-          const auto r = fish::post::range_over(t, y, std::max(from, t.front()), t.back());
+          const auto r = fish::post::range_over(t, y, std::max(from, t.front()), to);
           value = 0.5 * (r.second - r.first);
         } else if (kind == "strouhal") value = scale * frequency(t, series.column(column), from);
         else if (kind == "final") value = y.back();

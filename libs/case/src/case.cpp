@@ -255,6 +255,11 @@ void convert(Case& c, const ParamTable& params) {
     ReferenceDof dof;
     if (v.is_string()) {
       dof.mode = v == "free" ? DofMode::free : DofMode::locked;
+    } else if (v.contains("held_until")) {
+      dof.mode = DofMode::free;
+      dof.held_until = cv.number(p + "/held_until");
+      if (!(dof.held_until > 0))
+        cv.error(p + "/held_until", "expected a time > 0 (s) until which the DOF is held at its initial value");
     } else {
       dof.mode = DofMode::prescribed;
       dof.motion = cv.time_function(p + "/prescribed");

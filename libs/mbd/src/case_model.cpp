@@ -68,6 +68,7 @@ ModelSpec model_spec(const cases::Case& c) {
                      : d.mode == cases::DofMode::locked ? DofMode::locked
                                                         : DofMode::prescribed;
     if (r.dofs[k].mode == DofMode::prescribed) r.dofs[k].motion = motion_law(d.motion);
+    r.dofs[k].held_until = d.held_until;
   }
   r.position = vec(c.reference.position);
   r.orientation = vec(c.reference.orientation);

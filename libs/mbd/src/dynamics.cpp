@@ -11,7 +11,7 @@ bool passive(const Joint& j) { return j.kind == JointKind::revolute && j.drive =
 // The locked or prescribed value of reference DOF k at t (locked: the initial value).
 Motion reference_dof(const Model& model, int k, double t) {
   const ReferenceDof& dof = model.reference.dofs[k];
-  if (dof.mode == DofMode::prescribed) return dof.motion(t);
+  if (dof.mode_at(t) == DofMode::prescribed) return dof.motion(t);
   const Reference& r = model.reference;
   return {k < 3 ? r.position[k] : r.orientation[k - 3], 0, 0};
 }
@@ -52,19 +52,19 @@ Vec6 reference_acceleration(const Model& model, const Data& data, double t) {
   Vec6 target = Vec6::Zero();
   const auto& dofs = model.reference.dofs;
   for (int k = 0; k < 3; ++k)
-    if (dofs[k].mode == DofMode::prescribed) target[k] = dofs[k].motion(t).acceleration;
-  if (model.rotation_prescribed()) target.tail<3>() = reference_rotation(model, t).acceleration;
+    if (dofs[k].mode_at(t) == DofMode::prescribed) target[k] = dofs[k].motion(t).acceleration;
+  if (model.rotation_prescribed(t)) target.tail<3>() = reference_rotation(model, t).acceleration;
   Mat6 Bt = Mat6::Zero();
   Bt.topLeftCorner<3, 3>() = R.transpose();
   Bt.bottomRightCorner<3, 3>() = R.transpose();
 
   int free_count = 0;
-  for (int k = 0; k < 6; ++k) free_count += dofs[k].mode == DofMode::free;
+  for (int k = 0; k < 6; ++k) free_count += dofs[k].mode_at(t) == DofMode::free;
   Vec6 constrained = -h;  // e - h with the free components of e set to zero
   using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;  // no heap
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> N(6, free_count);
   for (int k = 0, f = 0; k < 6; ++k) {
-    if (dofs[k].mode == DofMode::free) N.col(f++) = Bt.col(k);
+    if (dofs[k].mode_at(t) == DofMode::free) N.col(f++) = Bt.col(k);
     else constrained[k] += target[k];
   }
   const Vec6 particular = Bt * constrained;
@@ -189,19 +189,19 @@ void enforce_reference_motion(const Model& model, State& state, double t) {
   Mat3 R = state.orientation.normalized().toRotationMatrix();
   Vec3 v = R * linear(state.twist), w = R * angular(state.twist);
   for (int k = 0; k < 3; ++k)
-    if (dofs[k].mode != DofMode::free) {
+    if (dofs[k].mode_at(t) != DofMode::free) {
       const Motion m = reference_dof(model, k, t);
       state.position[k] = m.value;
       v[k] = m.rate;
     }
-  if (model.rotation_prescribed()) {
+  if (model.rotation_prescribed(t)) {
     const RotationMotion m = reference_rotation(model, t);
     R = m.rotation;
     state.orientation = Quat(R);
     w = m.velocity;
   } else {
     for (int k = 3; k < 6; ++k)
-      if (dofs[k].mode == DofMode::locked) w[k - 3] = 0;
+      if (dofs[k].mode_at(t) == DofMode::locked) w[k - 3] = 0;
   }
   state.twist = stack(R.transpose() * v, R.transpose() * w);
 }

@@ -179,7 +179,7 @@ ReferenceSolution solve_joint_space(const Model& model, const Data& data, const 
     const Vec6 de = (earth_velocity(t - 2 * dt) - 8 * earth_velocity(t - dt) + 8 * earth_velocity(t + dt) -
                      earth_velocity(t + 2 * dt)) / (12 * dt);
     for (int k = 0; k < 6; ++k)
-      if (dofs[k].mode != DofMode::free) e_known[k] = k < 3 && dofs[k].mode == DofMode::prescribed
+      if (dofs[k].mode_at(t) != DofMode::free) e_known[k] = k < 3 && dofs[k].mode_at(t) == DofMode::prescribed
                                                           ? dofs[k].motion(t).acceleration
                                                           : de[k];
   }
@@ -194,11 +194,11 @@ ReferenceSolution solve_joint_space(const Model& model, const Data& data, const 
     else unknown_joint.push_back(i);
   }
   int free_count = 0;
-  for (int k = 0; k < 6; ++k) free_count += dofs[k].mode == DofMode::free;
+  for (int k = 0; k < 6; ++k) free_count += dofs[k].mode_at(t) == DofMode::free;
   const int m = free_count + static_cast<int>(unknown_joint.size());
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(dof, m);
   for (int k = 0, f = 0; k < 6; ++k)
-    if (dofs[k].mode == DofMode::free) {
+    if (dofs[k].mode_at(t) == DofMode::free) {
       // Free earth component k changes a0 by B^T e_k; the free rows of h stay in known via -h.
       P.block<6, 1>(0, f++) = Bt.col(k);
     }

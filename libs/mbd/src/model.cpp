@@ -14,9 +14,9 @@ int Model::body_index(const std::string& name) const {
   return -1;
 }
 
-bool Model::rotation_prescribed() const {
+bool Model::rotation_prescribed(double t) const {
   for (int k = 3; k < 6; ++k)
-    if (reference.dofs[k].mode == DofMode::free) return false;
+    if (reference.dofs[k].mode_at(t) == DofMode::free) return false;
   return true;
 }
 
@@ -140,6 +140,9 @@ Model build_model(const ModelSpec& spec) {
   for (int k = 0; k < 6; ++k)
     if (dofs[k].mode == DofMode::prescribed && !dofs[k].motion)
       fail("reference DOF " + std::to_string(k) + " is prescribed without a law");
+  for (int k = 0; k < 6; ++k)
+    if (dofs[k].held_until != 0 && (dofs[k].mode != DofMode::free || !(dofs[k].held_until > 0)))
+      fail("reference DOF " + std::to_string(k) + ": only a free DOF can be held, until a time > 0");
   bool any_free = false, any_prescribed = false;
   for (int k = 3; k < 6; ++k) {
     any_free = any_free || dofs[k].mode == DofMode::free;

@@ -1,4 +1,4 @@
-# a DOF is free, locked or prescribed
+# a DOF is free, locked, prescribed or held
 name: bad
 dimension: 2
 time: {dt: 0.01, end: 1}

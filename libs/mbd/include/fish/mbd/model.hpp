@@ -57,10 +57,16 @@ struct Body {
 enum class DofMode { free, locked, prescribed };
 
 // The reference body's six degrees of freedom: earth-frame x, y, z of its origin and roll, pitch,
-// yaw (R = Rz(yaw) Ry(pitch) Rx(roll)). A locked DOF keeps its initial value.
+// yaw (R = Rz(yaw) Ry(pitch) Rx(roll)). A locked DOF keeps its initial value. A free DOF with
+// held_until > 0 is locked while t <= held_until and free after (a swimmer held while its stroke
+// ramps in, thesis Sec. 4.1.2: "only the body shape is modified" in the first period).
 struct ReferenceDof {
   DofMode mode = DofMode::free;
-  MotionLaw motion;  // prescribed
+  MotionLaw motion;       // prescribed
+  double held_until = 0;  // free: locked before this time, s
+  DofMode mode_at(double t) const {
+    return mode == DofMode::free && held_until > 0 && t <= held_until ? DofMode::locked : mode;
+  }
 };
 
 struct Reference {
@@ -80,7 +86,7 @@ struct Model {
 
   int size() const { return static_cast<int>(bodies.size()); }
   int body_index(const std::string& name) const;  // -1 when absent
-  bool rotation_prescribed() const;                // all three rotations locked or prescribed
+  bool rotation_prescribed(double t) const;        // all three rotations locked or prescribed at t
 };
 
 // What build_model takes: bodies in any order, each naming its parent (empty for B0).
