@@ -76,15 +76,15 @@ if(FISHKIT_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Under the sanitizers the case language, the command-line layers, post-processing and the tests
-# (heavy to compile, light to run) are built at -O0; the numerical cores (mbd, fsi, geometry,
+# Under the sanitizers the case language, the command-line layers and post-processing (heavy to
+# compile, light to run) are built at -O0; the numerical cores (mbd, fsi, geometry,
 # kinematics, the backends) keep -O1. With ASan, -O1 costs 1.5-2.5x the compile time of -O0
 # (schema.cpp 65 s against 26 s), and these targets hold most of the build.
 if(FISHKIT_SANITIZE)
   set(light fishkit_case fishkit_cli fishkit_backend fishkit_opt fishkit_post
       fishrun_lib fishmesh_lib fishpost_lib fishopt_lib)
   if(FISHKIT_TESTS)
-    list(APPEND light unit_tests ib_check ib_cavity)
+    list(APPEND light ib_check ib_cavity)  # not unit_tests: Eigen inlined into tests runs 4x slower at -O0
   endif()
   foreach(t ${light})
     target_compile_options(${t} PRIVATE -O0)

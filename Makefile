@@ -16,11 +16,13 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
-# The suite on the release build, then again under AddressSanitizer + UBSan (debug preset).
+# The suite on the release build (CI runs this: it must stay under 20 minutes from a fresh clone).
 test: build
 	ctest --test-dir $(BUILD) -L 'unit|golden' --output-on-failure -j$(JOBS)
-	$(MAKE) test-sanitize
 
+# The suite again under AddressSanitizer + UBSan (debug preset, build-debug/): a second full build,
+# about 15 more minutes on 2 cores, so not part of make test; run it before landing C++ changes.
+# The longest physics runs stay out of it (tests/CMakeLists.txt says which and why).
 test-sanitize: deps
 	@test -f build-debug/CMakeCache.txt || cmake --preset debug
 	cmake --build build-debug -j$(JOBS)

@@ -178,8 +178,7 @@ fishkit_ib_validation(passive-flapping "Toomey-Eldredge-2008,thesis-Sec-4.2" CAS
   max hinge.angle 57.29577951 0 -10 10 theta_max_deg)
 # The C_x = 2 F_x / (rho f^2 c^3) history of the two wings over the two cycles (thesis Fig. 4.21
 # shows it; no values to check against): build/validation/passive-flapping-cx.csv, t/T and C_x.
-add_test(NAME validate.ib.passive-flapping-cx COMMAND sh -c
-  "awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; print \"t_over_T,C_x\"; next } /^#/ { next } { printf \"%.6g,%.6g\\n\", $1 * 0.15, ($(col[\"B0.Fx\"]) + $(col[\"B1.Fx\"])) * 2 / (1000 * 0.15^2 * 0.051^3) }' \"$1/series.csv\" > \"$2\" && echo passive-flapping: C_x history in $2" sh
+add_test(NAME validate.ib.passive-flapping-cx COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate/passive-flapping-cx
   ${vruns}/passive-flapping ${CMAKE_BINARY_DIR}/validation/passive-flapping-cx.csv)
 set_tests_properties(validate.ib.passive-flapping-cx PROPERTIES LABELS validate DEPENDS validate.ib.passive-flapping)
 

@@ -101,14 +101,15 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
 }
 
 template <int D>
-void Multigrid<D>::compute_residual(Level& l) const {
+double Multigrid<D>::compute_residual(Level& l) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
   fill_ghosts(g, l.p);
-  parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
+  return parallel_max(g, [&](const Cell<D>&, std::size_t k) {
     double lap = -2 * D * l.p[k];
     for (int d = 0; d < D; ++d) lap += l.p[k + g.stride[d]] + l.p[k - g.stride[d]];
     l.r[k] = l.b[k] - lap * inv_h2;
+    return std::abs(l.r[k]);
   });
 }
 
@@ -238,15 +239,11 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
   });
   top.p = p;
   int cycles = 0;
-  const auto measure = [&] {
-    compute_residual(top);
-    return parallel_max(g, [&](const Cell<D>&, std::size_t k) { return std::abs(top.r[k]); });
-  };
-  last_ = measure();
+  last_ = compute_residual(top);
   while (last_ > tolerance * scale && cycles < max_cycles) {
     vcycle(0);
     ++cycles;
-    last_ = measure();
+    last_ = compute_residual(top);
   }
   const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return top.p[k]; }) / cells;
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) { top.p[k] -= pmean; });

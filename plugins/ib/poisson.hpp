@@ -36,7 +36,8 @@ class Multigrid {
   };
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
-  void compute_residual(Level& l) const;
+  // r = b - L p on every cell; returns max |r| (one pass for both).
+  double compute_residual(Level& l) const;
   void vcycle(std::size_t k);
   void coarsest(Level& l) const;
 
