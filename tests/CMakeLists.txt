@@ -151,8 +151,10 @@ fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1,Fornberg-1988"
 # Self-propelled swimmers on ib (issue 8): the examples as shipped, the eel also on a coarser and
 # a finer grid. Carling et al. (1998): mean speed 0.77 x the wave speed l/T, within 10 % (the
 # issue's bar), over the last 3 of 10 periods (t >= 8.4 s; SCALE T/l = 15); in the ramp period
-# (t <= 1.2 s) no forward motion (thesis Fig. 4.8; the case holds x then, so this checks the hold
-# and the release: |U| / (l/T) below 1e-9 up to T, the first free period's mean speed positive). Three-link (thesis
+# no forward motion (thesis Fig. 4.8; the case holds x up to T, so this checks the hold and the
+# release: |U| / (l/T) below 1e-9 up to t = 1.18 s, one series interval short of T, where a window
+# ending at T would interpolate towards the first row after the release; the next period's mean
+# speed positive). Three-link (thesis
 # Fig. 4.3, Eldredge 2008): alpha between about -0.8 and 0.2 rad (+-0.1), mean U > 0, mean V < 0.
 # Passive flapping (thesis Sec. 4.2, Toomey and Eldredge 2008): the included angle within +-10 deg
 # over the first two cycles.
@@ -164,8 +166,8 @@ foreach(grid "h1500;0.0015;320, 128" "h750;0.00075;640, 256" "h375;0.000375;1280
   fishkit_ib_validation(carling-eel-${tag} "Carling-Reichert-Girard-1998" CASE ${eel}
     -s backends.ib.cell_size=${h} -s "backends.ib.cells=[${cells}]"
     mean ref.vx 15 8.4 0.693 0.847 U_over_wave_speed
-    max ref.vx 15 0:1.2 -1e-9 1e-9 U_max_ramp_period
-    min ref.vx 15 0:1.2 -1e-9 1e-9 U_min_ramp_period
+    max ref.vx 15 0:1.18 -1e-9 1e-9 U_max_ramp_period
+    min ref.vx 15 0:1.18 -1e-9 1e-9 U_min_ramp_period
     mean ref.vx 15 1.2:2.4 0 1e9 U_second_period)
 endforeach()
 fishkit_ib_validation(three-link "Eldredge-2008,thesis-Fig-4.3" CASE ${PROJECT_SOURCE_DIR}/examples/three-link/case.yaml
