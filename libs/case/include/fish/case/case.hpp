@@ -103,7 +103,7 @@ inline constexpr std::array<const char*, 6> dof_names = {"x", "y", "z", "roll", 
 struct ReferenceDof {
   DofMode mode = DofMode::free;
   TimeFunction motion;    // prescribed: position (m) or angle (rad) of time
-  double held_until = 0;  // free, {held_until: t}: locked at its initial value before t, s
+  double held_until = 0;  // free, {held_until: t}: locked at its initial value up to t, s
 };
 
 struct Reference {

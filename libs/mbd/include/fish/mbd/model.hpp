@@ -63,7 +63,7 @@ enum class DofMode { free, locked, prescribed };
 struct ReferenceDof {
   DofMode mode = DofMode::free;
   MotionLaw motion;       // prescribed
-  double held_until = 0;  // free: locked before this time, s
+  double held_until = 0;  // free: locked up to and including this time, s (0: never)
   DofMode mode_at(double t) const {
     return mode == DofMode::free && held_until > 0 && t <= held_until ? DofMode::locked : mode;
   }
