@@ -105,12 +105,29 @@ double Multigrid<D>::compute_residual(Level& l) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
   fill_ghosts(g, l.p);
-  return parallel_max(g, [&](const Cell<D>&, std::size_t k) {
-    double lap = -2 * D * l.p[k];
-    for (int d = 0; d < D; ++d) lap += l.p[k + g.stride[d]] + l.p[k - g.stride[d]];
-    l.r[k] = l.b[k] - lap * inv_h2;
-    return std::abs(l.r[k]);
-  });
+  const double* p = l.p.data();
+  const double* b = l.b.data();
+  double* r = l.r.data();
+  std::array<std::ptrdiff_t, D> s;
+  for (int d = 0; d < D; ++d) s[d] = g.stride[d];
+  const int n0 = g.n[0], n1 = g.n[1], rows = D == 2 ? n1 : n1 * g.n[D - 1];
+  // Row by row on raw pointers (a loop the compiler vectorises); the max is exact in any order.
+  double largest = 0;
+#pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= 16384)
+  for (int row = 0; row < rows; ++row) {
+    Cell<D> c{};
+    c[1] = row % n1;
+    if constexpr (D == 3) c[2] = row / n1;
+    const std::size_t start = g.at(c);
+    for (int i = 0; i < n0; ++i) {
+      const std::size_t k = start + static_cast<std::size_t>(i);
+      double lap = -2 * D * p[k];
+      for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
+      r[k] = b[k] - lap * inv_h2;
+      largest = std::max(largest, std::abs(r[k]));
+    }
+  }
+  return largest;
 }
 
 // The coarsest grid (a few cells a side, or more along an axis that cannot be halved further):
