@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
       const std::string kind = argv[a], column = argv[a + 1], quantity = argv[a + 6];
       const double scale = std::atof(argv[a + 2]), from = std::atof(argv[a + 3]), low = std::atof(argv[a + 4]), high = std::atof(argv[a + 5]);
       const char* window = std::strchr(argv[a + 3], ':');
-      const double to = std::min(window ? std::atof(window + 1) : INFINITY, t.back());
+      const double lo = std::max(from, t.front()), to = std::min(window ? std::atof(window + 1) : INFINITY, t.back());
       double value = NAN;
       if (kind == "psurface") {
         double xa, ya, nxa, nya, xb, yb, nxb, nyb;
@@ -146,11 +146,11 @@ int main(int argc, char** argv) {
       } else {
         std::vector<double> y = column.rfind("yaw:", 0) == 0 ? yaw(series, column.substr(4)) : series.column(column);
         for (double& v : y) v *= scale;
-        if (kind == "mean") value = fish::post::time_mean(t, y, std::max(from, t.front()), to);
-        else if (kind == "max") value = fish::post::range_over(t, y, std::max(from, t.front()), to).second;
-        else if (kind == "min") value = fish::post::range_over(t, y, std::max(from, t.front()), to).first;
+        if (kind == "mean") value = fish::post::time_mean(t, y, lo, to);
+        else if (kind == "max") value = fish::post::range_over(t, y, lo, to).second;
+        else if (kind == "min") value = fish::post::range_over(t, y, lo, to).first;
         else if (kind == "amplitude") {
-          const auto r = fish::post::range_over(t, y, std::max(from, t.front()), to);
+          const auto r = fish::post::range_over(t, y, lo, to);
           value = 0.5 * (r.second - r.first);
         } else if (kind == "strouhal") value = scale * frequency(t, series.column(column), from);
         else if (kind == "final") value = y.back();
