@@ -25,7 +25,7 @@ void axpy_all(std::vector<double>& y, double a, const std::vector<double>& x) {
 template <int D>
 Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance)
     : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), phi_(g),
-      div_(g), poisson_(g, periodic_axes<D>(boundaries)) {
+      phi_predictor_(g), div_(g), poisson_(g, periodic_axes<D>(boundaries)) {
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
@@ -192,7 +192,7 @@ void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
 }
 
 template <int D>
-void Flow<D>::solve_projection(Staggered<D>& u) {
+void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
   fill(u);
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h;
@@ -201,10 +201,10 @@ void Flow<D>::solve_projection(Staggered<D>& u) {
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
-  cycles_ += poisson_.solve(phi_.v, div_.v, tolerance_, 100);
+  cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, 100);
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();
-    const double* phi = phi_.v.data();
+    const double* phi = potential.v.data();
     const std::ptrdiff_t sd = g.stride[d];
     parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ud[k] -= (phi[k] - phi[k - sd]) * inv_h; });
   }
@@ -213,7 +213,7 @@ void Flow<D>::solve_projection(Staggered<D>& u) {
 
 template <int D>
 void Flow<D>::project(Staggered<D>& u, double dt) {
-  solve_projection(u);
+  solve_projection(u, phi_);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_[k] / dt; });
 }
 
@@ -237,8 +237,8 @@ void Flow<D>::step(double dt, const Forcing& forcing) {
   rhs(u_, r_);
   for (int d = 0; d < D; ++d) axpy_all<D>(u_.u[d], dt, r_.u[d]);
   if (forcing) forcing(u_, 0.5);
-  solve_projection(u_);
-  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_[k] / dt; });
+  solve_projection(u_, phi_predictor_);
+  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_predictor_[k] / dt; });
   rhs(u_, r_);
   for (int d = 0; d < D; ++d) {
     double* x = u_.u[d].data();
@@ -248,7 +248,7 @@ void Flow<D>::step(double dt, const Forcing& forcing) {
     for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = 0.5 * (x0[k] + x[k] + dt * r[k]);
   }
   if (forcing) forcing(u_, 1.0);
-  solve_projection(u_);
+  solve_projection(u_, phi_);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_[k] / dt; });
 }
 
@@ -287,6 +287,7 @@ void Flow<D>::save_state(std::vector<double>& s) const {
   for (int d = 0; d < D; ++d) s.insert(s.end(), u_.u[d].begin(), u_.u[d].end());
   s.insert(s.end(), p_.v.begin(), p_.v.end());
   s.insert(s.end(), phi_.v.begin(), phi_.v.end());
+  s.insert(s.end(), phi_predictor_.v.begin(), phi_predictor_.v.end());
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) s.insert(s.end(), value_[a][side][a].begin(), value_[a][side][a].end());
   s.push_back(frame_velocity_);
@@ -294,7 +295,7 @@ void Flow<D>::save_state(std::vector<double>& s) const {
 
 template <int D>
 void Flow<D>::set_state(const std::vector<double>& s) {
-  std::size_t expected = (D + 2) * grid_.size + 1;
+  std::size_t expected = (D + 3) * grid_.size + 1;
   for (int a = 0; a < D; ++a) expected += 2 * value_[a][0][a].size();
   if (s.size() != expected) throw std::invalid_argument("the flow state has " + std::to_string(s.size()) + " numbers, this grid needs " + std::to_string(expected));
   auto it = s.begin();
@@ -305,6 +306,7 @@ void Flow<D>::set_state(const std::vector<double>& s) {
   for (int d = 0; d < D; ++d) take(u_.u[d]);
   take(p_.v);
   take(phi_.v);
+  take(phi_predictor_.v);
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) take(value_[a][side][a]);
   frame_velocity_ = *it;

@@ -57,8 +57,8 @@ class Flow {
   // The grid's velocity along x (the frame's), constant over a step.
   void set_frame_velocity(double uf) { frame_velocity_ = uf; }
   double frame_velocity() const { return frame_velocity_; }
-  // The whole state a restart needs (velocity, pressure, the projection's last potential as the
-  // next first guess, the outlets' normal velocities), flat, and back.
+  // The whole state a restart needs (velocity, pressure, the two projections' last potentials as
+  // their next first guesses, the outlets' normal velocities), flat, and back.
   std::vector<double> state() const;
   void save_state(std::vector<double>& s) const;  // the same into s, reusing its storage
   void set_state(const std::vector<double>& s);
@@ -84,7 +84,9 @@ class Flow {
 
  private:
   void advance_outlets(double dt);
-  void solve_projection(Staggered<D>& u);  // u -= grad phi, phi_ the potential
+  // u -= grad phi; phi holds the first guess (the same projection's potential a step ago: the
+  // predictor's and the corrector's differ by about a factor 2, so each keeps its own).
+  void solve_projection(Staggered<D>& u, Scalar<D>& phi);
 
   Grid<D> grid_;
   double nu_, tolerance_;
@@ -99,7 +101,7 @@ class Flow {
   bool outlets_set_ = false;  // the outlets' state is taken from the field at the first step
   int cycles_ = 0;
   Staggered<D> u_, u0_, r_;
-  Scalar<D> p_, phi_, div_;
+  Scalar<D> p_, phi_, phi_predictor_, div_;
   Multigrid<D> poisson_;
 };
 
