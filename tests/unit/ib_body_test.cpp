@@ -1,6 +1,9 @@
 // The ib backend's immersed bodies (plugins/ib/body.*): closedness, the rasterised volume
-// fraction's integral against the exact area and volume, sheets' least thickness, and the
-// immersion's velocity.
+// fraction's integral against the exact area and volume, the distances against a brute-force
+// search at any thread count, sheets' least thickness, and the immersion's velocity.
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -50,6 +53,27 @@ double integral(const Bodies<D>& b, const Grid<D>& g, int component) {
   return sum * std::pow(g.h, D);
 }
 
+// The distance from p to triangle abc, found another way than the rasteriser's Voronoi regions:
+// the foot of the perpendicular on the plane if it lies inside, else the nearest of the edges.
+double triangle_distance(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
+  const auto sub = [](const Vec& x, const Vec& y) { return Vec{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
+  const auto dot = [](const Vec& x, const Vec& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const auto cross = [](const Vec& x, const Vec& y) { return Vec{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]}; };
+  const Vec n = cross(sub(b, a), sub(c, a));
+  const double along = dot(sub(p, a), n) / dot(n, n);
+  const Vec foot{p[0] - along * n[0], p[1] - along * n[1], p[2] - along * n[2]};
+  const bool inside = dot(cross(sub(b, a), sub(foot, a)), n) >= 0 && dot(cross(sub(c, b), sub(foot, b)), n) >= 0 &&
+                      dot(cross(sub(a, c), sub(foot, c)), n) >= 0;
+  if (inside) return std::abs(along) * std::sqrt(dot(n, n));
+  const auto segment = [&](const Vec& x, const Vec& y) {
+    const Vec xy = sub(y, x);
+    const double t = std::clamp(dot(sub(p, x), xy) / dot(xy, xy), 0.0, 1.0);
+    const Vec r = sub(p, Vec{x[0] + t * xy[0], x[1] + t * xy[1], x[2] + t * xy[2]});
+    return std::sqrt(dot(r, r));
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
 }  // namespace
 
 TEST(IbBody, ClosedSurfacesAreRecognised) {
@@ -87,6 +111,39 @@ TEST(IbBody, ASphereOccupiesItsVolume) {
   const double exact = 4.0 / 3.0 * M_PI * 0.027;
   EXPECT_NEAR(integral(b, g, 0), exact, 0.02 * exact);
   EXPECT_NEAR(integral(b, g, 2), exact, 0.02 * exact);
+}
+
+// The rasteriser skips closest-point tests a bounding ball rules out and splits the box among
+// threads: its body mask must be the smoothed fraction of the true nearest distance (here by
+// brute force over every triangle, the sign from the sphere) in every cell of the band where
+// that distance matters, to rounding (1e-12), and bit for bit the same on 1 and 2 threads.
+TEST(IbBody, TheDistancesAreTheNearestOnAnyThreadCount) {
+  const Grid<3> g({32, 32, 32}, 1.0 / 32);
+  const Shape s = sphere(0.3, 24, 48);
+  Placement p;
+  p.position = {0.51, 0.49, 0.5};
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Bodies<3> one(g, {s}, 0);
+  one.place(0, {p});
+  omp_set_num_threads(2);
+  Bodies<3> two(g, {s}, 0);
+  two.place(0, {p});
+  omp_set_num_threads(threads);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(one.fractions()[d], two.fractions()[d]);
+  const std::vector<double> mask = one.mask();
+  int checked = 0;
+  for_each_cell(g, [&](const Cell<3>& c, std::size_t k) {
+    Vec q;
+    for (int d = 0; d < 3; ++d) q[d] = g.origin[d] + (c[d] + 0.5) * g.h - p.position[d];
+    const double r = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    if (std::abs(r - 0.3) > 1.5 * g.h || std::abs(r - 0.3) < 0.05 * g.h) return;  // the band, less where the sphere and its chords (0.02 h apart) differ in side
+    double nearest = HUGE_VAL;
+    for (const auto& t : s.elements) nearest = std::min(nearest, triangle_distance(q, s.vertices[t[0]], s.vertices[t[1]], s.vertices[t[2]]));
+    EXPECT_NEAR(mask[k], smoothed_fraction(r < 0.3 ? -nearest : nearest, g.h), 1e-12) << "cell " << c[0] << " " << c[1] << " " << c[2];
+    ++checked;
+  });
+  EXPECT_GT(checked, 2000);
 }
 
 // An open polyline (a fin as a sheet) is two cells thick however thin it was given.
