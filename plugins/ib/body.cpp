@@ -6,6 +6,8 @@
 #include <omp.h>
 #include <stdexcept>
 
+#include "nearest.hpp"
+
 namespace fish::ib {
 
 namespace {
@@ -161,62 +163,44 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     return q;
   };
   const int per = D == 2 ? 2 : 3;
-  // Unsigned distances in each element's neighbourhood: the cells of its box, and its bounding
-  // ball (no point of it is nearer to q than |q - centroid| - radius, so a cell already nearer to
-  // an earlier element than that skips the closest-point test: the same distances, fewer tests;
-  // the slack keeps the skip safe from rounding).
-  struct Near {
-    std::size_t element;
-    Cell<D> a, z;
-    Vec mid;
-    double reach;
-  };
-  std::vector<Near> near;
-  near.reserve(shape.elements.size());
+  // Unsigned distances: each cell's nearest element (ties to the lower index) of those within
+  // the band, found in a bounding-box tree of the elements; +inf beyond the band. The band is a
+  // cell wider than the margin, so the first-moment normals (order 1) see exact distances too.
+  const double band = margin + h;
+  std::vector<ElementTree::Point> elo(shape.elements.size()), ehi(shape.elements.size());
   for (std::size_t t = 0; t < shape.elements.size(); ++t) {
-    const auto& e = shape.elements[t];
-    Near n{t, {}, {}, {0, 0, 0}, 0};
-    bool none = false;
-    for (int d = 0; d < D; ++d) {
-      double l = HUGE_VAL, u = -HUGE_VAL;
-      for (int i = 0; i < per; ++i) l = std::min(l, x[e[i]][d]), u = std::max(u, x[e[i]][d]);
-      n.a[d] = std::max(box.lo[d], static_cast<int>(std::floor((l - margin - g.origin[d]) / h - 0.5)));
-      n.z[d] = std::min(box.lo[d] + box.n[d] - 1, static_cast<int>(std::ceil((u + margin - g.origin[d]) / h - 0.5)));
-      none = none || n.z[d] < n.a[d];
-    }
-    if (none) continue;
-    for (int i = 0; i < per; ++i) n.mid = add(n.mid, scale(x[e[i]], 1.0 / per));
-    for (int i = 0; i < per; ++i) n.reach = std::max(n.reach, std::sqrt(dot(sub(x[e[i]], n.mid), sub(x[e[i]], n.mid))));
-    n.reach += 1e-9 * h;
-    near.push_back(n);
+    elo[t].fill(HUGE_VAL), ehi[t].fill(-HUGE_VAL);
+    for (int i = 0; i < per; ++i)
+      for (int d = 0; d < 3; ++d) elo[t][d] = std::min(elo[t][d], x[shape.elements[t][i]][d]), ehi[t][d] = std::max(ehi[t][d], x[shape.elements[t][i]][d]);
   }
-  // The threads take slabs of the box along its last axis; each cell sees the elements in their
-  // order whatever the slab, so the distances do not depend on the thread count.
+  const ElementTree tree(elo, ehi);
+  const auto closest = [&](const Vec& q, std::size_t t) {
+    const auto& e = shape.elements[t];
+    return per == 2 ? closest_on_segment(q, x[e[0]], x[e[1]]) : closest_on_triangle(q, x[e[0]], x[e[1]], x[e[2]]);
+  };
   const int planes = box.n[D - 1];
-  const int chunks = std::min(planes, 4 * omp_get_max_threads());
-#pragma omp parallel for schedule(dynamic) if (chunks > 1 && near.size() >= 256)
-  for (int chunk = 0; chunk < chunks; ++chunk) {
-    const int first = box.lo[D - 1] + static_cast<int>(static_cast<long>(planes) * chunk / chunks);
-    const int last = box.lo[D - 1] + static_cast<int>(static_cast<long>(planes) * (chunk + 1) / chunks) - 1;
-    for (const Near& n : near) {
-      Cell<D> a = n.a, z = n.z;
-      a[D - 1] = std::max(a[D - 1], first), z[D - 1] = std::min(z[D - 1], last);
-      if (z[D - 1] < a[D - 1]) continue;
-      const auto& e = shape.elements[n.element];
-      for_each_in_box<D>(a, z, [&](const Cell<D>& c) {
-        const Vec q = centre(c);
-        const std::size_t k = box.at(c);
-        const Vec rm = sub(q, n.mid);
-        const double bound = dist[k] + n.reach;
-        if (dot(rm, rm) > bound * bound) return;
-        const auto w = per == 2 ? closest_on_segment(q, x[e[0]], x[e[1]]) : closest_on_triangle(q, x[e[0]], x[e[1]], x[e[2]]);
-        Vec cp{0, 0, 0}, cv{0, 0, 0};
-        for (int i = 0; i < per; ++i) cp = add(cp, scale(x[e[i]], w[i])), cv = add(cv, scale(v[e[i]], w[i]));
+#pragma omp parallel for schedule(dynamic) if (planes > 1 && count >= 4096)
+  for (int m = 0; m < planes; ++m) {
+    Cell<D> a = box.lo, z;
+    for (int d = 0; d < D; ++d) z[d] = box.lo[d] + box.n[d] - 1;
+    a[D - 1] = z[D - 1] = box.lo[D - 1] + m;
+    for_each_in_box<D>(a, z, [&](const Cell<D>& c) {
+      const Vec q = centre(c);
+      const auto found = tree.nearest(q, band, 1e-9 * h, [&](std::int32_t t) {
+        const auto w = closest(q, static_cast<std::size_t>(t));
+        const auto& e = shape.elements[static_cast<std::size_t>(t)];
+        Vec cp{0, 0, 0};
+        for (int i = 0; i < per; ++i) cp = add(cp, scale(x[e[i]], w[i]));
         const Vec r = sub(q, cp);
-        const double dd = std::sqrt(dot(r, r));
-        if (dd < dist[k]) dist[k] = dd, box.vel[k] = cv;
+        return std::sqrt(dot(r, r));
       });
-    }
+      if (found.element < 0) return;
+      const std::size_t t = static_cast<std::size_t>(found.element), k = box.at(c);
+      const auto w = closest(q, t);
+      Vec cv{0, 0, 0};
+      for (int i = 0; i < per; ++i) cv = add(cv, scale(v[shape.elements[t][i]], w[i]));
+      dist[k] = found.distance, box.vel[k] = cv;
+    });
   }
   // Inside by ray parity along x: the crossings of each line of cell centres (fixed y, z) with
   // the surface, the line nudged off the mesh's vertices by a fraction of a cell.

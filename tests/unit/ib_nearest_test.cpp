@@ -1,0 +1,66 @@
+// The ib backend's nearest-element search (plugins/ib/nearest.hpp) against a scan of every
+// element: random segments and points (seeded), the bound, and ties going to the lower index.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "nearest.hpp"
+
+using fish::ib::ElementTree;
+using Point = ElementTree::Point;
+
+namespace {
+
+double segment_distance(const Point& p, const Point& a, const Point& b) {
+  double ab2 = 0, t = 0;
+  for (int d = 0; d < 3; ++d) ab2 += (b[d] - a[d]) * (b[d] - a[d]), t += (p[d] - a[d]) * (b[d] - a[d]);
+  t = ab2 > 0 ? std::clamp(t / ab2, 0.0, 1.0) : 0.0;
+  double s = 0;
+  for (int d = 0; d < 3; ++d) s += std::pow(p[d] - (a[d] + t * (b[d] - a[d])), 2);
+  return std::sqrt(s);
+}
+
+}  // namespace
+
+TEST(IbNearest, FindsWhatAScanFinds) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1), step(-0.05, 0.05);
+  std::vector<Point> a, b, lo, hi;
+  for (int i = 0; i < 500; ++i) {
+    const Point p{u(rng), u(rng), u(rng)}, q{p[0] + step(rng), p[1] + step(rng), p[2] + step(rng)};
+    a.push_back(p), b.push_back(q);
+  }
+  // Repeats of earlier segments: equal distances, which the lower index must win.
+  for (int i = 0; i < 50; ++i) a.push_back(a[static_cast<std::size_t>(10 * i)]), b.push_back(b[static_cast<std::size_t>(10 * i)]);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    Point l, h;
+    for (int d = 0; d < 3; ++d) l[d] = std::min(a[i][d], b[i][d]), h[d] = std::max(a[i][d], b[i][d]);
+    lo.push_back(l), hi.push_back(h);
+  }
+  const ElementTree tree(lo, hi);
+  int found = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Point p{1.2 * u(rng) - 0.1, 1.2 * u(rng) - 0.1, 1.2 * u(rng) - 0.1};
+    const double bound = n % 2 ? 0.05 : HUGE_VAL;
+    std::int32_t best = -1;
+    double best_d = bound;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double d = segment_distance(p, a[i], b[i]);
+      if (d < best_d) best = static_cast<std::int32_t>(i), best_d = d;
+    }
+    const auto got = tree.nearest(p, bound, 1e-12, [&](std::int32_t e) {
+      return segment_distance(p, a[static_cast<std::size_t>(e)], b[static_cast<std::size_t>(e)]);
+    });
+    ASSERT_EQ(got.element, best) << "point " << n;
+    if (best >= 0) {
+      EXPECT_EQ(got.distance, best_d);
+      ++found;
+    }
+  }
+  EXPECT_GT(found, 1000);  // every unbounded search and some bounded ones
+  // No elements: nothing found.
+  const ElementTree empty({}, {});
+  EXPECT_EQ(empty.nearest({0, 0, 0}, HUGE_VAL, 0, [](std::int32_t) { return 0.0; }).element, -1);
+}
