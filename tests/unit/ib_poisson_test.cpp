@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 namespace fish::ib {
@@ -71,6 +73,38 @@ TEST(Multigrid, NeumannAndThreeDimensions) {
   std::vector<double> p3(g3.size, 0.0);
   EXPECT_LE(mg3.solve(p3, b3, 1e-10, 50), 15);
   EXPECT_LT(max_error(g3, p3, e3), 1e-8);
+}
+
+// The smoother sweeps both colours in one pass, slab by slab, and splits the slabs among threads
+// (poisson.cpp): the answer must not depend on the thread count, bit for bit, with the periodic
+// wrap along the last axis (the slabs whose red neighbours are updated last) and without it.
+template <int D>
+std::vector<double> solved_on(int threads, const Grid<D>& g, std::array<bool, D> periodic) {
+  Multigrid<D> mg(g, periodic);
+  auto [exact, b] = manufactured<D>(g, mg, [](const std::array<double, D>& x) {
+    double v = std::sin(x[0] + 0.3);
+    for (int d = 1; d < D; ++d) v *= std::cos((d + 1) * x[d]) + 0.1 * x[d];
+    return v;
+  });
+  std::vector<double> p(g.size, 0.0);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  mg.solve(p, b, 1e-9, 3);
+  omp_set_num_threads(before);
+  return p;
+}
+
+TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
+  const Grid<2> g({256, 128}, M_PI / 64);
+  const Grid<3> g3({32, 32, 32}, M_PI / 16);
+  for (const bool wrap : {true, false}) {
+    const auto one = solved_on<2>(1, g, {false, wrap});
+    EXPECT_EQ(one, solved_on<2>(2, g, {false, wrap}));
+    EXPECT_EQ(one, solved_on<2>(3, g, {false, wrap}));
+    const auto one3 = solved_on<3>(1, g3, {true, false, wrap});
+    EXPECT_EQ(one3, solved_on<3>(2, g3, {true, false, wrap}));
+    EXPECT_EQ(one3, solved_on<3>(3, g3, {true, false, wrap}));
+  }
 }
 
 }  // namespace
