@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 namespace fish::ib {
 
@@ -11,8 +10,7 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
   Grid<D> level = g;
   while (true) {
     levels_.push_back({level, std::vector<double>(level.size, 0.0), std::vector<double>(level.size, 0.0),
-                       std::vector<double>(level.size, 0.0), shell(level), {}});
-    group_by_slab(levels_.back());
+                       std::vector<double>(level.size, 0.0), shell(level)});
     bool halves = true;
     for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
     if (!halves) break;
@@ -52,22 +50,6 @@ std::vector<std::pair<std::size_t, std::size_t>> Multigrid<D>::shell(const Grid<
   return pairs;
 }
 
-// The shell's pairs ordered by the ghost's slab (its coordinate along the last axis): the ghosts
-// of slab m (0 <= m < n) at slab_ghosts[m] .. slab_ghosts[m + 1], those of the ghost slabs after.
-template <int D>
-void Multigrid<D>::group_by_slab(Level& l) const {
-  const Grid<D>& g = l.g;
-  const int n = g.n[D - 1];
-  const auto slab_of = [&](std::size_t k) {
-    const int m = static_cast<int>(k / static_cast<std::size_t>(g.stride[D - 1])) - Grid<D>::ghosts;
-    return m >= 0 && m < n ? m : n;
-  };
-  std::stable_sort(l.shell.begin(), l.shell.end(), [&](const auto& x, const auto& y) { return slab_of(x.first) < slab_of(y.first); });
-  l.slab_ghosts.assign(static_cast<std::size_t>(n) + 2, 0);
-  for (const auto& pair : l.shell) ++l.slab_ghosts[static_cast<std::size_t>(slab_of(pair.first)) + 1];
-  for (std::size_t m = 1; m < l.slab_ghosts.size(); ++m) l.slab_ghosts[m] += l.slab_ghosts[m - 1];
-}
-
 template <int D>
 void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
   for (const Level& l : levels_)
@@ -81,14 +63,8 @@ void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
   for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
 }
 
-// Red-black Gauss-Seidel: within a colour every update reads only the other colour. One pass per
-// sweep over the slabs along the last axis (rows in 2D, planes in 3D) does both colours, a slab's
-// black cells right after the next slab's red ones (their red neighbours are then all new), so
-// p and b come from memory once a sweep instead of twice. Each thread takes a run of slabs and
-// leaves the black cells of its first and last slab, whose red neighbours another thread or a
-// periodic wrap updates, to a second pass after the ghosts are refilled. Every update reads the
-// values it would read in the plain two-colour order, so the result is the same bit for bit and
-// does not depend on the number of threads.
+// Red-black Gauss-Seidel: within a colour every update reads only the other colour, so the rows
+// go to the threads and the result does not depend on their number.
 template <int D>
 void Multigrid<D>::smooth(Level& l, int sweeps) const {
   const Grid<D>& g = l.g;
@@ -96,56 +72,31 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
   double* p = l.p.data();
   const double* b = l.b.data();
   const std::ptrdiff_t s0 = g.stride[0];
-  const auto row = [&](int j, int k, int colour) {
-    const int first = (j + k + colour) & 1;
-    Cell<D> c;
-    c[0] = first, c[1] = j;
-    if constexpr (D == 3) c[2] = k;
-    const std::size_t start = g.at(c);
-    for (int i = first; i < g.n[0]; i += 2) {
-      const std::size_t q = start + static_cast<std::size_t>(i - first);
-      double sum = p[q + s0] + p[q - s0];
-      for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
-      p[q] = (sum - h2 * b[q]) / (2 * D);
-    }
-  };
-  const auto slab = [&](int m, int colour) {
-    if constexpr (D == 2) {
-      row(m, 0, colour);
-    } else {
-      for (int j = 0; j < g.n[1]; ++j) row(j, m, colour);
-    }
-  };
-  // The ghosts inside slab m (copies of its own cells): refreshed between its two colours.
-  const auto refresh = [&](int m) {
-    for (std::size_t i = l.slab_ghosts[static_cast<std::size_t>(m)]; i < l.slab_ghosts[static_cast<std::size_t>(m) + 1]; ++i)
-      p[l.shell[i].first] = p[l.shell[i].second];
-  };
-  const int slabs = g.n[D - 1];
-  const int chunks = g.cells() >= 16384 ? std::max(1, std::min(slabs, omp_get_max_threads())) : 1;
-  const auto range = [&](int chunk) {
-    return std::pair<int, int>{static_cast<int>(static_cast<long>(slabs) * chunk / chunks),
-                               static_cast<int>(static_cast<long>(slabs) * (chunk + 1) / chunks)};
-  };
-  for (int s = 0; s < sweeps; ++s) {
-    fill_ghosts(g, l.p);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-    for (int chunk = 0; chunk < chunks; ++chunk) {
-      const auto [m0, m1] = range(chunk);
-      for (int m = m0; m < m1; ++m) {
-        slab(m, 0);
-        refresh(m);
-        if (m - 1 > m0) slab(m - 1, 1);
+  for (int s = 0; s < sweeps; ++s)
+    for (int colour = 0; colour < 2; ++colour) {
+      fill_ghosts(g, l.p);
+      const auto row = [&](int j, int k) {
+        const int first = (j + k + colour) & 1;
+        Cell<D> c;
+        c[0] = first, c[1] = j;
+        if constexpr (D == 3) c[2] = k;
+        const std::size_t start = g.at(c);
+        for (int i = first; i < g.n[0]; i += 2) {
+          const std::size_t q = start + static_cast<std::size_t>(i - first);
+          double sum = p[q + s0] + p[q - s0];
+          for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
+          p[q] = (sum - h2 * b[q]) / (2 * D);
+        }
+      };
+      if constexpr (D == 2) {
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+        for (int j = 0; j < g.n[1]; ++j) row(j, 0);
+      } else {
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+        for (int k = 0; k < g.n[2]; ++k)
+          for (int j = 0; j < g.n[1]; ++j) row(j, k);
       }
     }
-    fill_ghosts(g, l.p);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-    for (int chunk = 0; chunk < chunks; ++chunk) {
-      const auto [m0, m1] = range(chunk);
-      slab(m0, 1);
-      if (m1 - 1 > m0) slab(m1 - 1, 1);
-    }
-  }
   fill_ghosts(g, l.p);
 }
 

@@ -32,10 +32,8 @@ class Multigrid {
   struct Level {
     Grid<D> g;
     std::vector<double> p, b, r;
-    std::vector<std::pair<std::size_t, std::size_t>> shell;  // (ghost, its source), by slab
-    std::vector<std::size_t> slab_ghosts;                     // where each slab's ghosts start
+    std::vector<std::pair<std::size_t, std::size_t>> shell;  // (ghost, its source)
   };
-  void group_by_slab(Level& l) const;
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
   // r = b - L p on every cell; returns max |r| (one pass for both).

@@ -75,9 +75,8 @@ TEST(Multigrid, NeumannAndThreeDimensions) {
   EXPECT_LT(max_error(g3, p3, e3), 1e-8);
 }
 
-// The smoother sweeps both colours in one pass, slab by slab, and splits the slabs among threads
-// (poisson.cpp): the answer must not depend on the thread count, bit for bit, with the periodic
-// wrap along the last axis (the slabs whose red neighbours are updated last) and without it.
+// The loops split rows among threads (red-black smoothing, residual with its max, transfers):
+// the answer must not depend on the thread count, bit for bit, with and without a periodic wrap.
 template <int D>
 std::vector<double> solved_on(int threads, const Grid<D>& g, std::array<bool, D> periodic) {
   Multigrid<D> mg(g, periodic);
