@@ -4,7 +4,10 @@
 # Our interval: 1.05-1.13. D = 1, U = 1, nu = 0.01; domain 14.4 x 7.2 x 7.2 D (4 D upstream, slip
 # sides: blockage 1.5 %), D / h = 10; measured over t = 25-30. 144 x 72 x 72 cells halve three times
 # (to 18 x 9 x 9) for the multigrid: 140 x 70 x 70 halved once and left a 70 x 35 x 35 coarsest grid
-# to conjugate gradients, 75 % of the run (6x slower).
+# to conjugate gradients, 75 % of the run (384 s end to end).
+# Measured (2026-12-17, order 0): C_D 1.2394 here (72 s on 2 threads); 1.1548 at D / h = 20
+# (288 x 144 x 144, t = 12-15, where D / h = 10 gives 1.2411: 11 min to t = 15): first order, and
+# extrapolated at first order 1.069, inside the interval. bdim_order 1 at D / h = 10 (140 x 70 x 70): 1.164.
 name: sphere-re100
 dimension: 3
 fluid: {density: 1, viscosity: 0.01}
