@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <omp.h>
 #include <stdexcept>
 
 #include "nearest.hpp"
@@ -156,7 +155,8 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   std::size_t count = 1;
   for (int d = 0; d < D; ++d) count *= static_cast<std::size_t>(box.n[d]);
   std::vector<double> dist(count, HUGE_VAL);
-  box.vel.assign(count, Vec{0, 0, 0});
+  const bool deforming = p.vertex_velocities != nullptr;  // only then is the surface velocity read
+  if (deforming) box.vel.assign(count, Vec{0, 0, 0});
   const auto centre = [&](const Cell<D>& c) {
     Vec q{0, 0, 0};
     for (int d = 0; d < D; ++d) q[d] = g.origin[d] + (c[d] + 0.5) * h;
@@ -196,10 +196,12 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
       });
       if (found.element < 0) return;
       const std::size_t t = static_cast<std::size_t>(found.element), k = box.at(c);
+      dist[k] = found.distance;
+      if (!deforming) return;
       const auto w = closest(q, t);
       Vec cv{0, 0, 0};
       for (int i = 0; i < per; ++i) cv = add(cv, scale(v[shape.elements[t][i]], w[i]));
-      dist[k] = found.distance, box.vel[k] = cv;
+      box.vel[k] = cv;
     });
   }
   // Inside by ray parity along x: the crossings of each line of cell centres (fixed y, z) with

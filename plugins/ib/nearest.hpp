@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 namespace fish::ib {
@@ -35,12 +36,14 @@ class ElementTree {
   Nearest nearest(const Point& q, double bound, double slack, F&& distance) const {
     Nearest best{-1, bound};
     if (nodes_.empty()) return best;
-    std::int32_t stack[128];
+    // Nodes to search with their squared distance from q (computed once, when pushed).
+    std::pair<std::int32_t, double> stack[128];
     int top = 0;
-    stack[top++] = 0;
+    stack[top++] = {0, gap(nodes_[0].lo, nodes_[0].hi, q)};
     while (top > 0) {
-      const Node& n = nodes_[static_cast<std::size_t>(stack[--top])];
-      if (gap(n.lo, n.hi, q) > (best.distance + slack) * (best.distance + slack)) continue;
+      const auto [id, far] = stack[--top];
+      const Node& n = nodes_[static_cast<std::size_t>(id)];
+      if (far > (best.distance + slack) * (best.distance + slack)) continue;
       if (n.count > 0) {
         for (std::int32_t i = n.first; i < n.first + n.count; ++i) {
           const std::int32_t e = order_[static_cast<std::size_t>(i)];
@@ -53,9 +56,12 @@ class ElementTree {
       // The farther child goes on the stack first, so the nearer is searched first.
       const std::int32_t a = n.first, b = n.first + 1;
       const Node &na = nodes_[static_cast<std::size_t>(a)], &nb = nodes_[static_cast<std::size_t>(b)];
-      const bool a_first = gap(na.lo, na.hi, q) <= gap(nb.lo, nb.hi, q);
-      stack[top++] = a_first ? b : a;
-      stack[top++] = a_first ? a : b;
+      const double ga = gap(na.lo, na.hi, q), gb = gap(nb.lo, nb.hi, q);
+      if (ga <= gb) {
+        stack[top++] = {b, gb}, stack[top++] = {a, ga};
+      } else {
+        stack[top++] = {a, ga}, stack[top++] = {b, gb};
+      }
     }
     return best;
   }

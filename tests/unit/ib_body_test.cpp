@@ -113,8 +113,8 @@ TEST(IbBody, ASphereOccupiesItsVolume) {
   EXPECT_NEAR(integral(b, g, 2), exact, 0.02 * exact);
 }
 
-// The rasteriser skips closest-point tests a bounding ball rules out and splits the box among
-// threads: its body mask must be the smoothed fraction of the true nearest distance (here by
+// The rasteriser finds each cell's nearest element in a bounding-box tree and splits the box
+// among threads: its body mask must be the smoothed fraction of the true nearest distance (here by
 // brute force over every triangle, the sign from the sphere) in every cell of the band where
 // that distance matters, to rounding (1e-12), and bit for bit the same on 1 and 2 threads.
 TEST(IbBody, TheDistancesAreTheNearestOnAnyThreadCount) {
