@@ -100,6 +100,9 @@ class Bodies {
   double offset() const { return offset_; }
   double thickness() const { return thickness_; }
   double max_speed() const { return max_speed_; }   // the fastest surface point, m/s
+  // Whether body b's surface, placed, comes within reach of the grid's cells (false for a body
+  // wholly outside, or one without a surface).
+  bool touches_grid(std::size_t b) const { return !boxes_[b].phi.empty(); }
   // The largest chi of any body at each cell centre (for the fields' mask), 0 elsewhere.
   std::vector<double> mask() const;
 

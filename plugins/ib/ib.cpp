@@ -147,6 +147,8 @@ class Instance final : public Solver {
       }
       shapes.push_back(Shape::of(D, std::move(vertices), std::move(elements)));
       added_.push_back(equivalent_added_mass(D, body, rho_));
+      names_.emplace_back(body.name);
+      surfaced_.push_back(mesh.vertex_count > 0);
       deforming_.push_back(body.deforming != 0);
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
@@ -155,7 +157,7 @@ class Instance final : public Solver {
     accepted_ = flow_->state();
   }
 
-  void solve(double, double dt, const fish_body_motion* motion, fish_wrench* loads) override {
+  void solve(double t, double dt, const fish_body_motion* motion, fish_wrench* loads) override {
     std::vector<Placement> at(bodies_->size());
     for (std::size_t k = 0; k < at.size(); ++k) {
       const fish_body_motion& m = motion[k];
@@ -172,11 +174,13 @@ class Instance final : public Solver {
       // The fluid's own momentum there, not the bodies': a body started in fluid at rest sets that
       // fluid moving during the first step, and its load carries that impulse (m v0 = (m + m_a) v1).
       previous_ = bodies_->held(flow_->velocity());
+      check_on_grid(at, t);
       return;
     }
     if (trial_) flow_->set_state(accepted_);
     trial_offset_ = offset_ + flow_->frame_velocity() * dt;
     bodies_->place(trial_offset_, at);
+    check_on_grid(at, t + dt);
     flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
     trial_ = true;
     if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
@@ -316,6 +320,26 @@ class Instance final : public Solver {
   }
 
  private:
+  // A body wholly off the grid feels no fluid: refused rather than given zero loads.
+  void check_on_grid(const std::vector<Placement>& at, double t) const {
+    const auto num = [](double x) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", x);
+      return std::string(text);
+    };
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      if (!surfaced_[k] || bodies_->touches_grid(k)) continue;
+      const Grid<D>& g = flow_->grid();
+      std::string where, extent;
+      for (int d = 0; d < D; ++d) {
+        const double lo = g.origin[d] + (d == 0 ? trial_offset_ : 0);
+        where += (d ? ", " : "") + num(at[k].position[d]);
+        extent += std::string(d ? ", " : "") + "xyz"[d] + " " + num(lo) + " to " + num(lo + g.n[d] * g.h);
+      }
+      throw std::invalid_argument("body " + names_[k] + " (at " + where + ") lies wholly outside the grid (" + extent + ") at t = " + num(t));
+    }
+  }
+
   double rho_, nu_, cfl_;
   bool follow_;
   bool debug_ = std::getenv("FISHKIT_IB_DEBUG") != nullptr;  // V-cycles and divergence per step on stderr
@@ -323,7 +347,8 @@ class Instance final : public Solver {
   std::unique_ptr<Flow<D>> flow_;
   std::unique_ptr<Bodies<D>> bodies_;
   std::vector<std::array<double, 36>> added_;
-  std::vector<bool> deforming_;
+  std::vector<bool> deforming_, surfaced_;  // per body: deforming, has a surface
+  std::vector<std::string> names_;
   std::vector<Occupied> previous_;  // the occupied fluid at the accepted step
   std::vector<double> accepted_;    // the flow's accepted state
   std::size_t reference_ = 0;  // the reference body (the tree's root), which a following grid tracks

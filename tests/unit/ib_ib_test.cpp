@@ -201,6 +201,22 @@ TEST(IbBackend, ABadGridIsRefusedWithItsReason) {
                fish::backend::BackendError);
 }
 
+// A body placed (or moved) wholly off the grid would feel no fluid at all: refused, naming it.
+TEST(IbBackend, ABodyOffTheGridIsRefused) {
+  fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
+  std::vector<fish_wrench> loads;
+  try {
+    ib.solve(0, 0, {at(3, 0.5, 0)}, loads);
+    FAIL() << "accepted a body 2 m off a 1 m grid";
+  } catch (const fish::backend::BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("lies wholly outside the grid (x 0 to 1, y 0 to 1) at t = 0"), std::string::npos) << e.what();
+  }
+  fish::backend::Instance moving(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
+  moving.solve(0, 0, {at(0.5, 0.5, 0)}, loads);
+  moving.accept();
+  EXPECT_THROW(moving.solve(0, 0.01, {at(-1, 0.5, 0)}, loads), fish::backend::BackendError);
+}
+
 // The coupling's added-mass estimate: a circle's potential-flow added mass rho pi R^2 on both
 // translations (its equivalent ellipse from the mass and moments is the circle itself), and the
 // largest stable step: cfl x h / max|u| in a current.
