@@ -133,9 +133,16 @@ fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4"
   max cylinder.Fx 20 10 3.22 3.24 c_D_max
   max cylinder.Fy 20 10 0.99 1.01 c_L_max
   strouhal cylinder.Fy 0.1 10 0.295 0.305 St)
-fishkit_ib_validation(cylinder-re100 "Williamson-1996,Park-Kwon-Choi-1998,Henderson-1995"
-  strouhal cylinder.Fy 1 150 0.160 0.170 St
-  mean cylinder.Fx 2 150 1.30 1.40 C_D)
+# The unconfined cylinder also on a grid twice as coarse (no checks of its own), for Richardson's
+# extrapolation of St and C_D at first order (ib_check.cpp): an estimate of the grid-converged
+# value, reported beside the D / h = 16 figures, which stay checks of their own.
+fishkit_ib_validation(cylinder-re100-coarse "none" CASE ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/cylinder-re100.yaml
+  -s backends.ib.cell_size=0.125 -s "backends.ib.cells=[384, 384]")
+fishkit_ib_validation(cylinder-re100 "Williamson-1996,Park-Kwon-Choi-1998,Henderson-1995" AFTER cylinder-re100-coarse
+  strouhal cylinder.Fy 1 80 0.160 0.170 St
+  mean cylinder.Fx 2 80 1.30 1.40 C_D
+  richardson:strouhal "cylinder.Fy|${vruns}/cylinder-re100-coarse|2|1" 1 80 0.160 0.170 St_extrapolated
+  richardson:mean "cylinder.Fx|${vruns}/cylinder-re100-coarse|2|1" 2 80 1.30 1.40 C_D_extrapolated)
 fishkit_ib_validation(cylinder-re40-fixed "Tritton-1959,Dennis-Chang-1970,Fornberg-1980"
   mean cylinder.Fx 2 15 1.48 1.62 C_D)
 fishkit_ib_validation(cylinder-re40-towed "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed
@@ -147,6 +154,13 @@ fishkit_ib_validation(oscillating-cylinder "Duetsch-Durst-Becker-Lienhart-1998"
   morison_inertia "cylinder.Fx|ref.vx|1" 1 5 1.38 1.52 C_i)
 fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1,Fornberg-1988"
   mean sphere.Fx 2.546479089 25 1.05 1.13 C_D)
+# The sphere at D / h = 20 to t = 15 (the drag is steady there to 0.1 %), and the two grids'
+# first-order extrapolation over t = 12-15.
+fishkit_ib_validation(sphere-re100-fine "Johnson-Patel-1999-Table-1,Fornberg-1988" AFTER sphere-re100
+  CASE ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/sphere-re100.yaml
+  -s backends.ib.cell_size=0.05 -s "backends.ib.cells=[288, 144, 144]" -s time.end=15
+  mean sphere.Fx 2.546479089 12:15 1.05 1.13 C_D
+  richardson:mean "sphere.Fx|${vruns}/sphere-re100|2|1" 2.546479089 12:15 1.05 1.13 C_D_extrapolated)
 
 # Self-propelled swimmers on ib (issue 8): the examples as shipped, the eel also on a coarser and
 # a finer grid. Carling et al. (1998): mean speed 0.77 x the wave speed l/T, within 10 % (the
@@ -163,8 +177,13 @@ foreach(grid "h1500;0.0015;320, 128" "h750;0.00075;640, 256" "h375;0.000375;1280
   list(GET grid 0 tag)
   list(GET grid 1 h)
   list(GET grid 2 cells)
+  set(extrapolated "")
+  if(tag STREQUAL "h375")  # the finest grid: also the extrapolation from the grid twice as coarse
+    set(extrapolated AFTER carling-eel-h750
+      "richardson:mean" "ref.vx|${vruns}/carling-eel-h750|2|1" 15 8.4 0.693 0.847 U_over_wave_speed_extrapolated)
+  endif()
   fishkit_ib_validation(carling-eel-${tag} "Carling-Reichert-Girard-1998" CASE ${eel}
-    -s backends.ib.cell_size=${h} -s "backends.ib.cells=[${cells}]"
+    -s backends.ib.cell_size=${h} -s "backends.ib.cells=[${cells}]" ${extrapolated}
     mean ref.vx 15 8.4 0.693 0.847 U_over_wave_speed
     max ref.vx 15 0:1.18 -1e-9 1e-9 U_max_ramp_period
     min ref.vx 15 0:1.18 -1e-9 1e-9 U_min_ramp_period

@@ -21,6 +21,13 @@
 //     morison_drag, morison_inertia
 //                the least-squares fit F = -(rho D / 2) C_d u|u| - rho (pi D^2 / 4) C_i du/dt over
 //                t >= FROM (Morison et al. 1950), COLUMN = "FORCE|VELOCITY|RHO", SCALE = D
+//     richardson:KIND
+//                Richardson's extrapolation to h -> 0 of KIND (mean, max, min, amplitude, strouhal)
+//                from this run and the same case on a coarser grid: f + (f - f_c) / (r^p - 1), f
+//                and f_c the two values, r the ratio of their cell sizes, p the order assumed
+//                (1 for this first-order immersion); COLUMN = "COLUMN|COARSE_RUN|r|p". Both grid
+//                values are written beside the extrapolated one (Roache, Verification and
+//                Validation in Computational Science and Engineering, 1998, ch. 5).
 // The reference's source is the SOURCE argument (the case file names it in full). '|' separates
 // the parts of a COLUMN (CMake would split ';').
 #include <algorithm>
@@ -94,6 +101,34 @@ double morison(const fish::post::Series& s, const std::string& spec, double D, d
   return drag ? -2 * a / (rho * D) : -b / (rho * M_PI * D * D / 4);
 }
 
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t bar; (bar = s.find('|', start)) != std::string::npos; start = bar + 1) parts.push_back(s.substr(start, bar - start));
+  parts.push_back(s.substr(start));
+  return parts;
+}
+
+// mean, max, min, amplitude, strouhal, final of SCALE x COLUMN over FROM <= t (<= TO, window
+// the text after FROM's ':' or null).
+double statistic(const std::string& kind, const fish::post::Series& series, const std::string& column, double scale, double from,
+                 const char* window) {
+  const std::vector<double>& t = series.time();
+  const double lo = std::max(from, t.front()), to = std::min(window ? std::atof(window + 1) : INFINITY, t.back());
+  std::vector<double> y = column.rfind("yaw:", 0) == 0 ? yaw(series, column.substr(4)) : series.column(column);
+  for (double& v : y) v *= scale;
+  if (kind == "mean") return fish::post::time_mean(t, y, lo, to);
+  if (kind == "max") return fish::post::range_over(t, y, lo, to).second;
+  if (kind == "min") return fish::post::range_over(t, y, lo, to).first;
+  if (kind == "amplitude") {
+    const auto r = fish::post::range_over(t, y, lo, to);
+    return 0.5 * (r.second - r.first);
+  }
+  if (kind == "strouhal") return scale * frequency(t, series.column(column), from);
+  if (kind == "final") return y.back();
+  throw std::invalid_argument("unknown check kind " + kind);
+}
+
 fs::path last_frame(const fs::path& run) {
   fs::path best;
   for (const auto& e : fs::directory_iterator(run / "fields"))
@@ -112,15 +147,13 @@ int main(int argc, char** argv) {
   const std::string name = argv[2], source = argv[3];
   try {
     const fish::post::Series series = fish::post::read_series(run / "series.csv");
-    const std::vector<double>& t = series.time();
     nlohmann::json out = nlohmann::json::array();
     int failed = 0;
     for (int a = 5; a < argc; a += 7) {
       const std::string kind = argv[a], column = argv[a + 1], quantity = argv[a + 6];
       const double scale = std::atof(argv[a + 2]), from = std::atof(argv[a + 3]), low = std::atof(argv[a + 4]), high = std::atof(argv[a + 5]);
       const char* window = std::strchr(argv[a + 3], ':');
-      const double lo = std::max(from, t.front()), to = std::min(window ? std::atof(window + 1) : INFINITY, t.back());
-      double value = NAN;
+      double value = NAN, fine = NAN, coarse = NAN;
       if (kind == "psurface") {
         double xa, ya, nxa, nya, xb, yb, nxb, nyb;
         if (std::sscanf(column.c_str(), "%lf,%lf,%lf,%lf|%lf,%lf,%lf,%lf", &xa, &ya, &nxa, &nya, &xb, &yb, &nxb, &nyb) != 8)
@@ -143,24 +176,27 @@ int main(int argc, char** argv) {
         value = mean(series, column.substr(0, first)) / mean(other, column.substr(second + 1));
       } else if (kind.rfind("morison", 0) == 0) {
         value = morison(series, column, scale, from, kind == "morison_drag");
+      } else if (kind.rfind("richardson:", 0) == 0) {
+        const auto parts = split(column);
+        if (parts.size() != 4) throw std::invalid_argument("richardson: COLUMN is COLUMN|COARSE_RUN|r|p");
+        const fish::post::Series coarse_series = fish::post::read_series(fs::path(parts[1]) / "series.csv");
+        const std::string inner = kind.substr(11);
+        fine = statistic(inner, series, parts[0], scale, from, window);
+        coarse = statistic(inner, coarse_series, parts[0], scale, from, window);
+        const double r = std::atof(parts[2].c_str()), order = std::atof(parts[3].c_str());
+        if (!(r > 1) || !(order > 0)) throw std::invalid_argument("richardson: r > 1 and p > 0, got " + parts[2] + ", " + parts[3]);
+        value = fine + (fine - coarse) / (std::pow(r, order) - 1);
+        std::printf("%s: %s on the two grids: %.5g (fine), %.5g (coarse, %g x the cell size); order %g assumed\n", name.c_str(),
+                    quantity.c_str(), fine, coarse, r, order);
       } else {
-        std::vector<double> y = column.rfind("yaw:", 0) == 0 ? yaw(series, column.substr(4)) : series.column(column);
-        for (double& v : y) v *= scale;
-        if (kind == "mean") value = fish::post::time_mean(t, y, lo, to);
-        else if (kind == "max") value = fish::post::range_over(t, y, lo, to).second;
-        else if (kind == "min") value = fish::post::range_over(t, y, lo, to).first;
-        else if (kind == "amplitude") {
-          const auto r = fish::post::range_over(t, y, lo, to);
-          value = 0.5 * (r.second - r.first);
-        } else if (kind == "strouhal") value = scale * frequency(t, series.column(column), from);
-        else if (kind == "final") value = y.back();
-        else throw std::invalid_argument("unknown check kind " + kind);
+        value = statistic(kind, series, column, scale, from, window);
       }
       const bool pass = std::isfinite(value) && value >= low && value <= high;
       failed += !pass;
       std::printf("%s: %s = %.5g, reference [%.5g, %.5g] (%s): %s\n", name.c_str(), quantity.c_str(), value, low, high, source.c_str(), pass ? "pass" : "FAIL");
       out.push_back({{"case", name}, {"quantity", quantity}, {"value", std::isfinite(value) ? nlohmann::json(value) : nlohmann::json()},
                      {"low", low}, {"high", high}, {"source", source}, {"pass", pass}});
+      if (std::isfinite(fine)) out.back()["grids"] = {{"fine", fine}, {"coarse", coarse}};
     }
     std::ofstream(argv[4]) << out.dump(1) << "\n";
     return failed ? 1 : 0;

@@ -1,8 +1,11 @@
 # Validation (make validate): the Galilean check's fixed half. A cylinder at rest in a uniform
-# stream at Re = 40 (steady, two attached eddies); D = 1, U = 1, nu = 0.025; domain 36 x 16 D,
-# slip side walls, D / h = 16. Mean drag reference: 1.48-1.62 (Tritton, J. Fluid Mech. 6 (1959)
+# stream at Re = 40 (steady, two attached eddies); D = 1, U = 1, nu = 0.025; domain 64 x 48 D
+# (16 D upstream, slip side walls 24 D from the axis: blockage 2.1 %), D / h = 16. Mean drag reference: 1.48-1.62 (Tritton, J. Fluid Mech. 6 (1959)
 # 547, measured 1.57 +- 0.05 read from his Fig. 7; Dennis & Chang, J. Fluid Mech. 42 (1970) 471:
 # 1.522; Fornberg, J. Fluid Mech. 98 (1980) 819: 1.498). Measured over t = 15-20.
+# Measured (2026-12-17): 1.606 here (72 s on 2 threads). The domain matters more than the cell
+# size at this Reynolds number: 36 x 16 D (blockage 6.3 %, 10 D upstream) gave 1.681 at D / h = 16
+# and 1.660 at D / h = 32; 96 x 96 D (blockage 1 %, 24 D upstream) gives 1.590 at D / h = 16.
 name: cylinder-re40-fixed
 dimension: 2
 fluid: {density: 1, viscosity: 0.025}
@@ -13,12 +16,12 @@ bodies:
     shape: {ellipse: {length: 1, width: 1}, resolution: 256}
 reference:
   body: cylinder
-  initial: {position: [10, 8, 0]}
+  initial: {position: [16, 24, 0]}
   dofs: {x: locked, y: locked, yaw: locked}
 backend: ib
 backends:
   ib:
-    cells: [576, 256]
+    cells: [1024, 768]
     cell_size: 0.0625
     current: [1, 0, 0]
     boundaries: {x: [inlet, outlet], y: [slip, slip]}

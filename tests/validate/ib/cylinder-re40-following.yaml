@@ -1,7 +1,7 @@
 # Validation (make validate): the towed cylinder of cylinder-re40-towed.yaml in a domain that
 # follows it (ib.follow: the grid translates with the body, the ALE convection term), inlet ahead
-# (still water: velocity 0), outlet behind: 24 x 16 D with the fixed case's 10 D ahead, where the
-# towed cylinder's fixed grid needed 36 D. Drag over t = 15-20 against the fixed cylinder's:
+# (still water: velocity 0), outlet behind: the fixed case's 64 x 48 D with its 16 D ahead, now
+# moving with the body. Drag over t = 15-20 against the fixed cylinder's:
 # within 3 %. (With only 4 D ahead the drag came out 9 % high: the inlet's blockage.)
 name: cylinder-re40-following
 dimension: 2
@@ -13,12 +13,12 @@ bodies:
     shape: {ellipse: {length: 1, width: 1}, resolution: 256}
 reference:
   body: cylinder
-  initial: {position: [10, 8, 0]}
-  dofs: {x: {prescribed: "10 - t"}, y: locked, yaw: locked}
+  initial: {position: [16, 24, 0]}
+  dofs: {x: {prescribed: "16 - t"}, y: locked, yaw: locked}
 backend: ib
 backends:
   ib:
-    cells: [384, 256]
+    cells: [1024, 768]
     cell_size: 0.0625
     follow: true
     boundaries: {x: [inlet, outlet], y: [slip, slip]}

@@ -13,12 +13,12 @@ bodies:
     shape: {ellipse: {length: 1, width: 1}, resolution: 256}
 reference:
   body: cylinder
-  initial: {position: [28, 8, 0]}
-  dofs: {x: {prescribed: "28 - t"}, y: locked, yaw: locked}
+  initial: {position: [48, 24, 0]}
+  dofs: {x: {prescribed: "48 - t"}, y: locked, yaw: locked}
 backend: ib
 backends:
   ib:
-    cells: [576, 256]
+    cells: [1024, 768]
     cell_size: 0.0625
     boundaries: {x: [slip, slip], y: [slip, slip]}
 output: {series_every: 5, checkpoint_every: 0}

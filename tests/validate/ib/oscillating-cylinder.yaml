@@ -4,7 +4,9 @@
 # F = -(rho D / 2) C_d u|u| - rho (pi D^2 / 4) C_i du/dt, are C_d = 2.09 and C_i = 1.45 (their
 # computation; the Stokes-Wang small-KC theory gives C_i = 1 + 4 / sqrt(pi beta) = 1.50 at beta =
 # Re / KC = 20). Our intervals: +-5 %. D = 1, U_max = 1, nu = 0.01, rho = 1; domain 16 x 16 D,
-# slip walls, D / h = 24; periods 2-4 of 4 are fitted.
+# slip walls, D / h = 48; periods 2-4 of 4 are fitted.
+# Measured (2026-12-17): C_d 2.189, C_i 1.427 (4.5 min on 2 threads). At D / h = 24: C_d 2.401,
+# C_i 1.435 (32 x 32 D: 2.381, 1.429, so the walls are not what the coarse grid misses).
 name: oscillating-cylinder
 dimension: 2
 fluid: {density: 1, viscosity: 0.01}
@@ -21,7 +23,7 @@ reference:
 backend: ib
 backends:
   ib:
-    cells: [384, 384]
-    cell_size: 0.0416666666666666667
+    cells: [768, 768]
+    cell_size: 0.0208333333333333333
     boundaries: {x: [slip, slip], y: [slip, slip]}
 output: {series_every: 2, checkpoint_every: 0}
