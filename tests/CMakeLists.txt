@@ -133,16 +133,19 @@ fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4"
   max cylinder.Fx 20 10 3.22 3.24 c_D_max
   max cylinder.Fy 20 10 0.99 1.01 c_L_max
   strouhal cylinder.Fy 0.1 10 0.295 0.305 St)
-# The unconfined cylinder also on a grid twice as coarse (no checks of its own), for Richardson's
-# extrapolation of St and C_D at first order (ib_check.cpp): an estimate of the grid-converged
-# value, reported beside the D / h = 16 figures, which stay checks of their own.
-fishkit_ib_validation(cylinder-re100-coarse "none" CASE ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/cylinder-re100.yaml
-  -s backends.ib.cell_size=0.125 -s "backends.ib.cells=[384, 384]")
-fishkit_ib_validation(cylinder-re100 "Williamson-1996,Park-Kwon-Choi-1998,Henderson-1995" AFTER cylinder-re100-coarse
+# The unconfined cylinder also at D / h = 8 and 12 (no checks of their own), for Richardson's
+# extrapolation of St and C_D with the order the three grids show (ib_check.cpp): an estimate of
+# the grid-converged value, reported beside the D / h = 16 figures, which stay checks of their own.
+set(re100 ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/cylinder-re100.yaml)
+fishkit_ib_validation(cylinder-re100-h8 "none" CASE ${re100} -s backends.ib.cell_size=0.125 -s "backends.ib.cells=[384, 384]")
+fishkit_ib_validation(cylinder-re100-h12 "none" CASE ${re100} AFTER cylinder-re100-h8
+  -s backends.ib.cell_size=0.0833333333333333333 -s "backends.ib.cells=[576, 576]")
+set(re100_grids "${vruns}/cylinder-re100-h12|${vruns}/cylinder-re100-h8|0.0625|0.0833333333333333333|0.125")
+fishkit_ib_validation(cylinder-re100 "Williamson-1996,Park-Kwon-Choi-1998,Henderson-1995" AFTER cylinder-re100-h12
   strouhal cylinder.Fy 1 80 0.160 0.170 St
   mean cylinder.Fx 2 80 1.30 1.40 C_D
-  richardson:strouhal "cylinder.Fy|${vruns}/cylinder-re100-coarse|2|1" 1 80 0.160 0.170 St_extrapolated
-  richardson:mean "cylinder.Fx|${vruns}/cylinder-re100-coarse|2|1" 2 80 1.30 1.40 C_D_extrapolated)
+  richardson3:strouhal "cylinder.Fy|${re100_grids}" 1 80 0.160 0.170 St_extrapolated
+  richardson3:mean "cylinder.Fx|${re100_grids}" 2 80 1.30 1.40 C_D_extrapolated)
 fishkit_ib_validation(cylinder-re40-fixed "Tritton-1959,Dennis-Chang-1970,Fornberg-1980"
   mean cylinder.Fx 2 15 1.48 1.62 C_D)
 fishkit_ib_validation(cylinder-re40-towed "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed
@@ -178,9 +181,9 @@ foreach(grid "h1500;0.0015;320, 128" "h750;0.00075;640, 256" "h375;0.000375;1280
   list(GET grid 1 h)
   list(GET grid 2 cells)
   set(extrapolated "")
-  if(tag STREQUAL "h375")  # the finest grid: also the extrapolation from the grid twice as coarse
-    set(extrapolated AFTER carling-eel-h750
-      "richardson:mean" "ref.vx|${vruns}/carling-eel-h750|2|1" 15 8.4 0.693 0.847 U_over_wave_speed_extrapolated)
+  if(tag STREQUAL "h375")  # the finest grid: also the extrapolation from the three, order observed
+    set(extrapolated AFTER carling-eel-h750 "richardson3:mean"
+      "ref.vx|${vruns}/carling-eel-h750|${vruns}/carling-eel-h1500|0.000375|0.00075|0.0015" 15 8.4 0.693 0.847 U_over_wave_speed_extrapolated)
   endif()
   fishkit_ib_validation(carling-eel-${tag} "Carling-Reichert-Girard-1998" CASE ${eel}
     -s backends.ib.cell_size=${h} -s "backends.ib.cells=[${cells}]" ${extrapolated}

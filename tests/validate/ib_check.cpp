@@ -28,6 +28,10 @@
 //                (1 for this first-order immersion); COLUMN = "COLUMN|COARSE_RUN|r|p". Both grid
 //                values are written beside the extrapolated one (Roache, Verification and
 //                Validation in Computational Science and Engineering, 1998, ch. 5).
+//     richardson3:KIND
+//                the same from three grids with the order observed, not assumed: f(h) = f_0 +
+//                a h^p through the three values (p by bisection on 0.1..8), f_0 reported;
+//                COLUMN = "COLUMN|MEDIUM_RUN|COARSE_RUN|h|h_medium|h_coarse", h this run's.
 // The reference's source is the SOURCE argument (the case file names it in full). '|' separates
 // the parts of a COLUMN (CMake would split ';').
 #include <algorithm>
@@ -109,6 +113,21 @@ std::vector<std::string> split(const std::string& s) {
   return parts;
 }
 
+// The order p with (f3 - f2) / (f2 - f1) = (h3^p - h2^p) / (h2^p - h1^p), by bisection on
+// 0.1 <= p <= 8; NaN when the three values do not converge monotonically.
+double observed_order(double f1, double f2, double f3, double h1, double h2, double h3) {
+  const double ratio = (f3 - f2) / (f2 - f1);
+  if (!std::isfinite(ratio) || ratio <= 0) return NAN;
+  const auto g = [&](double p) { return (std::pow(h3, p) - std::pow(h2, p)) / (std::pow(h2, p) - std::pow(h1, p)) - ratio; };
+  double lo = 0.1, hi = 8;
+  if (g(lo) * g(hi) > 0) return NAN;
+  for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g(lo) * g(mid) <= 0 ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // mean, max, min, amplitude, strouhal, final of SCALE x COLUMN over FROM <= t (<= TO, window
 // the text after FROM's ':' or null).
 double statistic(const std::string& kind, const fish::post::Series& series, const std::string& column, double scale, double from,
@@ -153,7 +172,7 @@ int main(int argc, char** argv) {
       const std::string kind = argv[a], column = argv[a + 1], quantity = argv[a + 6];
       const double scale = std::atof(argv[a + 2]), from = std::atof(argv[a + 3]), low = std::atof(argv[a + 4]), high = std::atof(argv[a + 5]);
       const char* window = std::strchr(argv[a + 3], ':');
-      double value = NAN, fine = NAN, coarse = NAN;
+      double value = NAN, fine = NAN, coarse = NAN, medium = NAN, observed = NAN;
       if (kind == "psurface") {
         double xa, ya, nxa, nya, xb, yb, nxb, nyb;
         if (std::sscanf(column.c_str(), "%lf,%lf,%lf,%lf|%lf,%lf,%lf,%lf", &xa, &ya, &nxa, &nya, &xb, &yb, &nxb, &nyb) != 8)
@@ -188,6 +207,21 @@ int main(int argc, char** argv) {
         value = fine + (fine - coarse) / (std::pow(r, order) - 1);
         std::printf("%s: %s on the two grids: %.5g (fine), %.5g (coarse, %g x the cell size); order %g assumed\n", name.c_str(),
                     quantity.c_str(), fine, coarse, r, order);
+      } else if (kind.rfind("richardson3:", 0) == 0) {
+        const auto parts = split(column);
+        if (parts.size() != 6) throw std::invalid_argument("richardson3: COLUMN is COLUMN|MEDIUM_RUN|COARSE_RUN|h|h_medium|h_coarse");
+        const std::string inner = kind.substr(12);
+        const double f1 = statistic(inner, series, parts[0], scale, from, window);
+        const double f2 = statistic(inner, fish::post::read_series(fs::path(parts[1]) / "series.csv"), parts[0], scale, from, window);
+        const double f3 = statistic(inner, fish::post::read_series(fs::path(parts[2]) / "series.csv"), parts[0], scale, from, window);
+        const double h1 = std::atof(parts[3].c_str()), h2 = std::atof(parts[4].c_str()), h3 = std::atof(parts[5].c_str());
+        if (!(0 < h1 && h1 < h2 && h2 < h3)) throw std::invalid_argument("richardson3: 0 < h < h_medium < h_coarse");
+        const double order = observed_order(f1, f2, f3, h1, h2, h3);
+        const double a = (f3 - f1) / (std::pow(h3, order) - std::pow(h1, order));
+        value = f1 - a * std::pow(h1, order);
+        fine = f1, coarse = f3, medium = f2, observed = order;
+        std::printf("%s: %s on the three grids: %.5g, %.5g, %.5g (h %g, %g, %g); observed order %.3g\n", name.c_str(), quantity.c_str(), f1,
+                    f2, f3, h1, h2, h3, order);
       } else {
         value = statistic(kind, series, column, scale, from, window);
       }
@@ -197,6 +231,8 @@ int main(int argc, char** argv) {
       out.push_back({{"case", name}, {"quantity", quantity}, {"value", std::isfinite(value) ? nlohmann::json(value) : nlohmann::json()},
                      {"low", low}, {"high", high}, {"source", source}, {"pass", pass}});
       if (std::isfinite(fine)) out.back()["grids"] = {{"fine", fine}, {"coarse", coarse}};
+      if (std::isfinite(medium)) out.back()["grids"]["medium"] = medium;
+      if (std::isfinite(observed)) out.back()["observed_order"] = observed;
     }
     std::ofstream(argv[4]) << out.dump(1) << "\n";
     return failed ? 1 : 0;
