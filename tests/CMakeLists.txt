@@ -129,10 +129,17 @@ fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
   mean cylinder.Fx 500 3.5 5.57 5.59 c_D
   mean cylinder.Fy 500 3.5 0.0104 0.0110 c_L
   psurface "0.15,0.2,-1,0|0.25,0.2,1,0" 1 0 0.1172 0.1176 delta_p)
-fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4"
-  max cylinder.Fx 20 10 3.22 3.24 c_D_max
-  max cylinder.Fy 20 10 0.99 1.01 c_L_max
-  strouhal cylinder.Fy 0.1 10 0.295 0.305 St)
+# 2D-2 also at D / h = 15.6 (no checks of its own) for the first-order extrapolation of each
+# quantity from the two grids.
+set(dfg2 ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/dfg-2d-2.yaml)
+fishkit_ib_validation(dfg-2d-2-coarse "none" CASE ${dfg2} -s backends.ib.cell_size=0.00640625 -s "backends.ib.cells=[352, 64]")
+fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4" AFTER dfg-2d-2-coarse
+  max cylinder.Fx 20 5 3.22 3.24 c_D_max
+  max cylinder.Fy 20 5 0.99 1.01 c_L_max
+  strouhal cylinder.Fy 0.1 5 0.295 0.305 St
+  richardson:max "cylinder.Fx|${vruns}/dfg-2d-2-coarse|2|1" 20 5 3.22 3.24 c_D_max_extrapolated
+  richardson:max "cylinder.Fy|${vruns}/dfg-2d-2-coarse|2|1" 20 5 0.99 1.01 c_L_max_extrapolated
+  richardson:strouhal "cylinder.Fy|${vruns}/dfg-2d-2-coarse|2|1" 0.1 5 0.295 0.305 St_extrapolated)
 # The unconfined cylinder also at D / h = 8 and 12 (no checks of their own), for Richardson's
 # extrapolation of St and C_D with the order the three grids show (ib_check.cpp): an estimate of
 # the grid-converged value, reported beside the D / h = 16 figures, which stay checks of their own.

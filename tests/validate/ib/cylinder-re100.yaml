@@ -6,7 +6,9 @@
 # (16 D upstream, slip side walls 24 D away: blockage 2.1 %), D / h = 16; t = 80-110 is measured
 # (the shedding's amplitude is steady from t = 80 to 4 digits).
 # Measured (2026-12-17): St 0.1636, C_D 1.450 (7 min on 2 threads). 24 x 24 D (8 D upstream,
-# blockage 4 %) gave St 0.1681, C_D 1.506.
+# blockage 4 %) gave St 0.1681, C_D 1.506. D / h = 12 and 8 (make validate runs them too): St 0.1618
+# and 0.1575, C_D 1.480 and 1.550; observed orders 1.44 (St) and 1.40 (C_D), extrapolated St 0.1671,
+# C_D 1.389.
 name: cylinder-re100
 dimension: 2
 fluid: {density: 1, viscosity: 0.01}

@@ -2,11 +2,17 @@
 # channel at Re = 100 (Schaefer & Turek 1996, Table 4: c_D,max 3.22-3.24, c_L,max 0.99-1.01,
 # St 0.295-0.305). The 2D-1 channel and cylinder with U_max = 1.5 (mean 1): c = 2 F / (rho U^2 D)
 # = F / 0.05, St = f D / U_mean = 0.1 f. Shedding starts by itself (the cylinder sits 0.005 below
-# the channel's centre line); the last 2 s of 12 are measured. D / h = 31.2.
+# the channel's centre line); t = 5-7 is measured (the shedding's amplitude is steady from t = 5
+# to 4 digits). D / h = 31.2.
+# Measured (2026-12-17): c_D,max 3.420, c_L,max 1.105, St 0.2974 (2 min on 2 threads); D / h = 15.6:
+# 3.608, 1.009, 0.2918 (c_L,max not yet in the asymptotic range: it rises with refinement). The
+# time step matters too: at CFL 0.25 and 0.125 (D / h = 31.2) c_D,max is 3.375 and 3.355, c_L,max
+# 1.071 and 1.051, St unchanged: the splitting of immersion and projection is about first order
+# in time near the body.
 name: dfg-2d-2
 dimension: 2
 fluid: {density: 1, viscosity: 1.0e-3}
-time: {dt: 0.01, end: 12}
+time: {dt: 0.01, end: 7}
 bodies:
   - name: cylinder
     density: 1

@@ -7,7 +7,9 @@
 # to conjugate gradients, 75 % of the run (384 s end to end).
 # Measured (2026-12-17, order 0): C_D 1.2394 here (72 s on 2 threads); 1.1548 at D / h = 20
 # (288 x 144 x 144, t = 12-15, where D / h = 10 gives 1.2411: 11 min to t = 15): first order, and
-# extrapolated at first order 1.069, inside the interval. bdim_order 1 at D / h = 10: 1.163 (74 s).
+# extrapolated at first order 1.069, inside the interval (with the order 1.4 the unconfined
+# cylinder's three grids show: 1.103). bdim_order 1 at D / h = 10: 1.163 (74 s). make validate
+# also runs D / h = 20 to t = 15 (sphere-re100-fine) and reports that extrapolation.
 name: sphere-re100
 dimension: 3
 fluid: {density: 1, viscosity: 0.01}
