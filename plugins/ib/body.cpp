@@ -426,6 +426,21 @@ void Bodies<D>::apply(Staggered<D>& u, double weight) {
 }
 
 template <int D>
+void Bodies<D>::absorb(const std::vector<double>& phi, double weight) {
+  const Grid<D>& g = grid_;
+  const double cell = std::pow(g.h, D);
+  for (int d = 0; d < D; ++d)
+    for (std::size_t t = 0; t < touched_[d].size(); ++t) {
+      const std::size_t k = touched_[d][t];
+      const std::size_t b = static_cast<std::size_t>(owner_[d][k]);
+      Vec e{0, 0, 0};
+      e[d] = weight * chi_[d][k] * (phi[k] - phi[k - static_cast<std::size_t>(g.stride[d])]) / g.h * cell;
+      exchange_[b].linear[d] += e[d];
+      exchange_[b].angular = add(exchange_[b].angular, cross(sub(face_position(k, d), at_[b].position), e));
+    }
+}
+
+template <int D>
 std::vector<double> Bodies<D>::mask() const {
   const Grid<D>& g = grid_;
   std::vector<double> m(g.size, 0.0);

@@ -86,6 +86,10 @@ class Bodies {
   // u <- u + chi (u_s - u) on every face a body covers; each body's exchange gains weight x the
   // momentum that gave the fluid.
   void apply(Staggered<D>& u, double weight);
+  // With the projection weighted by 1 - chi: the momentum the projection's potential phi gave the
+  // fluid through the bodies (chi grad phi per face, the pressure impulse on each body) joins
+  // each body's exchange with the stage's weight.
+  void absorb(const std::vector<double>& phi, double weight);
   const std::vector<Exchange>& exchange() const { return exchange_; }
   const std::vector<Occupied>& occupied() const { return occupied_; }
   // The momentum the fluid field u itself holds where the bodies are, sum chi u h^D (per body):

@@ -201,12 +201,18 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
+  poisson_.set_solid(solid_);
   cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, 100);
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();
     const double* phi = potential.v.data();
     const std::ptrdiff_t sd = g.stride[d];
-    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ud[k] -= (phi[k] - phi[k - sd]) * inv_h; });
+    if (solid_) {
+      const double* chi = (*solid_)[d].data();
+      parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ud[k] -= (1 - chi[k]) * (phi[k] - phi[k - sd]) * inv_h; });
+    } else {
+      parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ud[k] -= (phi[k] - phi[k - sd]) * inv_h; });
+    }
   }
   fill(u);
 }
@@ -218,7 +224,7 @@ void Flow<D>::project(Staggered<D>& u, double dt) {
 }
 
 template <int D>
-void Flow<D>::step(double dt, const Forcing& forcing) {
+void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected) {
   cycles_ = 0;
   if (!outlets_set_) {
     for (int a = 0; a < D; ++a)
@@ -238,6 +244,7 @@ void Flow<D>::step(double dt, const Forcing& forcing) {
   for (int d = 0; d < D; ++d) axpy_all<D>(u_.u[d], dt, r_.u[d]);
   if (forcing) forcing(u_, 0.5);
   solve_projection(u_, phi_predictor_);
+  if (projected) projected(phi_predictor_, 0.5);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_predictor_[k] / dt; });
   rhs(u_, r_);
   for (int d = 0; d < D; ++d) {
@@ -249,6 +256,7 @@ void Flow<D>::step(double dt, const Forcing& forcing) {
   }
   if (forcing) forcing(u_, 1.0);
   solve_projection(u_, phi_);
+  if (projected) projected(phi_, 1.0);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_[k] / dt; });
 }
 

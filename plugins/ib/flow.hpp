@@ -67,7 +67,13 @@ class Flow {
   // weight in the step's momentum (1/2 for the predictor, 1 for the corrector, see step()).
   using Forcing = std::function<void(Staggered<D>& u, double weight)>;
   // One step of dt: predictor u* = P(F(u + dt R(u))), corrector u = P(F((u + u* + dt R(u*)) / 2)).
-  void step(double dt, const Forcing& forcing = {});
+  // After each stage's projection: its potential (u -= (1 - chi) grad phi) and weight.
+  using Projected = std::function<void(const Scalar<D>& phi, double weight)>;
+  void step(double dt, const Forcing& forcing = {}, const Projected& projected = {});
+  // The bodies' solid fraction per face: the projection becomes div((1 - chi) grad phi) = div u*,
+  // u -= (1 - chi) grad phi (Weymouth & Yue 2011's BDIM projection; WaterLily's L = mu_0), so it
+  // leaves the bodies' velocity where chi = 1. nullptr: the plain projection.
+  void set_solid(const std::array<std::vector<double>, D>* chi) { solid_ = chi; }
   // The largest step with CFL number cfl for convection (h / max|u - U_f|) and for diffusion
   // (h^2 / (2 D nu)); body velocities given as extra_speed.
   double stable_dt(double cfl, double extra_speed = 0) const;
@@ -103,6 +109,7 @@ class Flow {
   Staggered<D> u_, u0_, r_;
   Scalar<D> p_, phi_, phi_predictor_, div_;
   Multigrid<D> poisson_;
+  const std::array<std::vector<double>, D>* solid_ = nullptr;
 };
 
 }  // namespace fish::ib

@@ -153,6 +153,9 @@ class Instance final : public Solver {
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
     bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0), c.value("bdim_order", 0));
+    const std::string projection = c.value("projection", std::string("plain"));
+    if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
+    weighted_ = projection == "weighted";
     previous_.resize(bodies_->size());
     accepted_ = flow_->state();
   }
@@ -181,7 +184,13 @@ class Instance final : public Solver {
     trial_offset_ = offset_ + flow_->frame_velocity() * dt;
     bodies_->place(trial_offset_, at);
     check_on_grid(at, t + dt);
-    flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
+    if (weighted_) {
+      flow_->set_solid(&bodies_->fractions());
+      flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); },
+                  [&](const Scalar<D>& phi, double w) { bodies_->absorb(phi.v, w); });
+    } else {
+      flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
+    }
     trial_ = true;
     if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
     // The momentum exchange and the occupied fluid's momentum change (body.hpp).
@@ -342,7 +351,8 @@ class Instance final : public Solver {
 
   double rho_, nu_, cfl_;
   bool follow_;
-  bool debug_ = std::getenv("FISHKIT_IB_DEBUG") != nullptr;  // V-cycles and divergence per step on stderr
+  bool debug_ = std::getenv("FISHKIT_IB_DEBUG") != nullptr;
+  bool weighted_ = false;  // projection: weighted (div((1 - chi) grad phi) = div u*)  // V-cycles and divergence per step on stderr
   std::vector<std::string> fields_;
   std::unique_ptr<Flow<D>> flow_;
   std::unique_ptr<Bodies<D>> bodies_;

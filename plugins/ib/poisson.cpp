@@ -10,13 +10,49 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
   Grid<D> level = g;
   while (true) {
     levels_.push_back({level, std::vector<double>(level.size, 0.0), std::vector<double>(level.size, 0.0),
-                       std::vector<double>(level.size, 0.0), shell(level)});
+                       std::vector<double>(level.size, 0.0), shell(level), {}});
     bool halves = true;
     for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
     if (!halves) break;
     Cell<D> n;
     for (int d = 0; d < D; ++d) n[d] = level.n[d] / 2;
     level = Grid<D>(n, 2 * level.h, level.origin);
+  }
+}
+
+template <int D>
+void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
+  variable_ = chi != nullptr;
+  if (!variable_) return;
+  for (int d = 0; d < D; ++d) {
+    std::vector<double>& b0 = levels_[0].beta[d];
+    b0.resize((*chi)[d].size());
+    for (std::size_t k = 0; k < b0.size(); ++k) b0[k] = 1.0 - (*chi)[d][k];
+  }
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    const Level& fine = levels_[l - 1];
+    Level& coarse = levels_[l];
+    for (int d = 0; d < D; ++d) {
+      coarse.beta[d].assign(coarse.g.size, 1.0);
+      // Each coarse face (the low face of a coarse cell along d, the high boundary's ghost cell
+      // included): the mean of the 2^(D-1) fine faces it covers.
+      Cell<D> lo, hi;
+      for (int e = 0; e < D; ++e) lo[e] = 0, hi[e] = coarse.g.n[e];
+      for_each_in_box<D>(lo, hi, [&](const Cell<D>& c) {
+        double sum = 0;
+        int count = 0;
+        for (int child = 0; child < (1 << D); ++child) {
+          if ((child >> d) & 1) continue;
+          Cell<D> f;
+          for (int e = 0; e < D; ++e) f[e] = 2 * c[e] + ((child >> e) & 1);
+          bool inside = true;
+          for (int e = 0; e < D; ++e) inside = inside && f[e] < fine.g.n[e] + Grid<D>::ghosts;
+          if (!inside) continue;
+          sum += fine.beta[d][fine.g.at(f)], ++count;
+        }
+        if (count) coarse.beta[d][coarse.g.at(c)] = sum / count;
+      });
+    }
   }
 }
 
@@ -81,6 +117,19 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
         c[0] = first, c[1] = j;
         if constexpr (D == 3) c[2] = k;
         const std::size_t start = g.at(c);
+        if (variable_) {
+          for (int i = first; i < g.n[0]; i += 2) {
+            const std::size_t q = start + static_cast<std::size_t>(i - first);
+            double sum = 0, diag = 0;
+            for (int d = 0; d < D; ++d) {
+              const std::size_t sd = static_cast<std::size_t>(g.stride[d]);
+              const double bh = l.beta[d][q + sd], bl = l.beta[d][q];
+              sum += bh * p[q + sd] + bl * p[q - sd], diag += bh + bl;
+            }
+            p[q] = diag > 0 ? (sum - h2 * b[q]) / diag : 0.0;
+          }
+          return;
+        }
         for (int i = first; i < g.n[0]; i += 2) {
           const std::size_t q = start + static_cast<std::size_t>(i - first);
           double sum = p[q + s0] + p[q - s0];
@@ -121,9 +170,18 @@ double Multigrid<D>::compute_residual(Level& l) const {
     const std::size_t start = g.at(c);
     for (int i = 0; i < n0; ++i) {
       const std::size_t k = start + static_cast<std::size_t>(i);
-      double lap = -2 * D * p[k];
-      for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
-      r[k] = b[k] - lap * inv_h2;
+      if (variable_) {
+        double lap = 0, diag = 0;
+        for (int d = 0; d < D; ++d) {
+          const double bh = l.beta[d][k + static_cast<std::size_t>(s[d])], bl = l.beta[d][k];
+          lap += bh * (p[k + s[d]] - p[k]) - bl * (p[k] - p[k - s[d]]), diag += bh + bl;
+        }
+        r[k] = diag > 0 ? b[k] - lap * inv_h2 : 0.0;
+      } else {
+        double lap = -2 * D * p[k];
+        for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
+        r[k] = b[k] - lap * inv_h2;
+      }
       largest = std::max(largest, std::abs(r[k]));
     }
   }
@@ -143,8 +201,14 @@ void Multigrid<D>::coarsest(Level& l) const {
   for_each_cell(g, [&](const Cell<D>&, std::size_t k) { mean += l.b[k]; });
   mean /= static_cast<double>(g.cells());
   double rr = 0;
+  const auto open = [&](std::size_t k) {
+    if (!variable_) return true;
+    double diag = 0;
+    for (int e = 0; e < D; ++e) diag += l.beta[e][k + static_cast<std::size_t>(g.stride[e])] + l.beta[e][k];
+    return diag > 0;
+  };
   for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
-    r[k] = -(l.b[k] - mean), d[k] = r[k];
+    r[k] = open(k) ? -(l.b[k] - mean) : 0.0, d[k] = r[k];
     rr += r[k] * r[k];
   });
   const double stop = 1e-6 * rr;  // (1e-3)^2
@@ -152,8 +216,16 @@ void Multigrid<D>::coarsest(Level& l) const {
     fill_ghosts(g, d);
     double dq = 0;
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
-      double lap = -2 * D * d[k];
-      for (int e = 0; e < D; ++e) lap += d[k + g.stride[e]] + d[k - g.stride[e]];
+      double lap = 0;
+      if (variable_) {
+        for (int e = 0; e < D; ++e) {
+          const double bh = l.beta[e][k + static_cast<std::size_t>(g.stride[e])], bl = l.beta[e][k];
+          lap += bh * (d[k + g.stride[e]] - d[k]) - bl * (d[k] - d[k - g.stride[e]]);
+        }
+      } else {
+        lap = -2 * D * d[k];
+        for (int e = 0; e < D; ++e) lap += d[k + g.stride[e]] + d[k - g.stride[e]];
+      }
       q[k] = -lap * inv_h2;
       dq += d[k] * q[k];
     });

@@ -26,6 +26,10 @@ class Multigrid {
 
 
   void fill_ghosts(const Grid<D>& g, std::vector<double>& f) const;
+  // Variable coefficients: div(beta grad p) = b with beta = 1 - chi per face (chi: a solid
+  // fraction per face, the finest grid's layout), coarse faces the mean of their fine faces;
+  // nullptr: beta = 1. Cells with no open face (all beta 0) are left at 0 with no residual.
+  void set_solid(const std::array<std::vector<double>, D>* chi);
   double last_residual() const { return last_; }
 
  private:
@@ -33,6 +37,7 @@ class Multigrid {
     Grid<D> g;
     std::vector<double> p, b, r;
     std::vector<std::pair<std::size_t, std::size_t>> shell;  // (ghost, its source)
+    std::array<std::vector<double>, D> beta;                 // variable coefficients (or empty)
   };
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
@@ -44,6 +49,7 @@ class Multigrid {
   std::array<bool, D> periodic_;
   std::vector<Level> levels_;
   double last_ = 0;
+  bool variable_ = false;
 };
 
 }  // namespace fish::ib

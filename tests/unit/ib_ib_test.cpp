@@ -132,6 +132,37 @@ TEST(IbBackend, AnAcceleratedCylinderFeelsItsAddedMass) {
   EXPECT_LT(error[1][1], error[0][1]);
 }
 
+// The same with the weighted projection (projection: weighted, div((1 - chi) grad phi) = div u*):
+// the pressure's impulse on the body now comes through the projection (Bodies::absorb), so this
+// checks that accounting: a missing or doubled term would leave an error that does not shrink
+// with h. Potential flow's ratio is 1 (+1 % for the walls); measured 1.269 at R = 8 h and 1.148 at
+// 16 h (the band's half-open faces block the potential flow too: more added mass than plain's
+// 1.21 and 1.11), so the test asks for first-order convergence (the error falls by at least 1.6)
+// and an error below 30 %.
+TEST(IbBackend, TheWeightedProjectionGivesTheAddedMassToo) {
+  const double R = 0.05, a = 1, rho = 1000;
+  std::vector<double> error;
+  for (int n : {128, 256}) {
+    fish::backend::Instance ib(ib_plugin(), config(n, 0.8 / n, {{"projection", "weighted"}}), ball(2, R, rho));
+    std::vector<fish_wrench> loads;
+    ib.solve(0, 0, {at(0.4, 0.4, 0)}, loads);
+    ib.accept();
+    const double dt = 0.002;
+    for (int s = 1; s <= 5; ++s) {
+      const double t = s * dt;
+      ib.solve(t - dt, dt, {at(0.4 + 0.5 * a * t * t, 0.4, 0, a * t)}, loads);
+      ib.accept();
+    }
+    const double ratio = -loads[0].force[0] / (rho * M_PI * R * R * a);
+    std::printf("weighted, R / h = %d: F / (rho pi R^2 a) = %.4f\n", static_cast<int>(R * n / 0.8), ratio);
+    EXPECT_NEAR(loads[0].force[1], 0, 1e-6 * std::abs(loads[0].force[0]));
+    EXPECT_GT(ratio, 1.0);
+    EXPECT_LT(ratio, 1.3);
+    error.push_back(ratio - 1);
+  }
+  EXPECT_GT(error[0] / error[1], 1.6);
+}
+
 // Checkpoint after some steps, restore into a fresh instance, step both: the same loads and the
 // same field bytes (a 2D cylinder in a channel with an inlet and an outlet, and a 3D sphere).
 TEST(IbBackend, ARestartIsBitForBit) {

@@ -6,7 +6,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace fish::ib {
 namespace {
@@ -103,6 +105,53 @@ TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
     const auto one3 = solved_on<3>(1, g3, {true, false, wrap});
     EXPECT_EQ(one3, solved_on<3>(2, g3, {true, false, wrap}));
     EXPECT_EQ(one3, solved_on<3>(3, g3, {true, false, wrap}));
+  }
+}
+
+// Variable coefficients (the weighted projection): div(beta grad p) = b, beta = 1 - chi with a
+// solid disc (chi = 1 inside radius 0.8, a linear ramp to 0 over 0.4 outside) in a periodic
+// [0, 2 pi]^2; b from a smooth p by the same flux form, 0 in the cells with no open face. The
+// multigrid reaches the tolerance, and the answer is p on the open cells (up to a constant), 0 in
+// the closed ones.
+TEST(Multigrid, VariableCoefficientsAroundASolidDisc) {
+  for (int n : {64, 128}) {
+    const Grid<2> g({n, n}, 2 * M_PI / n);
+    Multigrid<2> mg(g, {true, true});
+    std::array<std::vector<double>, 2> chi{std::vector<double>(g.size, 0.0), std::vector<double>(g.size, 0.0)};
+    for (int d = 0; d < 2; ++d)  // the face at the low side of each cell along d, one ghost layer
+      for_each_in_box<2>({-1, -1}, {n, n}, [&](const Cell<2>& c) {
+        const double x = (c[0] + (d == 0 ? 0.0 : 0.5)) * g.h - M_PI, y = (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h - M_PI;
+        chi[d][g.at(c)] = std::clamp((1.2 - std::hypot(x, y)) / 0.4, 0.0, 1.0);
+      });
+    std::vector<double> exact(g.size, 0.0), b(g.size, 0.0);
+    for_each_cell(g, [&](const Cell<2>& c, std::size_t k) { exact[k] = std::sin((c[0] + 0.5) * g.h) * std::cos(2 * (c[1] + 0.5) * g.h); });
+    mg.fill_ghosts(g, exact);
+    std::vector<char> open(g.size, 0);
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
+      double lap = 0, diag = 0;
+      for (int d = 0; d < 2; ++d) {
+        const std::size_t s = static_cast<std::size_t>(g.stride[d]);
+        const double bh = 1 - chi[d][k + s], bl = 1 - chi[d][k];
+        lap += bh * (exact[k + s] - exact[k]) - bl * (exact[k] - exact[k - s]), diag += bh + bl;
+      }
+      open[k] = diag > 0;
+      b[k] = open[k] ? lap / (g.h * g.h) : 0.0;
+    });
+    mg.set_solid(&chi);
+    std::vector<double> p(g.size, 0.0);
+    const int cycles = mg.solve(p, b, 1e-10, 60);
+    EXPECT_LT(mg.last_residual(), 1e-10 * 5.0 * 2) << n;
+    EXPECT_LE(cycles, 40) << n;
+    double mean_p = 0, mean_e = 0, count = 0;
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
+      if (open[k]) mean_p += p[k], mean_e += exact[k], ++count;
+    });
+    double error = 0;
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
+      if (open[k]) error = std::max(error, std::abs((p[k] - mean_p / count) - (exact[k] - mean_e / count)));
+    });
+    EXPECT_LT(error, 1e-7) << n;
+    std::printf("n = %d: %d V-cycles, max error %.2e\n", n, cycles, error);
   }
 }
 
