@@ -168,20 +168,24 @@ double Multigrid<D>::compute_residual(Level& l) const {
     c[1] = row % n1;
     if constexpr (D == 3) c[2] = row / n1;
     const std::size_t start = g.at(c);
-    for (int i = 0; i < n0; ++i) {
-      const std::size_t k = start + static_cast<std::size_t>(i);
-      if (variable_) {
+    if (variable_) {  // the branch outside the loops, so the constant-coefficient one vectorises
+      for (int i = 0; i < n0; ++i) {
+        const std::size_t k = start + static_cast<std::size_t>(i);
         double lap = 0, diag = 0;
         for (int d = 0; d < D; ++d) {
           const double bh = l.beta[d][k + static_cast<std::size_t>(s[d])], bl = l.beta[d][k];
           lap += bh * (p[k + s[d]] - p[k]) - bl * (p[k] - p[k - s[d]]), diag += bh + bl;
         }
         r[k] = diag > 0 ? b[k] - lap * inv_h2 : 0.0;
-      } else {
-        double lap = -2 * D * p[k];
-        for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
-        r[k] = b[k] - lap * inv_h2;
+        largest = std::max(largest, std::abs(r[k]));
       }
+      continue;
+    }
+    for (int i = 0; i < n0; ++i) {
+      const std::size_t k = start + static_cast<std::size_t>(i);
+      double lap = -2 * D * p[k];
+      for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
+      r[k] = b[k] - lap * inv_h2;
       largest = std::max(largest, std::abs(r[k]));
     }
   }
