@@ -99,6 +99,26 @@ TEST(IbBackend, ABodyAtRestInStillWaterFeelsNothing) {
   }
 }
 
+// A cylinder of radius R = 0.05 in a 0.8 m box of n^2 cells, accelerated from rest at a = 1 for
+// five steps: F / (rho pi R^2 a), its y force checked to vanish on the way.
+double added_mass_ratio(int n, const nlohmann::json& extra) {
+  const double R = 0.05, a = 1, rho = 1000;
+  fish::backend::Instance ib(ib_plugin(), config(n, 0.8 / n, extra), ball(2, R, rho));
+  std::vector<fish_wrench> loads;
+  ib.solve(0, 0, {at(0.4, 0.4, 0)}, loads);
+  ib.accept();
+  const double dt = 0.002;
+  for (int s = 1; s <= 5; ++s) {
+    const double t = s * dt;
+    ib.solve(t - dt, dt, {at(0.4 + 0.5 * a * t * t, 0.4, 0, a * t)}, loads);
+    ib.accept();
+  }
+  EXPECT_NEAR(loads[0].force[1], 0, 1e-6 * std::abs(loads[0].force[0]));
+  const double ratio = -loads[0].force[0] / (rho * M_PI * R * R * a);
+  std::printf("%s, R / h = %d: F / (rho pi R^2 a) = %.4f\n", extra.dump().c_str(), static_cast<int>(R * n / 0.8), ratio);
+  return ratio;
+}
+
 // A cylinder accelerated from rest in (nearly) inviscid fluid feels its added mass,
 // F = -rho pi R^2 a (potential flow, Lamb, Hydrodynamics sec. 72; the slip walls 8 R away add
 // about 1 %). The immersion's smoothing makes the body act a little larger (zeroth-order BDIM:
@@ -106,25 +126,12 @@ TEST(IbBackend, ABodyAtRestInStillWaterFeelsNothing) {
 // the first-moment term (bdim_order 1) 1.14 and 1.08. The test asks for the error to fall by at
 // least 1.6 under refinement, to stay below 25 %, and for order 1 to beat order 0 on both grids.
 TEST(IbBackend, AnAcceleratedCylinderFeelsItsAddedMass) {
-  const double R = 0.05, a = 1, rho = 1000;
   std::array<std::vector<double>, 2> error;
   for (int order : {0, 1})
     for (int n : {128, 256}) {
-      fish::backend::Instance ib(ib_plugin(), config(n, 0.8 / n, {{"bdim_order", order}}), ball(2, R, rho));
-      std::vector<fish_wrench> loads;
-      ib.solve(0, 0, {at(0.4, 0.4, 0)}, loads);
-      ib.accept();
-      const double dt = 0.002;
-      for (int s = 1; s <= 5; ++s) {
-        const double t = s * dt;
-        ib.solve(t - dt, dt, {at(0.4 + 0.5 * a * t * t, 0.4, 0, a * t)}, loads);
-        ib.accept();
-      }
-      const double ratio = -loads[0].force[0] / (rho * M_PI * R * R * a);
-      std::printf("order %d, R / h = %d: F / (rho pi R^2 a) = %.4f\n", order, static_cast<int>(R * n / 0.8), ratio);
+      const double ratio = added_mass_ratio(n, {{"bdim_order", order}});
       EXPECT_GT(ratio, 1.0);
       EXPECT_LT(ratio, 1.25);
-      EXPECT_NEAR(loads[0].force[1], 0, 1e-6 * std::abs(loads[0].force[0]));
       error[static_cast<std::size_t>(order)].push_back(ratio - 1);
     }
   for (const auto& e : error) EXPECT_GT(e[0] / e[1], 1.6);
@@ -140,22 +147,9 @@ TEST(IbBackend, AnAcceleratedCylinderFeelsItsAddedMass) {
 // 1.21 and 1.11), so the test asks for first-order convergence (the error falls by at least 1.6)
 // and an error below 30 %.
 TEST(IbBackend, TheWeightedProjectionGivesTheAddedMassToo) {
-  const double R = 0.05, a = 1, rho = 1000;
   std::vector<double> error;
   for (int n : {128, 256}) {
-    fish::backend::Instance ib(ib_plugin(), config(n, 0.8 / n, {{"projection", "weighted"}}), ball(2, R, rho));
-    std::vector<fish_wrench> loads;
-    ib.solve(0, 0, {at(0.4, 0.4, 0)}, loads);
-    ib.accept();
-    const double dt = 0.002;
-    for (int s = 1; s <= 5; ++s) {
-      const double t = s * dt;
-      ib.solve(t - dt, dt, {at(0.4 + 0.5 * a * t * t, 0.4, 0, a * t)}, loads);
-      ib.accept();
-    }
-    const double ratio = -loads[0].force[0] / (rho * M_PI * R * R * a);
-    std::printf("weighted, R / h = %d: F / (rho pi R^2 a) = %.4f\n", static_cast<int>(R * n / 0.8), ratio);
-    EXPECT_NEAR(loads[0].force[1], 0, 1e-6 * std::abs(loads[0].force[0]));
+    const double ratio = added_mass_ratio(n, {{"projection", "weighted"}});
     EXPECT_GT(ratio, 1.0);
     EXPECT_LT(ratio, 1.3);
     error.push_back(ratio - 1);
