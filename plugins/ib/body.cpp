@@ -425,6 +425,11 @@ void Bodies<D>::apply(Staggered<D>& u, double weight) {
   }
 }
 
+// The weighted projection changes the fluid's momentum by -sum (1 - chi) grad phi h^D: the plain
+// projection's -sum grad phi h^D (a telescoping sum, the pressure on the domain's ends only) plus
+// sum chi grad phi h^D, which the plain one put into the bodies' own faces for the next immersion
+// to take out, and so counted there. Here nothing takes it out again, so it is counted now: the
+// momentum the body gave the fluid through the pressure, -(the pressure's impulse on the body).
 template <int D>
 void Bodies<D>::absorb(const std::vector<double>& phi, double weight) {
   const Grid<D>& g = grid_;
