@@ -3,6 +3,7 @@
 # (still water: velocity 0), outlet behind: the fixed case's 64 x 48 D with its 16 D ahead, now
 # moving with the body. Drag over t = 15-20 against the fixed cylinder's:
 # within 3 %. (With only 4 D ahead the drag came out 9 % high: the inlet's blockage.)
+# Measured (2026-12-17): 1.000.
 name: cylinder-re40-following
 dimension: 2
 fluid: {density: 1, viscosity: 0.025}
