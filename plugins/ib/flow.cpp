@@ -201,7 +201,6 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
-  poisson_.set_solid(solid_);
   cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, 100);
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();

@@ -73,7 +73,11 @@ class Flow {
   // The bodies' solid fraction per face: the projection becomes div((1 - chi) grad phi) = div u*,
   // u -= (1 - chi) grad phi (Weymouth & Yue 2011's BDIM projection; WaterLily's L = mu_0), so it
   // leaves the bodies' velocity where chi = 1. nullptr: the plain projection.
-  void set_solid(const std::array<std::vector<double>, D>* chi) { solid_ = chi; }
+  // Call after the bodies move: the multigrid's coefficients are computed here, once per step.
+  void set_solid(const std::array<std::vector<double>, D>* chi) {
+    solid_ = chi;
+    poisson_.set_solid(chi);
+  }
   // The largest step with CFL number cfl for convection (h / max|u - U_f|) and for diffusion
   // (h^2 / (2 D nu)); body velocities given as extra_speed.
   double stable_dt(double cfl, double extra_speed = 0) const;

@@ -351,8 +351,8 @@ class Instance final : public Solver {
 
   double rho_, nu_, cfl_;
   bool follow_;
-  bool debug_ = std::getenv("FISHKIT_IB_DEBUG") != nullptr;
-  bool weighted_ = false;  // projection: weighted (div((1 - chi) grad phi) = div u*)  // V-cycles and divergence per step on stderr
+  bool debug_ = std::getenv("FISHKIT_IB_DEBUG") != nullptr;  // V-cycles and divergence per step on stderr
+  bool weighted_ = false;  // projection: weighted (div((1 - chi) grad phi) = div u*)
   std::vector<std::string> fields_;
   std::unique_ptr<Flow<D>> flow_;
   std::unique_ptr<Bodies<D>> bodies_;
