@@ -108,6 +108,11 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
   double* p = l.p.data();
   const double* b = l.b.data();
   const std::ptrdiff_t s0 = g.stride[0];
+  // Over-relaxed red-black Gauss-Seidel (Yavneh, SIAM J. Sci. Comput. 17 (1996) 180): omega
+  // chosen by measurement on the 2D and 3D benchmarks (V-cycles per step, 2D: 8.1 at 1, 6.5 at
+  // 1.1, 6.2 at 1.15, 8.1 at 1.3; 3D: 9.6 at 1, 7.7 at 1.15, 7.1 at 1.25, 7.25 at 1.35). The
+  // variable-coefficient smoother keeps plain Gauss-Seidel.
+  constexpr double omega = D == 2 ? 1.15 : 1.25;
   for (int s = 0; s < sweeps; ++s)
     for (int colour = 0; colour < 2; ++colour) {
       fill_ghosts(g, l.p);
@@ -134,7 +139,7 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
           const std::size_t q = start + static_cast<std::size_t>(i - first);
           double sum = p[q + s0] + p[q - s0];
           for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
-          p[q] = (sum - h2 * b[q]) / (2 * D);
+          p[q] += omega * ((sum - h2 * b[q]) / (2 * D) - p[q]);
         }
       };
       if constexpr (D == 2) {
@@ -150,7 +155,7 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
 }
 
 template <int D>
-double Multigrid<D>::compute_residual(Level& l) const {
+double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
   fill_ghosts(g, l.p);
@@ -186,10 +191,25 @@ double Multigrid<D>::compute_residual(Level& l) const {
       double lap = -2 * D * p[k];
       for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
       r[k] = b[k] - lap * inv_h2;
-      largest = std::max(largest, std::abs(r[k]));
     }
+    if (!want_max) continue;
+    // The row's max apart from the stencil (which then vectorises), in four independent lanes.
+    double m[4] = {0, 0, 0, 0};
+    int i = 0;
+    for (; i + 4 <= n0; i += 4)
+      for (int lane = 0; lane < 4; ++lane) m[lane] = std::max(m[lane], std::abs(r[start + static_cast<std::size_t>(i + lane)]));
+    for (; i < n0; ++i) m[0] = std::max(m[0], std::abs(r[start + static_cast<std::size_t>(i)]));
+    largest = std::max({largest, m[0], m[1], m[2], m[3]});
   }
   return largest;
+}
+
+// Whether cell k of level l has an open face (variable coefficients).
+template <int D>
+bool Multigrid<D>::open_cell(const Level& l, std::size_t k) const {
+  for (int e = 0; e < D; ++e)
+    if (l.beta[e][k + static_cast<std::size_t>(l.g.stride[e])] > 0 || l.beta[e][k] > 0) return true;
+  return false;
 }
 
 // The coarsest grid (a few cells a side, or more along an axis that cannot be halved further):
@@ -201,16 +221,13 @@ void Multigrid<D>::coarsest(Level& l) const {
   const double inv_h2 = 1 / (g.h * g.h);
   std::fill(l.p.begin(), l.p.end(), 0.0);
   std::vector<double> r(g.size, 0.0), d(g.size, 0.0), q(g.size, 0.0);
-  double mean = 0;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { mean += l.b[k]; });
-  mean /= static_cast<double>(g.cells());
+  const auto open = [&](std::size_t k) { return !variable_ || open_cell(l, k); };
+  double mean = 0, count = 0;
+  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+    if (open(k)) mean += l.b[k], count += 1;
+  });
+  if (count > 0) mean /= count;
   double rr = 0;
-  const auto open = [&](std::size_t k) {
-    if (!variable_) return true;
-    double diag = 0;
-    for (int e = 0; e < D; ++e) diag += l.beta[e][k + static_cast<std::size_t>(g.stride[e])] + l.beta[e][k];
-    return diag > 0;
-  };
   for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
     r[k] = open(k) ? -(l.b[k] - mean) : 0.0, d[k] = r[k];
     rr += r[k] * r[k];
@@ -256,7 +273,7 @@ void Multigrid<D>::vcycle(std::size_t k) {
     return;
   }
   smooth(fine, 2);
-  compute_residual(fine);
+  compute_residual(fine, false);
   Level& coarse = levels_[k + 1];
   std::fill(coarse.p.begin(), coarse.p.end(), 0.0);
   const double share = 1.0 / (1 << D);
@@ -277,44 +294,47 @@ void Multigrid<D>::vcycle(std::size_t k) {
   vcycle(k + 1);
   fill_ghosts(coarse.g, coarse.p);
   // Linear prolongation: weights 3/4 (the parent) and 1/4 (its neighbour towards the child) per
-  // axis, so 27/64, 9/64, 3/64, 1/64 in 3D by how many axes a corner is shifted along.
-  std::array<double, 1 << D> weight;
-  for (int corner = 0; corner < (1 << D); ++corner) {
-    weight[corner] = 1;
-    for (int d = 0; d < D; ++d) weight[corner] *= ((corner >> d) & 1) ? 0.25 : 0.75;
-  }
-  // Per parity of the fine cell (which side of its parent it lies on, per axis): the corners'
-  // offsets from the parent's index.
-  std::array<std::array<std::ptrdiff_t, 1 << D>, 1 << D> offsets;
-  for (int parity = 0; parity < (1 << D); ++parity)
-    for (int corner = 0; corner < (1 << D); ++corner) {
-      offsets[parity][corner] = 0;
-      for (int d = 0; d < D; ++d)
-        if ((corner >> d) & 1) offsets[parity][corner] += (((parity >> d) & 1) ? 1 : -1) * coarse.g.stride[d];
-    }
+  // axis. Per fine row, the coarse rows around it are first combined across the other axes
+  // (3/4 and 1/4 per axis) into one row, then spread along x, two fine cells per coarse cell:
+  // loops with fixed offsets, so they vectorise.
   const double* cp = coarse.p.data();
   double* fp = fine.p.data();
-  const auto row = [&](int j, int k) {
+  const int nc = coarse.g.n[0];
+  const auto row = [&](int j, int k, std::vector<double>& line) {
     Cell<D> f{}, parent{};
     f[1] = j, parent[1] = j >> 1;
     if constexpr (D == 3) f[2] = k, parent[2] = k >> 1;
-    const int high = ((j & 1) << 1) | (D == 3 ? (k & 1) << 2 : 0);
-    const std::size_t first = fine.g.at(f), base = coarse.g.at(parent);
-    for (int i = 0; i < fine.g.n[0]; ++i) {
-      const auto& off = offsets[high | (i & 1)];
-      const double* c = cp + base + (i >> 1);
-      double value = 0;
-      for (int corner = 0; corner < (1 << D); ++corner) value += weight[corner] * c[off[corner]];
-      fp[first + i] += value;
+    const double* c0 = cp + coarse.g.at(parent) - 1;  // from the ghost at x = -1
+    const std::ptrdiff_t sy = ((j & 1) ? 1 : -1) * coarse.g.stride[1];
+    double* t = line.data();
+    if constexpr (D == 2) {
+      for (int i = 0; i < nc + 2; ++i) t[i] = 0.75 * c0[i] + 0.25 * c0[i + sy];
+    } else {
+      const std::ptrdiff_t sz = ((k & 1) ? 1 : -1) * coarse.g.stride[2];
+      for (int i = 0; i < nc + 2; ++i)
+        t[i] = 0.75 * (0.75 * c0[i] + 0.25 * c0[i + sy]) + 0.25 * (0.75 * c0[i + sz] + 0.25 * c0[i + sy + sz]);
+    }
+    double* out = fp + fine.g.at(f);
+    for (int i = 0; i < nc; ++i) {
+      out[2 * i] += 0.75 * t[i + 1] + 0.25 * t[i];
+      out[2 * i + 1] += 0.75 * t[i + 1] + 0.25 * t[i + 2];
     }
   };
   if constexpr (D == 2) {
-#pragma omp parallel for schedule(static) if (fine.g.cells() >= 16384)
-    for (int j = 0; j < fine.g.n[1]; ++j) row(j, 0);
+#pragma omp parallel if (fine.g.cells() >= 16384)
+    {
+      std::vector<double> line(static_cast<std::size_t>(nc) + 2);
+#pragma omp for schedule(static)
+      for (int j = 0; j < fine.g.n[1]; ++j) row(j, 0, line);
+    }
   } else {
-#pragma omp parallel for schedule(static) if (fine.g.cells() >= 16384)
-    for (int k = 0; k < fine.g.n[2]; ++k)
-      for (int j = 0; j < fine.g.n[1]; ++j) row(j, k);
+#pragma omp parallel if (fine.g.cells() >= 16384)
+    {
+      std::vector<double> line(static_cast<std::size_t>(nc) + 2);
+#pragma omp for schedule(static)
+      for (int k = 0; k < fine.g.n[2]; ++k)
+        for (int j = 0; j < fine.g.n[1]; ++j) row(j, k, line);
+    }
   }
   smooth(fine, 2);
 }
@@ -324,10 +344,15 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
   Level& top = levels_.front();
   const Grid<D>& g = top.g;
   const double cells = static_cast<double>(g.cells());
-  // Singular (no fixed value anywhere): b's mean out.
-  const double mean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return b[k]; }) / cells;
+  // Singular (no fixed value anywhere): b's mean out. With variable coefficients only over the
+  // cells with an open face: a cell wholly inside a body has no equation (its residual is held
+  // at 0), and the divergence a deforming or articulated body's own velocity field has there
+  // (links overlapping at a joint) must not enter the open cells' compatibility condition.
+  const auto open = [&](std::size_t k) { return !variable_ || open_cell(top, k); };
+  const double count = variable_ ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return open(k) ? 1.0 : 0.0; }) : cells;
+  const double mean = count > 0 ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return open(k) ? b[k] : 0.0; }) / count : 0.0;
   const double scale = parallel_max(g, [&](const Cell<D>&, std::size_t k) {
-    top.b[k] = b[k] - mean;
+    top.b[k] = open(k) ? b[k] - mean : 0.0;
     return std::abs(top.b[k]);
   });
   top.p = p;

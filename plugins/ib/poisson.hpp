@@ -41,10 +41,11 @@ class Multigrid {
   };
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
-  // r = b - L p on every cell; returns max |r| (one pass for both).
-  double compute_residual(Level& l) const;
+  // r = b - L p on every cell; returns max |r| (0 unless want_max).
+  double compute_residual(Level& l, bool want_max = true) const;
   void vcycle(std::size_t k);
   void coarsest(Level& l) const;
+  bool open_cell(const Level& l, std::size_t k) const;
 
   std::array<bool, D> periodic_;
   std::vector<Level> levels_;

@@ -138,20 +138,27 @@ TEST(Multigrid, VariableCoefficientsAroundASolidDisc) {
       b[k] = open[k] ? lap / (g.h * g.h) : 0.0;
     });
     mg.set_solid(&chi);
-    std::vector<double> p(g.size, 0.0);
-    const int cycles = mg.solve(p, b, 1e-10, 60);
-    EXPECT_LT(mg.last_residual(), 1e-10 * 5.0 * 2) << n;
-    EXPECT_LE(cycles, 40) << n;
-    double mean_p = 0, mean_e = 0, count = 0;
-    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
-      if (open[k]) mean_p += p[k], mean_e += exact[k], ++count;
-    });
-    double error = 0;
-    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
-      if (open[k]) error = std::max(error, std::abs((p[k] - mean_p / count) - (exact[k] - mean_e / count)));
-    });
-    EXPECT_LT(error, 1e-7) << n;
-    std::printf("n = %d: %d V-cycles, max error %.2e\n", n, cycles, error);
+    // A cell wholly inside the solid has no equation: whatever its right-hand side holds (an
+    // articulated body's own divergence where its links overlap) must not change the answer.
+    for (double inside : {0.0, 3.0}) {
+      for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
+        if (!open[k]) b[k] = inside;
+      });
+      std::vector<double> p(g.size, 0.0);
+      const int cycles = mg.solve(p, b, 1e-10, 60);
+      EXPECT_LT(mg.last_residual(), 1e-10 * 5.0 * 2) << n << " " << inside;
+      EXPECT_LE(cycles, 40) << n << " " << inside;
+      double mean_p = 0, mean_e = 0, count = 0;
+      for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
+        if (open[k]) mean_p += p[k], mean_e += exact[k], ++count;
+      });
+      double error = 0;
+      for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
+        if (open[k]) error = std::max(error, std::abs((p[k] - mean_p / count) - (exact[k] - mean_e / count)));
+      });
+      EXPECT_LT(error, 1e-7) << n << " " << inside;
+      std::printf("n = %d, b = %g in the solid: %d V-cycles, max error %.2e\n", n, inside, cycles, error);
+    }
   }
 }
 
