@@ -178,30 +178,51 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     const auto& e = shape.elements[t];
     return per == 2 ? closest_on_segment(q, x[e[0]], x[e[1]]) : closest_on_triangle(q, x[e[0]], x[e[1]], x[e[2]]);
   };
-  const int planes = box.n[D - 1];
+  const auto distance = [&](const Vec& q, std::int32_t t) {
+    const auto w = closest(q, static_cast<std::size_t>(t));
+    const auto& e = shape.elements[static_cast<std::size_t>(t)];
+    Vec cp{0, 0, 0};
+    for (int i = 0; i < per; ++i) cp = add(cp, scale(x[e[i]], w[i]));
+    const Vec r = sub(q, cp);
+    return std::sqrt(dot(r, r));
+  };
+  // Blocks of 4^D cells: one query from a block's centre, bounded by the band plus the block's
+  // half-diagonal, finds nothing when every cell of the block lies beyond the band (the distance
+  // changes by at most the distance moved), so the block is skipped: the inside of a body and
+  // the corners of its box cost one query per block.
+  constexpr int B = 4;
+  Cell<D> blocks;
+  for (int d = 0; d < D; ++d) blocks[d] = (box.n[d] + B - 1) / B;
+  const int planes = blocks[D - 1];
 #pragma omp parallel for schedule(dynamic) if (planes > 1 && count >= 4096)
   for (int m = 0; m < planes; ++m) {
-    Cell<D> a = box.lo, z;
-    for (int d = 0; d < D; ++d) z[d] = box.lo[d] + box.n[d] - 1;
-    a[D - 1] = z[D - 1] = box.lo[D - 1] + m;
-    for_each_in_box<D>(a, z, [&](const Cell<D>& c) {
-      const Vec q = centre(c);
-      const auto found = tree.nearest(q, band, 1e-9 * h, [&](std::int32_t t) {
-        const auto w = closest(q, static_cast<std::size_t>(t));
-        const auto& e = shape.elements[static_cast<std::size_t>(t)];
-        Vec cp{0, 0, 0};
-        for (int i = 0; i < per; ++i) cp = add(cp, scale(x[e[i]], w[i]));
-        const Vec r = sub(q, cp);
-        return std::sqrt(dot(r, r));
+    Cell<D> first{}, last = blocks;
+    for (int d = 0; d < D; ++d) last[d] -= 1;
+    first[D - 1] = last[D - 1] = m;
+    for_each_in_box<D>(first, last, [&](const Cell<D>& block) {
+      Cell<D> a, z;
+      Vec mid{0, 0, 0};
+      double reach = 0;
+      for (int d = 0; d < D; ++d) {
+        a[d] = box.lo[d] + block[d] * B, z[d] = std::min(a[d] + B - 1, box.lo[d] + box.n[d] - 1);
+        mid[d] = g.origin[d] + (0.5 * (a[d] + z[d]) + 0.5) * h;
+        reach += 0.25 * (z[d] - a[d]) * (z[d] - a[d]) * h * h;
+      }
+      reach = std::sqrt(reach);
+      const auto any = tree.nearest(mid, band + reach + 1e-9 * h, 1e-9 * h, [&](std::int32_t t) { return distance(mid, t); });
+      if (any.element < 0) return;
+      for_each_in_box<D>(a, z, [&](const Cell<D>& c) {
+        const Vec q = centre(c);
+        const auto found = tree.nearest(q, band, 1e-9 * h, [&](std::int32_t t) { return distance(q, t); });
+        if (found.element < 0) return;
+        const std::size_t t = static_cast<std::size_t>(found.element), k = box.at(c);
+        dist[k] = found.distance;
+        if (!deforming) return;
+        const auto w = closest(q, t);
+        Vec cv{0, 0, 0};
+        for (int i = 0; i < per; ++i) cv = add(cv, scale(v[shape.elements[t][i]], w[i]));
+        box.vel[k] = cv;
       });
-      if (found.element < 0) return;
-      const std::size_t t = static_cast<std::size_t>(found.element), k = box.at(c);
-      dist[k] = found.distance;
-      if (!deforming) return;
-      const auto w = closest(q, t);
-      Vec cv{0, 0, 0};
-      for (int i = 0; i < per; ++i) cv = add(cv, scale(v[shape.elements[t][i]], w[i]));
-      box.vel[k] = cv;
     });
   }
   // Inside by ray parity along x: the crossings of each line of cell centres (fixed y, z) with
