@@ -182,18 +182,17 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
           lap += bh * (p[k + s[d]] - p[k]) - bl * (p[k] - p[k - s[d]]), diag += bh + bl;
         }
         r[k] = diag > 0 ? b[k] - lap * inv_h2 : 0.0;
-        largest = std::max(largest, std::abs(r[k]));
       }
-      continue;
-    }
-    for (int i = 0; i < n0; ++i) {
-      const std::size_t k = start + static_cast<std::size_t>(i);
-      double lap = -2 * D * p[k];
-      for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
-      r[k] = b[k] - lap * inv_h2;
+    } else {
+      for (int i = 0; i < n0; ++i) {
+        const std::size_t k = start + static_cast<std::size_t>(i);
+        double lap = -2 * D * p[k];
+        for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
+        r[k] = b[k] - lap * inv_h2;
+      }
     }
     if (!want_max) continue;
-    // The row's max apart from the stencil (which then vectorises), in four independent lanes.
+    // The row's max apart from the stencils (which then vectorise), in four independent lanes.
     double m[4] = {0, 0, 0, 0};
     int i = 0;
     for (; i + 4 <= n0; i += 4)
