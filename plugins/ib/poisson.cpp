@@ -5,12 +5,20 @@
 
 namespace fish::ib {
 
+namespace {
+// Over-relaxed red-black Gauss-Seidel (Yavneh, SIAM J. Sci. Comput. 17 (1996) 180): omega
+// chosen by measurement on the 2D and 3D benchmarks (V-cycles per step, 2D: 8.1 at 1, 6.5 at
+// 1.1, 6.2 at 1.15, 8.1 at 1.3; 3D: 9.6 at 1, 7.7 at 1.15, 7.1 at 1.25, 7.25 at 1.35).
+template <int D>
+constexpr double omega = D == 2 ? 1.15 : 1.25;
+}  // namespace
+
 template <int D>
 Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : periodic_(periodic) {
   Grid<D> level = g;
   while (true) {
     levels_.push_back({level, std::vector<double>(level.size, 0.0), std::vector<double>(level.size, 0.0),
-                       std::vector<double>(level.size, 0.0), shell(level), {}});
+                       std::vector<double>(level.size, 0.0), shell(level), {}, {}, {}, {}});
     bool halves = true;
     for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
     if (!halves) break;
@@ -53,6 +61,24 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
         if (count) coarse.beta[d][coarse.g.at(c)] = sum / count;
       });
     }
+  }
+  for (Level& l : levels_) {
+    l.diag.assign(l.g.size, 0.0);
+    for (auto& list : l.irregular) list.clear();
+    for_each_cell(l.g, [&](const Cell<D>& c, std::size_t k) {
+      double diag = 0;
+      bool regular = true;
+      for (int d = 0; d < D; ++d) {
+        const double lo = l.beta[d][k], hi = l.beta[d][k + static_cast<std::size_t>(l.g.stride[d])];
+        diag += lo + hi;
+        regular = regular && lo == 1.0 && hi == 1.0;
+      }
+      l.diag[k] = diag;
+      int parity = 0;
+      for (int d = 0; d < D; ++d) parity += c[d];
+      if (!regular) l.irregular[static_cast<std::size_t>(parity & 1)].push_back(k);
+    });
+    l.update.resize(std::max(l.irregular[0].size(), l.irregular[1].size()));
   }
 }
 
@@ -108,38 +134,33 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
   double* p = l.p.data();
   const double* b = l.b.data();
   const std::ptrdiff_t s0 = g.stride[0];
-  // Over-relaxed red-black Gauss-Seidel (Yavneh, SIAM J. Sci. Comput. 17 (1996) 180): omega
-  // chosen by measurement on the 2D and 3D benchmarks (V-cycles per step, 2D: 8.1 at 1, 6.5 at
-  // 1.1, 6.2 at 1.15, 8.1 at 1.3; 3D: 9.6 at 1, 7.7 at 1.15, 7.1 at 1.25, 7.25 at 1.35). The
-  // variable-coefficient smoother keeps plain Gauss-Seidel.
-  constexpr double omega = D == 2 ? 1.15 : 1.25;
+  constexpr double w = omega<D>;
   for (int s = 0; s < sweeps; ++s)
     for (int colour = 0; colour < 2; ++colour) {
       fill_ghosts(g, l.p);
+      // Variable coefficients: the cells next to a solid first, into l.update (they read only
+      // the other colour, which this half-sweep leaves alone); the constant stencil everywhere;
+      // then their values put back. p += omega ((sum_faces beta p_n - h^2 b) / sum_faces beta - p);
+      // a closed cell is set to 0.
+      const std::vector<std::size_t>& irregular = l.irregular[static_cast<std::size_t>(colour)];
+      const std::ptrdiff_t count = variable_ ? static_cast<std::ptrdiff_t>(irregular.size()) : 0;
+#pragma omp parallel for schedule(static) if (count >= 4096)
+      for (std::ptrdiff_t i = 0; i < count; ++i) {
+        const std::size_t q = irregular[static_cast<std::size_t>(i)];
+        const double diag = l.diag[q];
+        l.update[static_cast<std::size_t>(i)] = diag > 0 ? p[q] + w * ((flux(l, q) - h2 * b[q]) / diag - p[q]) : 0.0;
+      }
       const auto row = [&](int j, int k) {
         const int first = (j + k + colour) & 1;
         Cell<D> c;
         c[0] = first, c[1] = j;
         if constexpr (D == 3) c[2] = k;
         const std::size_t start = g.at(c);
-        if (variable_) {
-          for (int i = first; i < g.n[0]; i += 2) {
-            const std::size_t q = start + static_cast<std::size_t>(i - first);
-            double sum = 0, diag = 0;
-            for (int d = 0; d < D; ++d) {
-              const std::size_t sd = static_cast<std::size_t>(g.stride[d]);
-              const double bh = l.beta[d][q + sd], bl = l.beta[d][q];
-              sum += bh * p[q + sd] + bl * p[q - sd], diag += bh + bl;
-            }
-            p[q] = diag > 0 ? (sum - h2 * b[q]) / diag : 0.0;
-          }
-          return;
-        }
         for (int i = first; i < g.n[0]; i += 2) {
           const std::size_t q = start + static_cast<std::size_t>(i - first);
           double sum = p[q + s0] + p[q - s0];
           for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
-          p[q] += omega * ((sum - h2 * b[q]) / (2 * D) - p[q]);
+          p[q] += w * ((sum - h2 * b[q]) / (2 * D) - p[q]);
         }
       };
       if constexpr (D == 2) {
@@ -150,8 +171,21 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
         for (int k = 0; k < g.n[2]; ++k)
           for (int j = 0; j < g.n[1]; ++j) row(j, k);
       }
+      for (std::ptrdiff_t i = 0; i < count; ++i) p[irregular[static_cast<std::size_t>(i)]] = l.update[static_cast<std::size_t>(i)];
     }
   fill_ghosts(g, l.p);
+}
+
+// sum_faces beta p_n at cell k of level l (variable coefficients; p's ghosts filled): the flux
+// into the cell is this less diag p.
+template <int D>
+double Multigrid<D>::flux(const Level& l, std::size_t k) const {
+  double sum = 0;
+  for (int d = 0; d < D; ++d) {
+    const std::size_t sd = static_cast<std::size_t>(l.g.stride[d]);
+    sum += l.beta[d][k + sd] * l.p[k + sd] + l.beta[d][k] * l.p[k - sd];
+  }
+  return sum;
 }
 
 template <int D>
@@ -165,34 +199,40 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
   std::array<std::ptrdiff_t, D> s;
   for (int d = 0; d < D; ++d) s[d] = g.stride[d];
   const int n0 = g.n[0], n1 = g.n[1], rows = D == 2 ? n1 : n1 * g.n[D - 1];
-  // Row by row on raw pointers (a loop the compiler vectorises); the max is exact in any order.
-  double largest = 0;
-#pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= 16384)
-  for (int row = 0; row < rows; ++row) {
+  const auto row_start = [&](int row) {
     Cell<D> c{};
     c[1] = row % n1;
     if constexpr (D == 3) c[2] = row / n1;
-    const std::size_t start = g.at(c);
-    if (variable_) {  // the branch outside the loops, so the constant-coefficient one vectorises
-      for (int i = 0; i < n0; ++i) {
-        const std::size_t k = start + static_cast<std::size_t>(i);
-        double lap = 0, diag = 0;
-        for (int d = 0; d < D; ++d) {
-          const double bh = l.beta[d][k + static_cast<std::size_t>(s[d])], bl = l.beta[d][k];
-          lap += bh * (p[k + s[d]] - p[k]) - bl * (p[k] - p[k - s[d]]), diag += bh + bl;
-        }
-        r[k] = diag > 0 ? b[k] - lap * inv_h2 : 0.0;
-      }
-    } else {
-      for (int i = 0; i < n0; ++i) {
-        const std::size_t k = start + static_cast<std::size_t>(i);
-        double lap = -2 * D * p[k];
-        for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
-        r[k] = b[k] - lap * inv_h2;
+    return g.at(c);
+  };
+  // Row by row on raw pointers (a loop the compiler vectorises).
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+  for (int row = 0; row < rows; ++row) {
+    const std::size_t start = row_start(row);
+    for (int i = 0; i < n0; ++i) {
+      const std::size_t k = start + static_cast<std::size_t>(i);
+      double lap = -2 * D * p[k];
+      for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
+      r[k] = b[k] - lap * inv_h2;
+    }
+  }
+  // Variable coefficients: the cells next to a solid again, with their own stencil.
+  if (variable_)
+    for (const std::vector<std::size_t>& irregular : l.irregular) {
+      const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(irregular.size());
+#pragma omp parallel for schedule(static) if (count >= 4096)
+      for (std::ptrdiff_t i = 0; i < count; ++i) {
+        const std::size_t k = irregular[static_cast<std::size_t>(i)];
+        r[k] = l.diag[k] > 0 ? b[k] - (flux(l, k) - l.diag[k] * p[k]) * inv_h2 : 0.0;
       }
     }
-    if (!want_max) continue;
-    // The row's max apart from the stencils (which then vectorise), in four independent lanes.
+  if (!want_max) return 0;
+  // The max apart from the stencils (which then vectorise), per row in four independent lanes;
+  // exact in any order.
+  double largest = 0;
+#pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= 16384)
+  for (int row = 0; row < rows; ++row) {
+    const std::size_t start = row_start(row);
     double m[4] = {0, 0, 0, 0};
     int i = 0;
     for (; i + 4 <= n0; i += 4)
@@ -206,9 +246,7 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
 // Whether cell k of level l has an open face (variable coefficients).
 template <int D>
 bool Multigrid<D>::open_cell(const Level& l, std::size_t k) const {
-  for (int e = 0; e < D; ++e)
-    if (l.beta[e][k + static_cast<std::size_t>(l.g.stride[e])] > 0 || l.beta[e][k] > 0) return true;
-  return false;
+  return l.diag[k] > 0;
 }
 
 // The coarsest grid (a few cells a side, or more along an axis that cannot be halved further):

@@ -38,9 +38,16 @@ class Multigrid {
     std::vector<double> p, b, r;
     std::vector<std::pair<std::size_t, std::size_t>> shell;  // (ghost, its source)
     std::array<std::vector<double>, D> beta;                 // variable coefficients (or empty)
+    // Variable coefficients: per cell the sum of its faces' beta (0: a closed cell); per colour
+    // of the red-black ordering the cells with a face whose beta is not 1 (the rest take the
+    // constant-coefficient stencil), and room for their new values.
+    std::vector<double> diag;
+    std::array<std::vector<std::size_t>, 2> irregular;
+    std::vector<double> update;
   };
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
+  double flux(const Level& l, std::size_t k) const;
   // r = b - L p on every cell; returns max |r| (0 unless want_max).
   double compute_residual(Level& l, bool want_max = true) const;
   void vcycle(std::size_t k);
