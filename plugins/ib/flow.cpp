@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 namespace fish::ib {
 
@@ -163,32 +165,80 @@ void Flow<D>::advance_outlets(double dt) {
     }
 }
 
+namespace {
+// Calls f(std::integral_constant<int, I>) for I = 0 .. N - 1: loops over the axes whose index the
+// compiler knows.
+template <int N, class F>
+void for_axes(F&& f) {
+  [&]<int... I>(std::integer_sequence<int, I...>) { (f(std::integral_constant<int, I>{}), ...); }(std::make_integer_sequence<int, N>{});
+}
+
+// Axis e's share at face k of component d (ud, stride sd): its second difference, and for e != d
+// the flux difference of u_e u_d across the face's low and high e edges (ue, stride se).
+struct Share {
+  double diffusion, convection;
+};
+template <bool cross>
+inline Share share(const double* ud, const double* ue, std::ptrdiff_t k, std::ptrdiff_t sd, std::ptrdiff_t se) {
+  Share s{ud[k + se] + ud[k - se] - 2 * ud[k], 0.0};
+  if constexpr (cross) {
+    const double top = 0.5 * (ue[k + se] + ue[k + se - sd]) * 0.5 * (ud[k + se] + ud[k]);
+    const double bottom = 0.5 * (ue[k] + ue[k - sd]) * 0.5 * (ud[k] + ud[k - se]);
+    s.convection = top - bottom;
+  }
+  return s;
+}
+
+// One row of n faces of component d from flat index k0: r = convection + nu lap u_d + the frame's
+// term. Its own function so that r can be __restrict (GCC honours it on parameters): with eleven
+// possibly aliasing arrays the compiler would otherwise not vectorise the loop.
+template <int D, int d>
+[[gnu::noinline]] void rhs_row(double* __restrict r, const double* __restrict ud, const std::array<const double*, D>& u, const std::array<std::ptrdiff_t, D>& stride,
+             std::ptrdiff_t k0, int n, double inv_h, double inv_h2, double ale, double nu) {
+  const std::ptrdiff_t sd = stride[d], s0 = stride[0], s1 = stride[1], s2 = stride[D - 1];
+  const double *u0 = u[0], *u1 = u[1], *u2 = u[D - 1];
+  for (int i = 0; i < n; ++i) {
+    const std::ptrdiff_t k = k0 + i;
+    // -d(u_d u_d)/dx_d from the cell-centre products on either side of the face.
+    const double high = 0.5 * (ud[k] + ud[k + sd]), low = 0.5 * (ud[k - sd] + ud[k]);
+    double convection = -(high * high - low * low) * inv_h;
+    double diffusion = 0;
+    // Axis by axis in order: the Laplacian's second difference and, for e != d, -d(u_e u_d)/dx_e
+    // from the products on the edges at the face's low and high e sides.
+    const Share a0 = share<d != 0>(ud, u0, k, sd, s0);
+    diffusion += a0.diffusion;
+    if constexpr (d != 0) convection -= a0.convection * inv_h;
+    const Share a1 = share<d != 1>(ud, u1, k, sd, s1);
+    diffusion += a1.diffusion;
+    if constexpr (d != 1) convection -= a1.convection * inv_h;
+    if constexpr (D == 3) {
+      const Share a2 = share<d != 2>(ud, u2, k, sd, s2);
+      diffusion += a2.diffusion;
+      if constexpr (d != 2) convection -= a2.convection * inv_h;
+    }
+    r[k] = convection + ale * (ud[k + s0] - ud[k - s0]) + nu * diffusion * inv_h2;
+  }
+}
+}  // namespace
+
 template <int D>
 void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h, inv_h2 = inv_h * inv_h, ale = frame_velocity_ * 0.5 * inv_h;
-  for (int d = 0; d < D; ++d) {
-    const double* ud = u.u[d].data();
-    double* rd = r.u[d].data();
-    const std::ptrdiff_t sd = g.stride[d], s0 = g.stride[0];
-    parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
-      // -d(u_d u_d)/dx_d from the cell-centre products on either side of the face.
-      const double high = 0.5 * (ud[k] + ud[k + sd]), low = 0.5 * (ud[k - sd] + ud[k]);
-      double convection = -(high * high - low * low) * inv_h;
-      double diffusion = 0;
-      for (int e = 0; e < D; ++e) {
-        const std::ptrdiff_t se = g.stride[e];
-        diffusion += ud[k + se] + ud[k - se] - 2 * ud[k];
-        if (e == d) continue;
-        // -d(u_e u_d)/dx_e from the products on the edges at the face's low and high e sides.
-        const double* ue = u.u[e].data();
-        const double top = 0.5 * (ue[k + se] + ue[k + se - sd]) * 0.5 * (ud[k + se] + ud[k]);
-        const double bottom = 0.5 * (ue[k] + ue[k - sd]) * 0.5 * (ud[k] + ud[k - se]);
-        convection -= (top - bottom) * inv_h;
-      }
-      rd[k] = convection + ale * (ud[k + s0] - ud[k - s0]) + nu_ * diffusion * inv_h2;
-    });
-  }
+  const int n1 = g.n[1], rows = D == 2 ? n1 : n1 * g.n[D - 1];
+  std::array<const double*, D> uu;
+  std::array<std::ptrdiff_t, D> st;
+  for (int e = 0; e < D; ++e) uu[e] = u.u[e].data(), st[e] = g.stride[e];
+  for_axes<D>([&](auto component) {
+    constexpr int d = component;
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+    for (int row = 0; row < rows; ++row) {
+      Cell<D> c{};
+      c[1] = row % n1;
+      if constexpr (D == 3) c[2] = row / n1;
+      rhs_row<D, d>(r.u[d].data(), uu[d], uu, st, static_cast<std::ptrdiff_t>(g.at(c)), g.n[0], inv_h, inv_h2, ale, nu_);
+    }
+  });
 }
 
 template <int D>
