@@ -2,8 +2,8 @@
 #
 # The ib backend's first example: a fixed cylinder in a uniform stream at Re = 100 sheds a von
 # Karman street. A small grid (D / h = 16, 16 x 8 D, slip side walls 4 D away: blockage 12.5 %)
-# so the whole run takes about two minutes on two cores; tests/validate/ib/cylinder-re100.yaml is
-# the validated setting (24 x 24 D).
+# so the whole run takes under a minute on two cores; tests/validate/ib/cylinder-re100.yaml is
+# the validated setting (48 x 48 D).
 name: cylinder-wake
 description: >
   A cylinder of 0.1 m held in a 0.1 m/s stream of water-like fluid (nu = 1e-4 m^2/s, Re 100),
@@ -35,6 +35,7 @@ backends:
     cell_size: 0.00625
     current: [0.1, 0, 0]
     boundaries: {x: [inlet, outlet], y: [slip, slip]}
+    projection: weighted    # for a held body (man fishkit-ib): the viscous loads nearer the converged ones
 
 output:
   series_every: 5

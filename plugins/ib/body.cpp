@@ -300,11 +300,13 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
   offset_ = offset;
   max_speed_ = 0;
   placed_ = true;
+  moved_ = false;
   for (std::size_t b = 0; b < shapes_.size(); ++b) {
     // A rigid body whose pose has not changed (a fixed one) keeps its distances.
     const Placement& was = previous[b];
     const bool same = !at[b].vertices && placed && offset == previous_offset && was.position == at[b].position && was.rotation == at[b].rotation;
     if (!same) rasterise(b, offset, at[b]);
+    moved_ = moved_ || !same;
     if (!at[b].vertex_velocities) {  // rigid: |v| + |omega| r_max
       const Vec& v = at[b].velocity;
       const Vec& w = at[b].angular_velocity;

@@ -83,6 +83,9 @@ class Bodies {
   std::size_t size() const { return shapes_.size(); }
   // Rasterises every body at its placement; the grid's x is earth x - offset.
   void place(double offset, const std::vector<Placement>& at);
+  // Whether the last place() changed any body's fractions (false when every body kept its pose:
+  // the fractions are then bit for bit the call before's).
+  bool moved() const { return moved_; }
   // u <- u + chi (u_s - u) on every face a body covers; each body's exchange gains weight x the
   // momentum that gave the fluid.
   void apply(Staggered<D>& u, double weight);
@@ -143,6 +146,7 @@ class Bodies {
   std::vector<Occupied> occupied_;
   std::vector<double> radius_;  // the farthest vertex from the body origin
   bool placed_ = false;
+  bool moved_ = true;
   double max_speed_ = 0;
   int order_ = 0;
 };

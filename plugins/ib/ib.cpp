@@ -185,7 +185,9 @@ class Instance final : public Solver {
     bodies_->place(trial_offset_, at);
     check_on_grid(at, t + dt);
     if (weighted_) {
-      flow_->set_solid(&bodies_->fractions());
+      // The multigrid's coefficients from the fractions, again only when a body moved.
+      if (bodies_->moved() || !solid_set_) flow_->set_solid(&bodies_->fractions());
+      solid_set_ = true;
       flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); },
                   [&](const Scalar<D>& phi, double w) { bodies_->absorb(phi.v, w); });
     } else {
@@ -353,6 +355,7 @@ class Instance final : public Solver {
   bool follow_;
   bool debug_ = std::getenv("FISHKIT_IB_DEBUG") != nullptr;  // V-cycles and divergence per step on stderr
   bool weighted_ = false;  // projection: weighted (div((1 - chi) grad phi) = div u*)
+  bool solid_set_ = false;  // the multigrid holds the fractions' coefficients
   std::vector<std::string> fields_;
   std::unique_ptr<Flow<D>> flow_;
   std::unique_ptr<Bodies<D>> bodies_;

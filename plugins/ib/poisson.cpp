@@ -35,7 +35,10 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
   for (int d = 0; d < D; ++d) {
     std::vector<double>& b0 = levels_[0].beta[d];
     b0.resize((*chi)[d].size());
-    for (std::size_t k = 0; k < b0.size(); ++k) b0[k] = 1.0 - (*chi)[d][k];
+    const double* c = (*chi)[d].data();
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(b0.size());
+#pragma omp parallel for schedule(static) if (n >= 16384)
+    for (std::ptrdiff_t k = 0; k < n; ++k) b0[static_cast<std::size_t>(k)] = 1.0 - c[k];
   }
   for (std::size_t l = 1; l < levels_.size(); ++l) {
     const Level& fine = levels_[l - 1];
@@ -43,40 +46,54 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
     for (int d = 0; d < D; ++d) {
       coarse.beta[d].assign(coarse.g.size, 1.0);
       // Each coarse face (the low face of a coarse cell along d, the high boundary's ghost cell
-      // included): the mean of the 2^(D-1) fine faces it covers.
-      Cell<D> lo, hi;
-      for (int e = 0; e < D; ++e) lo[e] = 0, hi[e] = coarse.g.n[e];
-      for_each_in_box<D>(lo, hi, [&](const Cell<D>& c) {
-        double sum = 0;
-        int count = 0;
-        for (int child = 0; child < (1 << D); ++child) {
-          if ((child >> d) & 1) continue;
-          Cell<D> f;
-          for (int e = 0; e < D; ++e) f[e] = 2 * c[e] + ((child >> e) & 1);
-          bool inside = true;
-          for (int e = 0; e < D; ++e) inside = inside && f[e] < fine.g.n[e] + Grid<D>::ghosts;
-          if (!inside) continue;
-          sum += fine.beta[d][fine.g.at(f)], ++count;
-        }
-        if (count) coarse.beta[d][coarse.g.at(c)] = sum / count;
-      });
+      // included): the mean of the 2^(D-1) fine faces it covers. Slabs of the last axis to the
+      // threads.
+      const int slabs = coarse.g.n[D - 1] + 1;
+#pragma omp parallel for schedule(static) if (coarse.g.cells() >= 16384)
+      for (int m = 0; m < slabs; ++m) {
+        Cell<D> lo, hi;
+        for (int e = 0; e < D; ++e) lo[e] = 0, hi[e] = coarse.g.n[e];
+        lo[D - 1] = hi[D - 1] = m;
+        for_each_in_box<D>(lo, hi, [&](const Cell<D>& c) {
+          double sum = 0;
+          int count = 0;
+          for (int child = 0; child < (1 << D); ++child) {
+            if ((child >> d) & 1) continue;
+            Cell<D> f;
+            for (int e = 0; e < D; ++e) f[e] = 2 * c[e] + ((child >> e) & 1);
+            bool inside = true;
+            for (int e = 0; e < D; ++e) inside = inside && f[e] < fine.g.n[e] + Grid<D>::ghosts;
+            if (!inside) continue;
+            sum += fine.beta[d][fine.g.at(f)], ++count;
+          }
+          if (count) coarse.beta[d][coarse.g.at(c)] = sum / count;
+        });
+      }
     }
   }
+  // Per cell the sum of its faces' beta and whether every one is 1 (in parallel), then the
+  // irregular cells listed per colour in cell order (one pass over the flags).
+  std::vector<char> regular;
   for (Level& l : levels_) {
     l.diag.assign(l.g.size, 0.0);
-    for (auto& list : l.irregular) list.clear();
-    for_each_cell(l.g, [&](const Cell<D>& c, std::size_t k) {
+    regular.assign(l.g.size, 1);
+    parallel_cells(l.g, [&](const Cell<D>&, std::size_t k) {
       double diag = 0;
-      bool regular = true;
+      bool all_open = true;
       for (int d = 0; d < D; ++d) {
         const double lo = l.beta[d][k], hi = l.beta[d][k + static_cast<std::size_t>(l.g.stride[d])];
         diag += lo + hi;
-        regular = regular && lo == 1.0 && hi == 1.0;
+        all_open = all_open && lo == 1.0 && hi == 1.0;
       }
       l.diag[k] = diag;
+      regular[k] = all_open;
+    });
+    for (auto& list : l.irregular) list.clear();
+    for_each_cell(l.g, [&](const Cell<D>& c, std::size_t k) {
+      if (regular[k]) return;
       int parity = 0;
       for (int d = 0; d < D; ++d) parity += c[d];
-      if (!regular) l.irregular[static_cast<std::size_t>(parity & 1)].push_back(k);
+      l.irregular[static_cast<std::size_t>(parity & 1)].push_back(k);
     });
     l.update.resize(std::max(l.irregular[0].size(), l.irregular[1].size()));
   }

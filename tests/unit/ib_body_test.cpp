@@ -101,6 +101,30 @@ TEST(IbBody, ACircleOccupiesItsArea) {
   EXPECT_NEAR(integral(b, g, 0), exact, 5e-3 * exact);
 }
 
+// moved(): false only when every body kept its pose and the grid its offset (the weighted
+// projection then keeps its multigrid coefficients), and the fractions are then the same bits.
+TEST(IbBody, ABodyThatKeepsItsPoseHasNotMoved) {
+  const Grid<2> g({64, 64}, 1.0 / 64);
+  Bodies<2> b(g, {circle(0.15, 256), circle(0.1, 128)}, 0);
+  Placement p, q;
+  p.position = {0.3, 0.5, 0};
+  q.position = {0.7, 0.5, 0};
+  b.place(0, {p, q});
+  EXPECT_TRUE(b.moved());  // the first placement
+  const auto before = b.fractions();
+  b.place(0, {p, q});
+  EXPECT_FALSE(b.moved());
+  EXPECT_EQ(b.fractions()[0], before[0]);
+  EXPECT_EQ(b.fractions()[1], before[1]);
+  q.position[1] += 1e-3;  // one body moves
+  b.place(0, {p, q});
+  EXPECT_TRUE(b.moved());
+  b.place(0.01, {p, q});  // the grid moves
+  EXPECT_TRUE(b.moved());
+  b.place(0.01, {p, q});
+  EXPECT_FALSE(b.moved());
+}
+
 TEST(IbBody, ASphereOccupiesItsVolume) {
   const Grid<3> g({32, 32, 32}, 1.0 / 32);
   Bodies<3> b(g, {sphere(0.3, 24, 48)}, 0);

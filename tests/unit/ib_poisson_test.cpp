@@ -113,53 +113,78 @@ TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
 // [0, 2 pi]^2; b from a smooth p by the same flux form, 0 in the cells with no open face. The
 // multigrid reaches the tolerance, and the answer is p on the open cells (up to a constant), 0 in
 // the closed ones.
-TEST(Multigrid, VariableCoefficientsAroundASolidDisc) {
-  for (int n : {64, 128}) {
-    const Grid<2> g({n, n}, 2 * M_PI / n);
-    Multigrid<2> mg(g, {true, true});
-    std::array<std::vector<double>, 2> chi{std::vector<double>(g.size, 0.0), std::vector<double>(g.size, 0.0)};
-    for (int d = 0; d < 2; ++d)  // the face at the low side of each cell along d, one ghost layer
-      for_each_in_box<2>({-1, -1}, {n, n}, [&](const Cell<2>& c) {
-        const double x = (c[0] + (d == 0 ? 0.0 : 0.5)) * g.h - M_PI, y = (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h - M_PI;
-        chi[d][g.at(c)] = std::clamp((1.2 - std::hypot(x, y)) / 0.4, 0.0, 1.0);
-      });
-    std::vector<double> exact(g.size, 0.0), b(g.size, 0.0);
-    for_each_cell(g, [&](const Cell<2>& c, std::size_t k) { exact[k] = std::sin((c[0] + 0.5) * g.h) * std::cos(2 * (c[1] + 0.5) * g.h); });
-    mg.fill_ghosts(g, exact);
-    std::vector<char> open(g.size, 0);
-    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
-      double lap = 0, diag = 0;
-      for (int d = 0; d < 2; ++d) {
-        const std::size_t s = static_cast<std::size_t>(g.stride[d]);
-        const double bh = 1 - chi[d][k + s], bl = 1 - chi[d][k];
-        lap += bh * (exact[k + s] - exact[k]) - bl * (exact[k] - exact[k - s]), diag += bh + bl;
+// div(beta grad p) = b around a solid ball (beta = 1 - chi, chi ramping from 1 to 0 over
+// 0.4 across its radius 1.2 on a 2 pi periodic box) against the discrete operator's own exact
+// solution: to 1e-10 in a number of V-cycles that does not grow with the grid.
+template <int D>
+void solid_ball(int n) {
+  Cell<D> cells;
+  cells.fill(n);
+  const Grid<D> g(cells, 2 * M_PI / n);
+  std::array<bool, D> periodic;
+  periodic.fill(true);
+  Multigrid<D> mg(g, periodic);
+  std::array<std::vector<double>, D> chi;
+  for (auto& c : chi) c.assign(g.size, 0.0);
+  Cell<D> lo, hi;
+  lo.fill(-1), hi.fill(n);
+  for (int d = 0; d < D; ++d)  // the face at the low side of each cell along d, one ghost layer
+    for_each_in_box<D>(lo, hi, [&](const Cell<D>& c) {
+      double r2 = 0;
+      for (int e = 0; e < D; ++e) {
+        const double x = (c[e] + (d == e ? 0.0 : 0.5)) * g.h - M_PI;
+        r2 += x * x;
       }
-      open[k] = diag > 0;
-      b[k] = open[k] ? lap / (g.h * g.h) : 0.0;
+      chi[d][g.at(c)] = std::clamp((1.2 - std::sqrt(r2)) / 0.4, 0.0, 1.0);
     });
-    mg.set_solid(&chi);
-    // A cell wholly inside the solid has no equation: whatever its right-hand side holds (an
-    // articulated body's own divergence where its links overlap) must not change the answer.
-    for (double inside : {0.0, 3.0}) {
-      for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
-        if (!open[k]) b[k] = inside;
-      });
-      std::vector<double> p(g.size, 0.0);
-      const int cycles = mg.solve(p, b, 1e-10, 60);
-      EXPECT_LT(mg.last_residual(), 1e-10 * 5.0 * 2) << n << " " << inside;
-      EXPECT_LE(cycles, 40) << n << " " << inside;
-      double mean_p = 0, mean_e = 0, count = 0;
-      for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
-        if (open[k]) mean_p += p[k], mean_e += exact[k], ++count;
-      });
-      double error = 0;
-      for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
-        if (open[k]) error = std::max(error, std::abs((p[k] - mean_p / count) - (exact[k] - mean_e / count)));
-      });
-      EXPECT_LT(error, 1e-7) << n << " " << inside;
-      std::printf("n = %d, b = %g in the solid: %d V-cycles, max error %.2e\n", n, inside, cycles, error);
+  std::vector<double> exact(g.size, 0.0), b(g.size, 0.0);
+  for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
+    exact[k] = std::sin((c[0] + 0.5) * g.h) * std::cos(2 * (c[1] + 0.5) * g.h);
+    if constexpr (D == 3) exact[k] *= std::cos((c[2] + 0.5) * g.h);
+  });
+  mg.fill_ghosts(g, exact);
+  std::vector<char> open(g.size, 0);
+  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+    double lap = 0, diag = 0;
+    for (int d = 0; d < D; ++d) {
+      const std::size_t s = static_cast<std::size_t>(g.stride[d]);
+      const double bh = 1 - chi[d][k + s], bl = 1 - chi[d][k];
+      lap += bh * (exact[k + s] - exact[k]) - bl * (exact[k] - exact[k - s]), diag += bh + bl;
     }
+    open[k] = diag > 0;
+    b[k] = open[k] ? lap / (g.h * g.h) : 0.0;
+  });
+  mg.set_solid(&chi);
+  // A cell wholly inside the solid has no equation: whatever its right-hand side holds (an
+  // articulated body's own divergence where its links overlap) must not change the answer.
+  for (double inside : {0.0, 3.0}) {
+    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+      if (!open[k]) b[k] = inside;
+    });
+    std::vector<double> p(g.size, 0.0);
+    const int cycles = mg.solve(p, b, 1e-10, 60);
+    EXPECT_LT(mg.last_residual(), 1e-10 * 5.0 * 2) << D << "D " << n << " " << inside;
+    // Measured: 8 and 9 (2D, n = 64 and 128), 6 and 7 (3D, n = 32 and 64).
+    EXPECT_LE(cycles, 12) << D << "D " << n << " " << inside;
+    double mean_p = 0, mean_e = 0, count = 0;
+    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+      if (open[k]) mean_p += p[k], mean_e += exact[k], ++count;
+    });
+    double error = 0;
+    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+      if (open[k]) error = std::max(error, std::abs((p[k] - mean_p / count) - (exact[k] - mean_e / count)));
+    });
+    EXPECT_LT(error, 1e-7) << D << "D " << n << " " << inside;
+    std::printf("%dD n = %d, b = %g in the solid: %d V-cycles, max error %.2e\n", D, n, inside, cycles, error);
   }
+}
+
+TEST(Multigrid, VariableCoefficientsAroundASolidDisc) {
+  for (int n : {64, 128}) solid_ball<2>(n);
+}
+
+TEST(Multigrid, VariableCoefficientsAroundASolidSphere) {
+  for (int n : {32, 64}) solid_ball<3>(n);
 }
 
 }  // namespace

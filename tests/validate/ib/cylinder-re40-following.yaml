@@ -3,7 +3,7 @@
 # (still water: velocity 0), outlet behind: the fixed case's 64 x 48 D with its 16 D ahead, now
 # moving with the body. Drag over t = 15-20 against the fixed cylinder's:
 # within 3 %. (With only 4 D ahead the drag came out 9 % high: the inlet's blockage.)
-# Measured (2026-12-17): 1.000.
+# Measured (2026-12-17): 1.000 (weighted projection, as the fixed case; plain 1.000).
 name: cylinder-re40-following
 dimension: 2
 fluid: {density: 1, viscosity: 0.025}
@@ -23,4 +23,5 @@ backends:
     cell_size: 0.0625
     follow: true
     boundaries: {x: [inlet, outlet], y: [slip, slip]}
+    projection: weighted
 output: {series_every: 5, checkpoint_every: 0}

@@ -4,11 +4,14 @@
 # = F / 0.05, St = f D / U_mean = 0.1 f. Shedding starts by itself (the cylinder sits 0.005 below
 # the channel's centre line); t = 5-7 is measured (the shedding's amplitude is steady from t = 5
 # to 4 digits). D / h = 31.2.
-# Measured (2026-12-17): c_D,max 3.420, c_L,max 1.105, St 0.2974 (2 min on 2 threads); D / h = 15.6:
-# 3.608, 1.009, 0.2918 (c_L,max not yet in the asymptotic range: it rises with refinement). The
-# time step matters too: at CFL 0.25 and 0.125 (D / h = 31.2) c_D,max is 3.375 and 3.355, c_L,max
-# 1.071 and 1.051, St unchanged: the splitting of immersion and projection is about first order
-# in time near the body.
+# Measured (2026-12-17), weighted projection (man fishkit-ib): c_D,max 3.277, c_L,max 1.0041, St
+# 0.2999 (150 s on 2 threads); D / h = 15.6: 3.370, 0.846, 0.2956 (c_L,max far from the asymptotic
+# range there, so the two-grid extrapolations are not estimates of the converged value). The plain
+# projection: 3.420, 1.105, 0.2974; at D / h = 15.6 3.608, 1.009, 0.2918. The time step: with the
+# weighted projection at CFL 0.25 (D / h = 31.2) 3.300, 1.0149, 0.2989 (so the time step is not
+# what keeps c_D,max 1.4 % high); with the plain one at CFL 0.25 and 0.125 c_D,max 3.375 and 3.355,
+# c_L,max 1.071 and 1.051, St unchanged (the splitting of immersion and projection about first
+# order in time near the body).
 name: dfg-2d-2
 dimension: 2
 fluid: {density: 1, viscosity: 1.0e-3}
@@ -29,4 +32,5 @@ backends:
     inlet_velocity: [1.5, 0, 0]
     inlet_profile: parabolic
     boundaries: {x: [inlet, outlet], y: [wall, wall]}
+    projection: weighted
 output: {series_every: 5, checkpoint_every: 0}

@@ -5,7 +5,8 @@
 # computation; the Stokes-Wang small-KC theory gives C_i = 1 + 4 / sqrt(pi beta) = 1.50 at beta =
 # Re / KC = 20). Our intervals: +-5 %. D = 1, U_max = 1, nu = 0.01, rho = 1; domain 16 x 16 D,
 # slip walls, D / h = 48; periods 2-4 of 4 are fitted.
-# Measured (2026-12-17): C_d 2.156, C_i 1.444 (4.5 min on 2 threads). At D / h = 24: C_d 2.401,
+# Measured (2026-12-17), weighted projection (man fishkit-ib): C_d 2.090, C_i 1.445 (6.6 min on 2
+# threads); the plain projection C_d 2.156, C_i 1.444 (4.5 min). At D / h = 24 (plain): C_d 2.401,
 # C_i 1.435 (32 x 32 D: 2.381, 1.429, so the walls are not what the coarse grid misses).
 name: oscillating-cylinder
 dimension: 2
@@ -26,4 +27,5 @@ backends:
     cells: [768, 768]
     cell_size: 0.0208333333333333333
     boundaries: {x: [slip, slip], y: [slip, slip]}
+    projection: weighted
 output: {series_every: 2, checkpoint_every: 0}
