@@ -5,7 +5,7 @@
 # Our intervals: St 0.160-0.170, C_D 1.30-1.40. D = 1, U = 1, nu = 0.01; domain 48 x 48 D
 # (16 D upstream, slip side walls 24 D away: blockage 2.1 %), D / h = 16; t = 80-110 is measured
 # (the shedding's amplitude is steady from t = 80 to 4 digits).
-# Measured (2026-12-17), weighted projection (man fishkit-ib): St 0.1643, C_D 1.379 (7 min on 2
+# Measured (2026-12-17), weighted projection (man fishkit-ib): St 0.1643, C_D 1.379 (4.2 min on 2
 # threads); D / h = 12 and 8 (make validate runs them too): St 0.1625 and 0.1582, C_D 1.395 and
 # 1.460; observed orders 1.54 (St) and 3.1 (C_D), extrapolated St 0.1675, C_D 1.369. The plain
 # projection: St 0.1636, C_D 1.450; D / h = 12 and 8: St 0.1618 and 0.1575, C_D 1.480 and 1.550,

@@ -3,7 +3,7 @@
 # (16 D upstream, slip side walls 24 D from the axis: blockage 2.1 %), D / h = 16. Mean drag reference: 1.48-1.62 (Tritton, J. Fluid Mech. 6 (1959)
 # 547, measured 1.57 +- 0.05 read from his Fig. 7; Dennis & Chang, J. Fluid Mech. 42 (1970) 471:
 # 1.522; Fornberg, J. Fluid Mech. 98 (1980) 819: 1.498). Measured over t = 15-20.
-# Measured (2026-12-17), weighted projection (man fishkit-ib): 1.583 here (138 s on 2 threads);
+# Measured (2026-12-17), weighted projection (man fishkit-ib): 1.583 here (59 s on 2 threads);
 # the plain projection 1.606. The domain matters more than the cell size at this Reynolds number
 # (plain): 36 x 16 D (blockage 6.3 %, 10 D upstream) gave 1.681 at D / h = 16 and 1.660 at
 # D / h = 32; 96 x 96 D (blockage 1 %, 24 D upstream) gives 1.590 at D / h = 16.

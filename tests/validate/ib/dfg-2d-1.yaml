@@ -4,7 +4,7 @@
 # delta p 0.1172-0.1176). Channel 2.2 x 0.41 m (here 2.255 m long: 1408 cells of 0.41/256),
 # cylinder D = 0.1 at (0.2, 0.2), parabolic inlet U_max = 0.3 (mean 0.2), nu = 1e-3, rho = 1;
 # c = 2 F / (rho U_mean^2 D) = F / 0.002; delta p = p(0.15, 0.2) - p(0.25, 0.2).
-# D / h = 62.4 (about 8 min on 2 cores; at 31.2, plain projection: c_D 5.606, c_L 0.0143, delta p
+# D / h = 62.4 (about 5 min on 2 cores; at 31.2, plain projection: c_D 5.606, c_L 0.0143, delta p
 # 0.1160). Measured over t = 3.5-4 (steady). The weighted projection (man fishkit-ib), measured
 # 2026-12-17: c_D 5.582, c_L 0.01070, delta p 0.11716 (plain: 5.5874, 0.010498, 0.11714). delta p
 # misses by 0.03 %, and its measurement is uncertain by more than that: the surface pressure is

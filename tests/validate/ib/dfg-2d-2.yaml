@@ -5,7 +5,7 @@
 # the channel's centre line); t = 5-7 is measured (the shedding's amplitude is steady from t = 5
 # to 4 digits). D / h = 31.2.
 # Measured (2026-12-17), weighted projection (man fishkit-ib): c_D,max 3.277, c_L,max 1.0041, St
-# 0.2999 (150 s on 2 threads); D / h = 15.6: 3.370, 0.846, 0.2956 (c_L,max far from the asymptotic
+# 0.2999 (112 s on 2 threads); D / h = 15.6: 3.370, 0.846, 0.2956 (c_L,max far from the asymptotic
 # range there, so the two-grid extrapolations are not estimates of the converged value). The plain
 # projection: 3.420, 1.105, 0.2974; at D / h = 15.6 3.608, 1.009, 0.2918. The time step: with the
 # weighted projection at CFL 0.25 (D / h = 31.2) 3.300, 1.0149, 0.2989 (so the time step is not

@@ -6,7 +6,7 @@
 # Re / KC = 20). Our intervals: +-5 %. D = 1, U_max = 1, nu = 0.01, rho = 1; domain 16 x 16 D,
 # slip walls, D / h = 48; periods 2-4 of 4 are fitted.
 # Measured (2026-12-17), weighted projection (man fishkit-ib): C_d 2.090, C_i 1.445; the plain
-# projection C_d 2.156, C_i 1.444 (4.5 min on 2 threads; the weighted one about 15 % more). At
+# projection C_d 2.156, C_i 1.444 (4.5 min on 2 threads; the weighted one 5.3 min). At
 # D / h = 24 (plain): C_d 2.401, C_i 1.435 (32 x 32 D: 2.381, 1.429, so the walls are not what the
 # coarse grid misses).
 name: oscillating-cylinder

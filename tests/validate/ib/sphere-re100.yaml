@@ -5,7 +5,7 @@
 # sides: blockage 1.5 %), D / h = 10; measured over t = 25-30. 144 x 72 x 72 cells halve three times
 # (to 18 x 9 x 9) for the multigrid: 140 x 70 x 70 halved once and left a 70 x 35 x 35 coarsest grid
 # to conjugate gradients, 75 % of the run (384 s end to end).
-# Measured (2026-12-17), weighted projection (man fishkit-ib): C_D 1.2075 here (88 s on 2 threads);
+# Measured (2026-12-17), weighted projection (man fishkit-ib): C_D 1.2075 here (69 s on 2 threads);
 # 1.1366 at D / h = 20 (t = 12-15, where D / h = 10 gives 1.2089), extrapolated at first order
 # 1.064. The plain projection (order 0): C_D 1.2394 here (72 s on 2 threads); 1.1548 at D / h = 20
 # (288 x 144 x 144, t = 12-15, where D / h = 10 gives 1.2411: 11 min to t = 15): first order, and
