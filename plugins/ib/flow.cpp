@@ -225,19 +225,15 @@ template <int D>
 void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h, inv_h2 = inv_h * inv_h, ale = frame_velocity_ * 0.5 * inv_h;
-  const int n1 = g.n[1], rows = D == 2 ? n1 : n1 * g.n[D - 1];
+  const int rows = g.rows();
   std::array<const double*, D> uu;
   std::array<std::ptrdiff_t, D> st;
   for (int e = 0; e < D; ++e) uu[e] = u.u[e].data(), st[e] = g.stride[e];
   for_axes<D>([&](auto component) {
     constexpr int d = component;
 #pragma omp parallel for schedule(static) if (g.cells() >= 16384)
-    for (int row = 0; row < rows; ++row) {
-      Cell<D> c{};
-      c[1] = row % n1;
-      if constexpr (D == 3) c[2] = row / n1;
-      rhs_row<D, d>(r.u[d].data(), uu[d], uu, st, static_cast<std::ptrdiff_t>(g.at(c)), g.n[0], inv_h, inv_h2, ale, nu_);
-    }
+    for (int row = 0; row < rows; ++row)
+      rhs_row<D, d>(r.u[d].data(), uu[d], uu, st, static_cast<std::ptrdiff_t>(g.row_start(row)), g.n[0], inv_h, inv_h2, ale, nu_);
   });
 }
 

@@ -35,6 +35,15 @@ struct Grid {
     for (int d = 0; d < D; ++d) k += (c[d] + ghosts) * stride[d];
     return static_cast<std::size_t>(k);
   }
+  // The interior as rows along axis 0: their count, and the flat index of row r's first cell
+  // (r = j + n[1] k for the row of cells (., j, k)).
+  int rows() const { return D == 2 ? n[1] : n[1] * n[D - 1]; }
+  std::size_t row_start(int r) const {
+    Cell<D> c{};
+    c[1] = r % n[1];
+    if constexpr (D == 3) c[2] = r / n[1];
+    return at(c);
+  }
   std::size_t cells() const {
     std::size_t k = 1;
     for (int d = 0; d < D; ++d) k *= static_cast<std::size_t>(n[d]);

@@ -165,7 +165,7 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
       for (std::ptrdiff_t i = 0; i < count; ++i) {
         const std::size_t q = irregular[static_cast<std::size_t>(i)];
         const double diag = l.diag[q];
-        l.update[static_cast<std::size_t>(i)] = diag > 0 ? p[q] + w * ((flux(l, q) - h2 * b[q]) / diag - p[q]) : 0.0;
+        l.update[static_cast<std::size_t>(i)] = diag > 0 ? p[q] + w * ((flux(l, p, q) - h2 * b[q]) / diag - p[q]) : 0.0;
       }
       const auto row = [&](int j, int k) {
         const int first = (j + k + colour) & 1;
@@ -193,14 +193,14 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
   fill_ghosts(g, l.p);
 }
 
-// sum_faces beta p_n at cell k of level l (variable coefficients; p's ghosts filled): the flux
-// into the cell is this less diag p.
+// sum_faces beta x_n at cell k of level l (variable coefficients; x's ghosts filled), x the
+// level's p or the coarsest solve's search direction: the flux into the cell is this less diag x.
 template <int D>
-double Multigrid<D>::flux(const Level& l, std::size_t k) const {
+double Multigrid<D>::flux(const Level& l, const double* x, std::size_t k) const {
   double sum = 0;
   for (int d = 0; d < D; ++d) {
     const std::size_t sd = static_cast<std::size_t>(l.g.stride[d]);
-    sum += l.beta[d][k + sd] * l.p[k + sd] + l.beta[d][k] * l.p[k - sd];
+    sum += l.beta[d][k + sd] * x[k + sd] + l.beta[d][k] * x[k - sd];
   }
   return sum;
 }
@@ -215,17 +215,11 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
   double* r = l.r.data();
   std::array<std::ptrdiff_t, D> s;
   for (int d = 0; d < D; ++d) s[d] = g.stride[d];
-  const int n0 = g.n[0], n1 = g.n[1], rows = D == 2 ? n1 : n1 * g.n[D - 1];
-  const auto row_start = [&](int row) {
-    Cell<D> c{};
-    c[1] = row % n1;
-    if constexpr (D == 3) c[2] = row / n1;
-    return g.at(c);
-  };
+  const int n0 = g.n[0], rows = g.rows();
   // Row by row on raw pointers (a loop the compiler vectorises).
 #pragma omp parallel for schedule(static) if (g.cells() >= 16384)
   for (int row = 0; row < rows; ++row) {
-    const std::size_t start = row_start(row);
+    const std::size_t start = g.row_start(row);
     for (int i = 0; i < n0; ++i) {
       const std::size_t k = start + static_cast<std::size_t>(i);
       double lap = -2 * D * p[k];
@@ -240,7 +234,7 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
 #pragma omp parallel for schedule(static) if (count >= 4096)
       for (std::ptrdiff_t i = 0; i < count; ++i) {
         const std::size_t k = irregular[static_cast<std::size_t>(i)];
-        r[k] = l.diag[k] > 0 ? b[k] - (flux(l, k) - l.diag[k] * p[k]) * inv_h2 : 0.0;
+        r[k] = l.diag[k] > 0 ? b[k] - (flux(l, p, k) - l.diag[k] * p[k]) * inv_h2 : 0.0;
       }
     }
   if (!want_max) return 0;
@@ -249,7 +243,7 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
   double largest = 0;
 #pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= 16384)
   for (int row = 0; row < rows; ++row) {
-    const std::size_t start = row_start(row);
+    const std::size_t start = g.row_start(row);
     double m[4] = {0, 0, 0, 0};
     int i = 0;
     for (; i + 4 <= n0; i += 4)
@@ -293,10 +287,7 @@ void Multigrid<D>::coarsest(Level& l) const {
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
       double lap = 0;
       if (variable_) {
-        for (int e = 0; e < D; ++e) {
-          const double bh = l.beta[e][k + static_cast<std::size_t>(g.stride[e])], bl = l.beta[e][k];
-          lap += bh * (d[k + g.stride[e]] - d[k]) - bl * (d[k] - d[k - g.stride[e]]);
-        }
+        lap = flux(l, d.data(), k) - l.diag[k] * d[k];
       } else {
         lap = -2 * D * d[k];
         for (int e = 0; e < D; ++e) lap += d[k + g.stride[e]] + d[k - g.stride[e]];

@@ -47,7 +47,7 @@ class Multigrid {
   };
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
-  double flux(const Level& l, std::size_t k) const;
+  double flux(const Level& l, const double* x, std::size_t k) const;
   // r = b - L p on every cell; returns max |r| (0 unless want_max).
   double compute_residual(Level& l, bool want_max = true) const;
   void vcycle(std::size_t k);
