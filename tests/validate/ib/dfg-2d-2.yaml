@@ -11,7 +11,11 @@
 # weighted projection at CFL 0.25 (D / h = 31.2) 3.300, 1.0149, 0.2989 (so the time step is not
 # what keeps c_D,max 1.4 % high); with the plain one at CFL 0.25 and 0.125 c_D,max 3.375 and 3.355,
 # c_L,max 1.071 and 1.051, St unchanged (the splitting of immersion and projection about first
-# order in time near the body).
+# order in time near the body). D / h = 62.4 (1408 x 256, weighted, 18 min on 2 threads, not run
+# by make validate): c_D,max 3.233 (inside), c_L,max 0.9870 (0.3 % below), St 0.3016; on the three
+# grids c_D,max converges at the observed order 1.07 towards 3.193 (Richardson), c_L,max is not
+# monotone (0.846, 1.004, 0.987), St at order 1.33 towards 0.3027. bdim_order 1 (weighted):
+# c_D,max 3.161 at both D / h = 15.6 and 31.2, c_L,max 0.701 and 0.902, St 0.3025, 0.3039.
 name: dfg-2d-2
 dimension: 2
 fluid: {density: 1, viscosity: 1.0e-3}

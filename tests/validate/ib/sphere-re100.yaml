@@ -11,7 +11,9 @@
 # (288 x 144 x 144, t = 12-15, where D / h = 10 gives 1.2411: 11 min to t = 15): first order, and
 # extrapolated at first order 1.069, inside the interval (with the order 1.4 the unconfined
 # cylinder's three grids show: 1.103). bdim_order 1 at D / h = 10: 1.163 (74 s). make validate
-# also runs D / h = 20 to t = 15 (sphere-re100-fine) and reports that extrapolation.
+# also runs D / h = 20 to t = 15 (sphere-re100-fine) and reports that extrapolation. Weighted with
+# bdim_order 1 (not what this case runs: on the DFG 2D-2 cylinder it takes c_L,max further from its
+# interval, see dfg-2d-2.yaml): 1.1331 at D / h = 10 and 1.0946 at 20 (t = 12-15; 33 s and 633 s).
 name: sphere-re100
 dimension: 3
 fluid: {density: 1, viscosity: 0.01}
