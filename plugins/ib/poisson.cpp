@@ -384,6 +384,73 @@ void Multigrid<D>::vcycle(std::size_t k) {
   smooth(fine, 2);
 }
 
+// Variable coefficients, when a V-cycle converges slowly: flexible conjugate gradients (Notay,
+// SIAM J. Sci. Comput. 22 (2000) 1444; beta of Polak-Ribiere form) preconditioned by one V-cycle
+// from zero. Around a thin body the coarse grids' mean coefficients hardly see it and V-cycles
+// alone converge slowly (a 5-cell thick moving ellipse: 30 a step); the Krylov space takes the
+// few modes they miss. Around a thick one V-cycles alone are cheaper (each Krylov step adds an
+// operator, three dot products and copies: 30-45 % more time at 8 cycles a step), so solve tries
+// them first. The operator L is negative definite on the open cells, so CG runs on A = -L: with
+// r = b - L x and z = V(r) (z ~ L^-1 r), alpha = (r.z) / (d.Ld), beta = -alpha (Ld.z_new) /
+// (r.z)_old. Starts from top.p, leaves the answer there and the final residual's max in last_;
+// returns the V-cycles taken.
+template <int D>
+int Multigrid<D>::krylov(double stop, int max_cycles) {
+  Level& top = levels_.front();
+  const Grid<D>& g = top.g;
+  for (auto* v : {&z_, &d_, &ld_}) v->assign(g.size, 0.0);
+  x_ = top.p;
+  b_ = top.b;
+  last_ = compute_residual(top);
+  r_ = top.r;
+  // z = V(r): one V-cycle on L z = r from zero.
+  const auto precondition = [&] {
+    top.b = r_;
+    std::fill(top.p.begin(), top.p.end(), 0.0);
+    vcycle(0);
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { z_[k] = top.p[k]; });
+  };
+  // ld = L d (top.r = 0 - L d).
+  const auto apply = [&] {
+    top.p = d_;
+    std::fill(top.b.begin(), top.b.end(), 0.0);
+    compute_residual(top, false);
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ld_[k] = -top.r[k]; });
+  };
+  const auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    return parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return a[k] * b[k]; });
+  };
+  int cycles = 0;
+  if (last_ > stop && cycles < max_cycles) {
+    precondition();
+    ++cycles;
+    d_ = z_;
+  }
+  double rz = dot(r_, z_);
+  while (last_ > stop && cycles < max_cycles) {
+    apply();
+    const double dld = dot(d_, ld_);
+    const double alpha = rz / dld;
+    if (!(std::isfinite(alpha) && alpha > 0)) break;  // not a descent direction: stop where it is
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
+      x_[k] += alpha * d_[k];
+      r_[k] -= alpha * ld_[k];
+    });
+    last_ = parallel_max(g, [&](const Cell<D>&, std::size_t k) { return std::abs(r_[k]); });
+    if (!(last_ > stop) || cycles >= max_cycles) break;
+    precondition();
+    ++cycles;
+    const double beta = -alpha * dot(ld_, z_) / rz;
+    rz = dot(r_, z_);
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { d_[k] = z_[k] + beta * d_[k]; });
+  }
+  top.p = x_;
+  // The recurrence's residual drifts from b - L x by rounding only; the true one is reported.
+  top.b = b_;
+  last_ = compute_residual(top);
+  return cycles;
+}
+
 template <int D>
 int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles) {
   Level& top = levels_.front();
@@ -404,9 +471,15 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
   int cycles = 0;
   last_ = compute_residual(top);
   while (last_ > tolerance * scale && cycles < max_cycles) {
+    const double before = last_;
     vcycle(0);
     ++cycles;
     last_ = compute_residual(top);
+    // Variable coefficients: a V-cycle that did not halve the residual hands over to krylov.
+    if (variable_ && last_ > tolerance * scale && last_ > 0.5 * before) {
+      cycles += krylov(tolerance * scale, max_cycles - cycles);
+      break;
+    }
   }
   const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return top.p[k]; }) / cells;
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) { top.p[k] -= pmean; });

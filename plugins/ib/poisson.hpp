@@ -4,7 +4,8 @@
 // prolongation (orders 1 + 2 > 2, so the convergence factor does not degrade with the grid).
 // Each axis is periodic or has zero-gradient (Neumann) ends; with no other boundary the problem
 // is singular, b's mean is removed and p's mean kept at zero. Coarsening stops when an axis cannot
-// be halved; the coarsest grid is solved by conjugate gradients.
+// be halved; the coarsest grid is solved by conjugate gradients. With variable coefficients the
+// V-cycles precondition conjugate gradients (krylov).
 #pragma once
 
 #include <array>
@@ -53,11 +54,13 @@ class Multigrid {
   void vcycle(std::size_t k);
   void coarsest(Level& l) const;
   bool open_cell(const Level& l, std::size_t k) const;
+  int krylov(double stop, int max_cycles);
 
   std::array<bool, D> periodic_;
   std::vector<Level> levels_;
   double last_ = 0;
   bool variable_ = false;
+  std::vector<double> x_, r_, z_, d_, ld_, b_;  // krylov's vectors (the finest grid's layout)
 };
 
 }  // namespace fish::ib

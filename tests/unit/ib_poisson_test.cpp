@@ -2,6 +2,8 @@
 // cells (ghosts by the boundary rule), so the discrete solution is p itself (less its mean).
 #include "poisson.hpp"
 
+#include "body.hpp"
+
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -108,39 +110,35 @@ TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
   }
 }
 
-// Variable coefficients (the weighted projection): div(beta grad p) = b, beta = 1 - chi with a
-// solid disc (chi = 1 inside radius 0.8, a linear ramp to 0 over 0.4 outside) in a periodic
-// [0, 2 pi]^2; b from a smooth p by the same flux form, 0 in the cells with no open face. The
-// multigrid reaches the tolerance, and the answer is p on the open cells (up to a constant), 0 in
-// the closed ones.
-// div(beta grad p) = b around a solid ball (beta = 1 - chi, chi ramping from 1 to 0 over
-// 0.4 across its radius 1.2 on a 2 pi periodic box) against the discrete operator's own exact
-// solution: to 1e-10 in a number of V-cycles that does not grow with the grid.
-template <int D>
-void solid_ball(int n) {
-  Cell<D> cells;
-  cells.fill(n);
-  const Grid<D> g(cells, 2 * M_PI / n);
-  std::array<bool, D> periodic;
-  periodic.fill(true);
-  Multigrid<D> mg(g, periodic);
+// Variable coefficients (the weighted projection): div(beta grad p) = b, beta = 1 - chi, around
+// a solid of fraction chi_at(x) (x from the centre of a periodic [0, 2 pi]^D) against the discrete
+// operator's own exact solution (b from a smooth p by the same flux form, anything in the cells
+// with no open face): to 1e-10 within max_cycles V-cycles, the answer p on the open cells (up to
+// a constant). Returns the cycles.
+// The fractions chi_at(x, h) gives on each face (x from the grid's centre), one ghost layer.
+template <int D, class Chi>
+std::array<std::vector<double>, D> face_fractions(const Grid<D>& g, Chi chi_at) {
   std::array<std::vector<double>, D> chi;
   for (auto& c : chi) c.assign(g.size, 0.0);
   Cell<D> lo, hi;
-  lo.fill(-1), hi.fill(n);
-  for (int d = 0; d < D; ++d)  // the face at the low side of each cell along d, one ghost layer
+  for (int d = 0; d < D; ++d) lo[d] = -1, hi[d] = g.n[d];
+  for (int d = 0; d < D; ++d)  // the face at the low side of each cell along d
     for_each_in_box<D>(lo, hi, [&](const Cell<D>& c) {
-      double r2 = 0;
-      for (int e = 0; e < D; ++e) {
-        const double x = (c[e] + (d == e ? 0.0 : 0.5)) * g.h - M_PI;
-        r2 += x * x;
-      }
-      chi[d][g.at(c)] = std::clamp((1.2 - std::sqrt(r2)) / 0.4, 0.0, 1.0);
+      std::array<double, D> x;
+      for (int e = 0; e < D; ++e) x[e] = (c[e] + (d == e ? 0.0 : 0.5) - 0.5 * g.n[e]) * g.h;
+      chi[d][g.at(c)] = chi_at(x, g.h);
     });
+  return chi;
+}
+
+template <int D>
+int solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std::vector<double>, D>& chi, int max_cycles) {
+  const int n = g.n[0];
+  Multigrid<D> mg(g, periodic);
   std::vector<double> exact(g.size, 0.0), b(g.size, 0.0);
   for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
-    exact[k] = std::sin((c[0] + 0.5) * g.h) * std::cos(2 * (c[1] + 0.5) * g.h);
-    if constexpr (D == 3) exact[k] *= std::cos((c[2] + 0.5) * g.h);
+    exact[k] = std::sin(2 * M_PI * (c[0] + 0.5) / g.n[0]) * std::cos(4 * M_PI * (c[1] + 0.5) / g.n[1]);
+    if constexpr (D == 3) exact[k] *= std::cos(2 * M_PI * (c[2] + 0.5) / g.n[2]);
   });
   mg.fill_ghosts(g, exact);
   std::vector<char> open(g.size, 0);
@@ -157,15 +155,20 @@ void solid_ball(int n) {
   mg.set_solid(&chi);
   // A cell wholly inside the solid has no equation: whatever its right-hand side holds (an
   // articulated body's own divergence where its links overlap) must not change the answer.
+  int most = 0;
   for (double inside : {0.0, 3.0}) {
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
       if (!open[k]) b[k] = inside;
     });
     std::vector<double> p(g.size, 0.0);
     const int cycles = mg.solve(p, b, 1e-10, 60);
-    EXPECT_LT(mg.last_residual(), 1e-10 * 5.0 * 2) << D << "D " << n << " " << inside;
-    // Measured: 8 and 9 (2D, n = 64 and 128), 6 and 7 (3D, n = 32 and 64).
-    EXPECT_LE(cycles, 12) << D << "D " << n << " " << inside;
+    most = std::max(most, cycles);
+    double largest = 0;  // the solve's scale: max |b| over the open cells (b's mean is 0 there, nearly)
+    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+      if (open[k]) largest = std::max(largest, std::abs(b[k]));
+    });
+    EXPECT_LT(mg.last_residual(), 1e-10 * 2 * largest) << D << "D " << n << " " << inside;
+    EXPECT_LE(cycles, max_cycles) << D << "D " << n << " " << inside;
     double mean_p = 0, mean_e = 0, count = 0;
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
       if (open[k]) mean_p += p[k], mean_e += exact[k], ++count;
@@ -177,14 +180,53 @@ void solid_ball(int n) {
     EXPECT_LT(error, 1e-7) << D << "D " << n << " " << inside;
     std::printf("%dD n = %d, b = %g in the solid: %d V-cycles, max error %.2e\n", D, n, inside, cycles, error);
   }
+  return most;
+}
+
+// A ball of radius 1.2, chi ramping from 1 to 0 over 0.4 across its surface.
+template <int D>
+double ball(const std::array<double, D>& x, double) {
+  double r2 = 0;
+  for (double xe : x) r2 += xe * xe;
+  return std::clamp((1.2 - std::sqrt(r2)) / 0.4, 0.0, 1.0);
+}
+
+// A ball in a periodic 2 pi box. Measured: 8 and 9 V-cycles (2D, n = 64 and 128), 6 and 7 (3D,
+// n = 32 and 64); bound 12.
+template <int D>
+void periodic_ball(int n) {
+  Cell<D> cells;
+  cells.fill(n);
+  const Grid<D> g(cells, 2 * M_PI / n);
+  std::array<bool, D> periodic;
+  periodic.fill(true);
+  solid<D>(g, periodic, face_fractions(g, ball<D>), 12);
 }
 
 TEST(Multigrid, VariableCoefficientsAroundASolidDisc) {
-  for (int n : {64, 128}) solid_ball<2>(n);
+  for (int n : {64, 128}) periodic_ball<2>(n);
 }
 
 TEST(Multigrid, VariableCoefficientsAroundASolidSphere) {
-  for (int n : {32, 64}) solid_ball<3>(n);
+  for (int n : {32, 64}) periodic_ball<3>(n);
+}
+
+// A thin ellipse as the backend rasterises it (0.08 m by 0.008 m, 5.3 cells thick, centred in a
+// 0.3 m box of 200^2 cells with zero-gradient ends): V-cycles alone settle to a factor of about
+// 0.63 a cycle (measured: 38 cycles to 1e-10), so solve hands over to conjugate gradients
+// preconditioned by them (krylov): measured 10; bound 14.
+TEST(Multigrid, VariableCoefficientsAroundAThinEllipse) {
+  const Grid<2> g({200, 200}, 0.0015, {-0.15, -0.15});
+  std::vector<Vec> v;
+  std::vector<std::array<std::int64_t, 3>> e;
+  const int sides = 256;
+  for (int i = 0; i < sides; ++i) {
+    v.push_back({0.04 * std::cos(2 * M_PI * i / sides), 0.004 * std::sin(2 * M_PI * i / sides), 0});
+    e.push_back({i, (i + 1) % sides, 0});
+  }
+  Bodies<2> bodies(g, {Shape::of(2, v, e)}, 0);
+  bodies.place(0, {Placement{}});
+  solid<2>(g, {false, false}, bodies.fractions(), 14);
 }
 
 }  // namespace
