@@ -110,11 +110,6 @@ TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
   }
 }
 
-// Variable coefficients (the weighted projection): div(beta grad p) = b, beta = 1 - chi, around
-// a solid of fraction chi_at(x) (x from the centre of a periodic [0, 2 pi]^D) against the discrete
-// operator's own exact solution (b from a smooth p by the same flux form, anything in the cells
-// with no open face): to 1e-10 within max_cycles V-cycles, the answer p on the open cells (up to
-// a constant). Returns the cycles.
 // The fractions chi_at(x, h) gives on each face (x from the grid's centre), one ghost layer.
 template <int D, class Chi>
 std::array<std::vector<double>, D> face_fractions(const Grid<D>& g, Chi chi_at) {
@@ -131,8 +126,12 @@ std::array<std::vector<double>, D> face_fractions(const Grid<D>& g, Chi chi_at) 
   return chi;
 }
 
+// Variable coefficients (the weighted projection): div(beta grad p) = b, beta = 1 - chi, around
+// a solid of face fractions chi, against the discrete operator's own exact solution (b from a
+// smooth p by the same flux form, anything in the cells with no open face): to 1e-10 within
+// max_cycles V-cycles, the answer p on the open cells (up to a constant).
 template <int D>
-int solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std::vector<double>, D>& chi, int max_cycles) {
+void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std::vector<double>, D>& chi, int max_cycles) {
   const int n = g.n[0];
   Multigrid<D> mg(g, periodic);
   std::vector<double> exact(g.size, 0.0), b(g.size, 0.0);
@@ -155,14 +154,12 @@ int solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std::
   mg.set_solid(&chi);
   // A cell wholly inside the solid has no equation: whatever its right-hand side holds (an
   // articulated body's own divergence where its links overlap) must not change the answer.
-  int most = 0;
   for (double inside : {0.0, 3.0}) {
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
       if (!open[k]) b[k] = inside;
     });
     std::vector<double> p(g.size, 0.0);
     const int cycles = mg.solve(p, b, 1e-10, 60);
-    most = std::max(most, cycles);
     double largest = 0;  // the solve's scale: max |b| over the open cells (b's mean is 0 there, nearly)
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
       if (open[k]) largest = std::max(largest, std::abs(b[k]));
@@ -180,7 +177,6 @@ int solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std::
     EXPECT_LT(error, 1e-7) << D << "D " << n << " " << inside;
     std::printf("%dD n = %d, b = %g in the solid: %d V-cycles, max error %.2e\n", D, n, inside, cycles, error);
   }
-  return most;
 }
 
 // A ball of radius 1.2, chi ramping from 1 to 0 over 0.4 across its surface.
