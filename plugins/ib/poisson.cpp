@@ -392,30 +392,32 @@ void Multigrid<D>::vcycle(std::size_t k) {
 // operator, three dot products and copies: 30-45 % more time at 8 cycles a step), so solve tries
 // them first. The operator L is negative definite on the open cells, so CG runs on A = -L: with
 // r = b - L x and z = V(r) (z ~ L^-1 r), alpha = (r.z) / (d.Ld), beta = -alpha (Ld.z_new) /
-// (r.z)_old. Starts from top.p, leaves the answer there and the final residual's max in last_;
+// (r.z)_old, with -Ld kept (the residual of L x = 0 at d, so it is swapped out, not copied). Starts from top.p, leaves the answer there and the final residual's max in last_;
 // returns the V-cycles taken.
 template <int D>
 int Multigrid<D>::krylov(double stop, int max_cycles) {
   Level& top = levels_.front();
   const Grid<D>& g = top.g;
-  for (auto* v : {&z_, &d_, &ld_}) v->assign(g.size, 0.0);
+  for (auto* v : {&z_, &d_, &nld_}) v->resize(g.size);
   x_ = top.p;
   b_ = top.b;
   last_ = compute_residual(top);
   r_ = top.r;
-  // z = V(r): one V-cycle on L z = r from zero.
+  // z = V(r): one V-cycle on L z = r from zero (the level's b and p swapped in and out).
   const auto precondition = [&] {
-    top.b = r_;
+    std::swap(top.b, r_);
     std::fill(top.p.begin(), top.p.end(), 0.0);
     vcycle(0);
-    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { z_[k] = top.p[k]; });
+    std::swap(top.b, r_);
+    std::swap(top.p, z_);
   };
-  // ld = L d (top.r = 0 - L d).
+  // nld = -L d (the residual of L x = 0 at x = d).
   const auto apply = [&] {
-    top.p = d_;
+    std::swap(top.p, d_);
     std::fill(top.b.begin(), top.b.end(), 0.0);
     compute_residual(top, false);
-    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ld_[k] = -top.r[k]; });
+    std::swap(top.p, d_);
+    std::swap(top.r, nld_);
   };
   const auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
     return parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return a[k] * b[k]; });
@@ -429,18 +431,17 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
   double rz = dot(r_, z_);
   while (last_ > stop && cycles < max_cycles) {
     apply();
-    const double dld = dot(d_, ld_);
-    const double alpha = rz / dld;
+    const double alpha = rz / -dot(d_, nld_);
     if (!(std::isfinite(alpha) && alpha > 0)) break;  // not a descent direction: stop where it is
     parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
       x_[k] += alpha * d_[k];
-      r_[k] -= alpha * ld_[k];
+      r_[k] += alpha * nld_[k];
     });
     last_ = parallel_max(g, [&](const Cell<D>&, std::size_t k) { return std::abs(r_[k]); });
     if (!(last_ > stop) || cycles >= max_cycles) break;
     precondition();
     ++cycles;
-    const double beta = -alpha * dot(ld_, z_) / rz;
+    const double beta = alpha * dot(nld_, z_) / rz;
     rz = dot(r_, z_);
     parallel_cells(g, [&](const Cell<D>&, std::size_t k) { d_[k] = z_[k] + beta * d_[k]; });
   }

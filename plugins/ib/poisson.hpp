@@ -60,7 +60,7 @@ class Multigrid {
   std::vector<Level> levels_;
   double last_ = 0;
   bool variable_ = false;
-  std::vector<double> x_, r_, z_, d_, ld_, b_;  // krylov's vectors (the finest grid's layout)
+  std::vector<double> x_, r_, z_, d_, nld_, b_;  // krylov's vectors (the finest grid's layout)
 };
 
 }  // namespace fish::ib
