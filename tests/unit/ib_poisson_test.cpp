@@ -160,11 +160,13 @@ void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std:
     });
     std::vector<double> p(g.size, 0.0);
     const int cycles = mg.solve(p, b, 1e-10, 60);
-    double largest = 0;  // the solve's scale: max |b| over the open cells (b's mean is 0 there, nearly)
+    // The solve's own stop: tolerance x max |b - mean| over the open cells (the mean nearly 0, so
+    // 1 % of room). For the balls (max |b| 5.0-5.9) this is tighter than the 1e-9 it replaces.
+    double largest = 0;
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
       if (open[k]) largest = std::max(largest, std::abs(b[k]));
     });
-    EXPECT_LT(mg.last_residual(), 1e-10 * 2 * largest) << D << "D " << n << " " << inside;
+    EXPECT_LT(mg.last_residual(), 1e-10 * 1.01 * largest) << D << "D " << n << " " << inside;
     EXPECT_LE(cycles, max_cycles) << D << "D " << n << " " << inside;
     double mean_p = 0, mean_e = 0, count = 0;
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
