@@ -13,7 +13,8 @@ function(fishkit_add_plugin)
   set(target fishkit_plugin_${P_NAME})
   add_library(${target} MODULE ${P_SOURCES})
   target_include_directories(${target} PRIVATE ${gen})
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/libs/backend/include ${PROJECT_SOURCE_DIR}/plugins/common)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/libs/backend/include ${PROJECT_SOURCE_DIR}/libs/geometry/include
+    ${PROJECT_SOURCE_DIR}/plugins/common)
   target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json)
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME fishkit_${P_NAME}
     LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR} CXX_VISIBILITY_PRESET hidden C_VISIBILITY_PRESET hidden)

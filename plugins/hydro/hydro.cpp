@@ -13,7 +13,7 @@
 #include "fishkit_plugin_schema.h"
 #include "plugin_api.hpp"
 #include "point_vtp.hpp"
-#include "potential_flow.hpp"
+#include "fish/geometry/potential_flow.hpp"
 
 using namespace fish::hydro;
 

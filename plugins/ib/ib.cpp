@@ -20,7 +20,7 @@
 #include "flow.hpp"
 #include "plugin_api.hpp"
 #include "point_vtp.hpp"
-#include "potential_flow.hpp"
+#include "fish/geometry/potential_flow.hpp"
 #include "vti.hpp"
 
 using namespace fish::ib;

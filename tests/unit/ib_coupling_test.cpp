@@ -165,6 +165,33 @@ TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
   }
 }
 
+// The weighted projection gives the fluid's reaction within the step, and the eel's links
+// together carry a lateral added mass about 8 times the sum of the links' own estimates (one plate
+// of the body's length against eight of a link's): explicit coupling stabilised with the links'
+// estimates (added_mass: backend) diverges at the shipped grid (h = l/107; measured: the head's
+// speed 20 m/s by step 30, then the CFL step below time.min_dt), while the whole tree's estimate
+// on the reference body (added_mass: tree, libs/fsi/src/tree_added_mass.cpp) runs, its head moving
+// sideways at the ramp's pace (measured fastest over 150 steps 0.0114 m/s; bound the wave speed
+// l/T = 0.0667 m/s).
+TEST(IbCoupling, TheTreesAddedMassHoldsTheEelWithTheWeightedProjection) {
+  const std::string eel = std::string(FISHKIT_SOURCE_DIR) + "/examples/carling-eel/case.yaml";
+  const auto run = [&](const std::string& added_mass, long steps) {
+    return run_fishrun("eel-" + added_mass, {eel, "--steps", std::to_string(steps), "-s", "backends.ib.projection=weighted", "-s",
+                                             "backends.ib.threads=1", "-s", "coupling.added_mass=" + added_mass});
+  };
+  const Coast links = run("backend", 40);
+  EXPECT_EQ(links.code, 1) << links.err;
+  EXPECT_TRUE(links.err.find("not finite") != std::string::npos || links.err.find("below time.min_dt") != std::string::npos)
+      << links.err;
+  const Coast tree = run("tree", 60);
+  ASSERT_EQ(tree.code, 0) << tree.err;
+  double fastest = 0;
+  for (std::size_t i = 0; i < tree.rows(); ++i) fastest = std::max(fastest, std::hypot(tree.at(i, "ref.vx"), tree.at(i, "ref.vy")));
+  std::printf("weighted eel, tree added mass: fastest head speed over 60 steps %.4g m/s\n", fastest);
+  EXPECT_LT(fastest, 0.08 / 1.2);
+  EXPECT_GT(fastest, 1e-5);
+}
+
 // Conservation: the three-link swimmer (neutrally buoyant, examples/three-link at h = a/20) in a
 // 6.4a x 6.4a box periodic on both axes, implicit coupling, 100 steps. Nothing outside acts, so
 // swimmer + fluid keep the momentum they start with: the fluid starts at rest, the swimmer with its hinges already turning

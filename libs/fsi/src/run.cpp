@@ -16,6 +16,7 @@
 #include "fish/mbd/dynamics.hpp"
 #include "fish/mbd/integrator.hpp"
 #include "motion.hpp"
+#include "fish/fsi/tree_added_mass.hpp"
 
 namespace fish::fsi {
 
@@ -226,8 +227,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   const BackendOrder order = backend_order(model, description);
   AddedMass added;
   // auto: explicit coupling of a backend with an estimate (implicit coupling converges by itself).
-  if (c.coupling.added_mass == "backend" ||
-      (c.coupling.added_mass == "auto" && c.coupling.scheme != "implicit" && backend.has_added_mass())) {
+  const std::string& stabilise = c.coupling.added_mass;
+  if (stabilise == "backend" || stabilise == "tree" ||
+      (stabilise == "auto" && c.coupling.scheme != "implicit" && backend.has_added_mass())) {
     if (!backend.has_added_mass())
       throw cases::InputError(c.document.value_mark("/coupling/added_mass"), "coupling.added_mass",
                               "backend '" + c.backend + "' gives no added-mass estimate (use none)");
@@ -237,8 +239,13 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       double m[36];
       backend.added_mass(order.of_model[static_cast<std::size_t>(k)], m);
       added.matrix.push_back(Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(m));
-      data.added_mass[k] = added.matrix.back();
     }
+    if (stabilise == "tree") {  // the whole tree's excess on the reference body, at the initial pose
+      mbd::Data initial(model);
+      mbd::forward_kinematics(model, initial, mbd::initial_state(model), 0.0);
+      added.matrix[0] += tree_added_mass_excess(model, initial, added.matrix, c.dimension, c.fluid.density);
+    }
+    for (int k = 0; k < model.size(); ++k) data.added_mass[k] = added.matrix[static_cast<std::size_t>(k)];
   }
 
   // The loop's whole state is a checkpoint: cp.

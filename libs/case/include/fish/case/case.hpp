@@ -121,7 +121,7 @@ struct Coupling {
   int max_iterations = 50;
   std::string method = "iqn-ils";  // or "aitken"
   double relaxation = 0.5;
-  std::string added_mass = "auto";  // none | backend | auto (backend when it gives an estimate)
+  std::string added_mass = "auto";  // none | backend | tree | auto (backend when it gives an estimate)
 };
 
 struct Output {
