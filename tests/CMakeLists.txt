@@ -168,7 +168,7 @@ fishkit_ib_validation(sphere-re100 "Johnson-Patel-1999-Table-1,Fornberg-1988"
 # first-order extrapolation over t = 12-15.
 fishkit_ib_validation(sphere-re100-fine "Johnson-Patel-1999-Table-1,Fornberg-1988" AFTER sphere-re100
   CASE ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/sphere-re100.yaml
-  -s backends.ib.cell_size=0.05 -s "backends.ib.cells=[288, 144, 144]" -s time.end=15
+  -s backends.ib.cell_size=0.05 -s "backends.ib.cells=[288, 224, 224]" -s time.end=15
   mean sphere.Fx 2.546479089 12:15 1.05 1.13 C_D
   richardson:mean "sphere.Fx|${vruns}/sphere-re100|2|1" 2.546479089 12:15 1.05 1.13 C_D_extrapolated)
 

@@ -6,7 +6,7 @@
 // implicitly coupled one converges to the added-mass dynamics.
 //
 // Equivalent ellipsoid: the one with the body's mass and principal moments (body axes taken as
-// principal); its translational added mass from Lamb's integrals (libs/geometry/include/fish/geometry/potential_flow.hpp).
+// principal); its translational added mass from Lamb's integrals (fish/geometry/potential_flow.hpp).
 // 2D: the ellipse with the body's Ixx = m b^2/4 and Iyy = m a^2/4 per metre of depth,
 // M_a = rho pi diag(b^2, a^2).
 //

@@ -2,7 +2,7 @@
 // of its mass and central moments, centred at its centre of mass, body axes principal.
 //
 // Reactive: the fluid impulse of potential flow, P = R M_t R^T v_c and L = R I_a R^T omega (v_c the
-// centre's velocity relative to the current; M_t, I_a from Lamb, libs/geometry/include/fish/geometry/potential_flow.hpp)
+// centre's velocity relative to the current; M_t, I_a from Lamb, fish/geometry/potential_flow.hpp)
 // gives Kirchhoff's force and moment on the body, F = -dP/dt and M_c = -dL/dt - v_c x P (Lamb,
 // sec. 124; the second term is the Munk moment), dP/dt as (P(t + dt) - P(t)) / dt.
 // Resistive, in the manner of MuJoCo's ellipsoid fluid model:

@@ -12,11 +12,11 @@
 #include "fish/fsi/coupling.hpp"
 #include "fish/fsi/files.hpp"
 #include "fish/fsi/series.hpp"
+#include "fish/fsi/tree_added_mass.hpp"
 #include "fish/mbd/case_model.hpp"
 #include "fish/mbd/dynamics.hpp"
 #include "fish/mbd/integrator.hpp"
 #include "motion.hpp"
-#include "fish/fsi/tree_added_mass.hpp"
 
 namespace fish::fsi {
 
@@ -41,7 +41,10 @@ void prepare_folder(const fs::path& dir, bool force) {
 // backend's added-mass force is -M_a times that same acceleration (the lagged force explicit
 // coupling sees), the two cancel and the step is stable; where a = a_last nothing changes.
 // Implicit coupling updates a_last with each sub-iteration's acceleration over the step, so the
-// converged step is the backend's alone (M a = F).
+// converged step is the backend's alone (M a = F). With coupling.added_mass: tree the reference
+// body's M_a also holds the whole tree's excess over the bodies' estimates (tree_added_mass.hpp),
+// fixed at the initial pose: any M_a leaves the answer where a = a_last (and an implicit step's
+// converged one), so it need not follow the shape.
 struct AddedMass {
   bool on = false;
   std::vector<mbd::Mat6> matrix;

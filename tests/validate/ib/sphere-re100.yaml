@@ -1,12 +1,15 @@
 # Validation (make validate): a sphere at rest in a uniform stream at Re = 100 (steady,
 # axisymmetric wake). Drag coefficient C_D = 2 F / (rho U^2 pi D^2 / 4): 1.087 (Johnson & Patel,
 # J. Fluid Mech. 378 (1999) 19, Table 1); Fornberg (J. Fluid Mech. 190 (1988) 471): 1.085.
-# Our interval: 1.05-1.13. D = 1, U = 1, nu = 0.01; domain 14.4 x 7.2 x 7.2 D (4 D upstream, slip
-# sides: blockage 1.5 %), D / h = 10; measured over t = 25-30. 144 x 72 x 72 cells halve three times
-# (to 18 x 9 x 9) for the multigrid: 140 x 70 x 70 halved once and left a 70 x 35 x 35 coarsest grid
-# to conjugate gradients, 75 % of the run (384 s end to end).
-# Measured (2026-12-17), weighted projection (man fishkit-ib): C_D 1.2075 here (69 s on 2 threads);
-# 1.1366 at D / h = 20 (t = 12-15, where D / h = 10 gives 1.2089), extrapolated at first order
+# Our interval: 1.05-1.13. D = 1, U = 1, nu = 0.01; domain 14.4 x 11.2 x 11.2 D (4 D upstream, slip
+# sides: blockage 0.6 %), D / h = 10; measured over t = 25-30. 144 x 112 x 112 cells halve four
+# times (to 9 x 7 x 7) for the multigrid (an earlier 140 x 70 x 70 halved only once and left a
+# 70 x 35 x 35 coarsest grid to conjugate gradients, 75 % of the run).
+# The sides' distance (2026-12-17, D / h = 10, weighted, t = 25-30): C_D 1.2428, 1.2075, 1.1989 and
+# 1.1979 for a domain 4.8, 7.2, 11.2 and 14.4 D wide (blockage 3.4, 1.5, 0.6, 0.4 %); 11.2 D is
+# within 0.1 % of 14.4 D, while 7.2 D (this case until then) was 0.8 % high.
+# Measured before that (2026-12-17, 7.2 D wide), weighted projection (man fishkit-ib): C_D 1.2075
+# at D / h = 10 (69 s on 2 threads); 1.1366 at D / h = 20 (t = 12-15, where D / h = 10 gives 1.2089), extrapolated at first order
 # 1.064. The plain projection (order 0): C_D 1.2394 here (72 s on 2 threads); 1.1548 at D / h = 20
 # (288 x 144 x 144, t = 12-15, where D / h = 10 gives 1.2411: 11 min to t = 15): first order, and
 # extrapolated at first order 1.069, inside the interval (with the order 1.4 the unconfined
@@ -24,12 +27,12 @@ bodies:
     shape: {ellipsoid: {length: 1, width: 1, height: 1}}
 reference:
   body: sphere
-  initial: {position: [4, 3.6, 3.6]}
+  initial: {position: [4, 5.6, 5.6]}
   dofs: {x: locked, y: locked, z: locked, roll: locked, pitch: locked, yaw: locked}
 backend: ib
 backends:
   ib:
-    cells: [144, 72, 72]
+    cells: [144, 112, 112]
     cell_size: 0.1
     current: [1, 0, 0]
     boundaries: {x: [inlet, outlet], y: [slip, slip], z: [slip, slip]}

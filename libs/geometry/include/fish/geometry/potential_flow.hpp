@@ -1,4 +1,5 @@
-// Potential-flow added mass of an ellipsoid (and, in 2D, an ellipse), shared by the backends.
+// Potential-flow added mass of an ellipsoid (and, in 2D, an ellipse): the backends' estimates and
+// the coupling's whole-tree one (libs/fsi/src/tree_added_mass.cpp).
 //
 // Lamb, Hydrodynamics (6th ed.), sec. 373: for semi-axes a, b, c along x, y, z,
 //   alpha0 = a b c * integral_0^inf dl / ((a^2 + l) D(l)),  D = sqrt((a^2 + l)(b^2 + l)(c^2 + l)),
