@@ -8,15 +8,20 @@
 # The sides' distance (2026-12-17, D / h = 10, weighted, t = 25-30): C_D 1.2428, 1.2075, 1.1989 and
 # 1.1979 for a domain 4.8, 7.2, 11.2 and 14.4 D wide (blockage 3.4, 1.5, 0.6, 0.4 %); 11.2 D is
 # within 0.1 % of 14.4 D, while 7.2 D (this case until then) was 0.8 % high.
-# Measured before that (2026-12-17, 7.2 D wide), weighted projection (man fishkit-ib): C_D 1.2075
-# at D / h = 10 (69 s on 2 threads); 1.1366 at D / h = 20 (t = 12-15, where D / h = 10 gives 1.2089), extrapolated at first order
-# 1.064. The plain projection (order 0): C_D 1.2394 here (72 s on 2 threads); 1.1548 at D / h = 20
-# (288 x 144 x 144, t = 12-15, where D / h = 10 gives 1.2411: 11 min to t = 15): first order, and
-# extrapolated at first order 1.069, inside the interval (with the order 1.4 the unconfined
-# cylinder's three grids show: 1.103). bdim_order 1 at D / h = 10: 1.163 (74 s). make validate
-# also runs D / h = 20 to t = 15 (sphere-re100-fine) and reports that extrapolation. Weighted with
-# bdim_order 1 (not what this case runs: on the DFG 2D-2 cylinder it takes c_L,max further from its
-# interval, see dfg-2d-2.yaml): 1.1331 at D / h = 10 and 1.0946 at 20 (t = 12-15; 33 s and 633 s).
+# In this domain (make validate, 2026-12-17): C_D 1.1989 at D / h = 10 (182 s on 2 threads, beside
+# other runs); 1.1296 at D / h = 20 (t = 12-15; its rows there 1.1291-1.1304, so inside the
+# interval by less than its own spread in that window; 39 min on 2 threads beside other runs),
+# extrapolated at first order from the two grids' t = 12-15 means (1.2006, 1.1296) 1.0587.
+# Measured before that (2026-12-17, 7.2 D wide), weighted projection (man fishkit-ib): C_D 1.2075 at
+# D / h = 10 (69 s on 2 threads); 1.1366 at D / h = 20 (t = 12-15, where D / h = 10 gives 1.2089),
+# extrapolated at first order 1.064. The plain projection (order 0, 7.2 D wide): C_D 1.2394 at D / h
+# = 10 (72 s on 2 threads); 1.1548 at D / h = 20 (288 x 144 x 144, t = 12-15, where D / h = 10 gives
+# 1.2411: 11 min to t = 15): first order, and extrapolated at first order 1.069, inside the interval
+# (with the order 1.4 the unconfined cylinder's three grids show: 1.103). bdim_order 1 at D / h = 10
+# (7.2 D wide): 1.163 (74 s). make validate also runs D / h = 20 to t = 15 (sphere-re100-fine) and
+# reports that extrapolation. Weighted with bdim_order 1 (not what this case runs: on the DFG 2D-2
+# cylinder it takes c_L,max further from its interval, see dfg-2d-2.yaml), 7.2 D wide: 1.1331 at D /
+# h = 10 and 1.0946 at 20 (t = 12-15).
 name: sphere-re100
 dimension: 3
 fluid: {density: 1, viscosity: 0.01}
