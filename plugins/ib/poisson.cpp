@@ -392,8 +392,9 @@ void Multigrid<D>::vcycle(std::size_t k) {
 // operator, three dot products and copies: 30-45 % more time at 8 cycles a step), so solve tries
 // them first. The operator L is negative definite on the open cells, so CG runs on A = -L: with
 // r = b - L x and z = V(r) (z ~ L^-1 r), alpha = (r.z) / (d.Ld), beta = -alpha (Ld.z_new) /
-// (r.z)_old, with -Ld kept (the residual of L x = 0 at d, so it is swapped out, not copied). Starts from top.p, leaves the answer there and the final residual's max in last_;
-// returns the V-cycles taken.
+// (r.z)_old, with -Ld kept (the residual of L x = 0 at d, so it is swapped out, not copied).
+// Starts from top.p, leaves the answer there and the final residual's max in last_; returns the
+// V-cycles taken.
 template <int D>
 int Multigrid<D>::krylov(double stop, int max_cycles) {
   Level& top = levels_.front();
@@ -445,9 +446,9 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
     rz = dot(r_, z_);
     parallel_cells(g, [&](const Cell<D>&, std::size_t k) { d_[k] = z_[k] + beta * d_[k]; });
   }
-  top.p = x_;
+  std::swap(top.p, x_);
   // The recurrence's residual drifts from b - L x by rounding only; the true one is reported.
-  top.b = b_;
+  std::swap(top.b, b_);
   last_ = compute_residual(top);
   return cycles;
 }
