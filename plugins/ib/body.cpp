@@ -92,7 +92,7 @@ Shape Shape::of(int dimension, std::vector<Vec> vertices, std::vector<std::array
 template <int D>
 Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order)
     : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), boxes_(shapes_.size()), at_(shapes_.size()),
-      surfaces_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order) {
+      surfaces_(shapes_.size()), rest_tree_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order) {
   for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), us_[d].assign(g.size, 0.0), owner_[d].assign(g.size, -1), slot_[d].assign(g.size, -1);
   for (const Shape& s : shapes_)
     if (s.dimension != D) throw std::invalid_argument("a body's surface is " + std::to_string(s.dimension) + "D on a " + std::to_string(D) + "D grid");
@@ -164,16 +164,38 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   };
   const int per = D == 2 ? 2 : 3;
   // Unsigned distances: each cell's nearest element (ties to the lower index) of those within
-  // the band, found in a bounding-box tree of the elements; +inf beyond the band. The band is a
-  // cell wider than the margin, so the first-moment normals (order 1) see exact distances too.
-  const double band = margin + h;
-  std::vector<ElementTree::Point> elo(shape.elements.size()), ehi(shape.elements.size());
-  for (std::size_t t = 0; t < shape.elements.size(); ++t) {
-    elo[t].fill(HUGE_VAL), ehi[t].fill(-HUGE_VAL);
-    for (int i = 0; i < per; ++i)
-      for (int d = 0; d < 3; ++d) elo[t][d] = std::min(elo[t][d], x[shape.elements[t][i]][d]), ehi[t][d] = std::max(ehi[t][d], x[shape.elements[t][i]][d]);
-  }
-  const ElementTree tree(elo, ehi);
+  // the band, found in a bounding-box tree of the elements; +inf beyond the band. Only a centre
+  // within eps + h of the surface can give a face a fraction other than 0 or 1 (a face's phi is
+  // the mean of two centres' phi, which differ by at most h), so the band is the margin, and a
+  // cell wider where more is read: the first-moment normals (order 1) and a deforming body's
+  // surface velocity on its inner faces.
+  const bool rigid = p.vertices == nullptr;
+  const double band = rigid && order_ == 0 ? margin : margin + h;
+  // The tree: a rigid body's over its rest elements in the body frame (built once), the query
+  // points taken there; a deforming body's over this placement's elements. It only prunes: every
+  // distance compared is the exact one to the placed element (so the answer is the same either
+  // way, the slack covering the frames' rounding).
+  const auto element_boxes = [&](const std::vector<Vec>& at) {
+    std::vector<ElementTree::Point> elo(shape.elements.size()), ehi(shape.elements.size());
+    for (std::size_t t = 0; t < shape.elements.size(); ++t) {
+      elo[t].fill(HUGE_VAL), ehi[t].fill(-HUGE_VAL);
+      for (int i = 0; i < per; ++i)
+        for (int d = 0; d < 3; ++d) elo[t][d] = std::min(elo[t][d], at[shape.elements[t][i]][d]), ehi[t][d] = std::max(ehi[t][d], at[shape.elements[t][i]][d]);
+    }
+    return ElementTree(elo, ehi);
+  };
+  std::optional<ElementTree> placed_tree;
+  if (rigid && !rest_tree_[b]) rest_tree_[b].emplace(element_boxes(shape.vertices));
+  if (!rigid) placed_tree.emplace(element_boxes(x));
+  const ElementTree& tree = rigid ? *rest_tree_[b] : *placed_tree;
+  // A point in grid coordinates in the tree's frame: the body frame's R^T (x_earth - position).
+  const auto in_tree = [&](const Vec& q) {
+    if (!rigid) return q;
+    const Vec r = sub(Vec{q[0] + offset, q[1], q[2]}, p.position);
+    Vec out;
+    for (int a = 0; a < 3; ++a) out[a] = p.rotation[a] * r[0] + p.rotation[3 + a] * r[1] + p.rotation[6 + a] * r[2];
+    return out;
+  };
   const auto closest = [&](const Vec& q, std::size_t t) {
     const auto& e = shape.elements[t];
     return per == 2 ? closest_on_segment(q, x[e[0]], x[e[1]]) : closest_on_triangle(q, x[e[0]], x[e[1]], x[e[2]]);
@@ -209,11 +231,11 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
         reach += 0.25 * (z[d] - a[d]) * (z[d] - a[d]) * h * h;
       }
       reach = std::sqrt(reach);
-      const auto any = tree.nearest(mid, band + reach + 1e-9 * h, 1e-9 * h, [&](std::int32_t t) { return distance(mid, t); });
+      const auto any = tree.nearest(in_tree(mid), band + reach + 1e-9 * h, 1e-9 * h, [&](std::int32_t t) { return distance(mid, t); });
       if (any.element < 0) return;
       for_each_in_box<D>(a, z, [&](const Cell<D>& c) {
         const Vec q = centre(c);
-        const auto found = tree.nearest(q, band, 1e-9 * h, [&](std::int32_t t) { return distance(q, t); });
+        const auto found = tree.nearest(in_tree(q), band, 1e-9 * h, [&](std::int32_t t) { return distance(q, t); });
         if (found.element < 0) return;
         const std::size_t t = static_cast<std::size_t>(found.element), k = box.at(c);
         dist[k] = found.distance;

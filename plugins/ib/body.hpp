@@ -30,9 +30,11 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "flow.hpp"
+#include "nearest.hpp"
 
 namespace fish::ib {
 
@@ -142,6 +144,9 @@ class Bodies {
   std::array<std::vector<Vec>, D> mu1n_;          // per touched face: mu_1 n (order 1)
   std::array<std::vector<std::int32_t>, D> slot_;  // per face: its index in touched_, or -1
   std::vector<Surface> surfaces_;
+  // A rigid body's element boxes in its body frame, built at its first placement: its rest
+  // surface never changes, so the search tree need not be rebuilt as it moves.
+  std::vector<std::optional<ElementTree>> rest_tree_;
   std::vector<Exchange> exchange_;
   std::vector<Occupied> occupied_;
   std::vector<double> radius_;  // the farthest vertex from the body origin

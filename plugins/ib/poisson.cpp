@@ -1,7 +1,11 @@
 #include "poisson.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace fish::ib {
 
@@ -17,8 +21,9 @@ template <int D>
 Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : periodic_(periodic) {
   Grid<D> level = g;
   while (true) {
+    auto [pairs, groups] = grouped_shell(level);
     levels_.push_back({level, std::vector<double>(level.size, 0.0), std::vector<double>(level.size, 0.0),
-                       std::vector<double>(level.size, 0.0), shell(level), {}, {}, {}, {}});
+                       std::vector<double>(level.size, 0.0), std::move(pairs), std::move(groups), {}, {}, {}, {}, {}});
     bool halves = true;
     for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
     if (!halves) break;
@@ -95,6 +100,14 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
       for (int d = 0; d < D; ++d) parity += c[d];
       l.irregular[static_cast<std::size_t>(parity & 1)].push_back(k);
     });
+    // Where each plane's cells start in the lists (they are in cell order, the last axis outermost).
+    const int planes = l.g.n[D - 1];
+    for (std::size_t colour = 0; colour < 2; ++colour) {
+      std::vector<std::size_t>& starts = l.irregular_plane[colour];
+      starts.assign(static_cast<std::size_t>(planes) + 1, 0);
+      for (const std::size_t k : l.irregular[colour]) ++starts[static_cast<std::size_t>(k / static_cast<std::size_t>(l.g.stride[D - 1])) - Grid<D>::ghosts + 1];
+      for (int m = 0; m < planes; ++m) starts[static_cast<std::size_t>(m) + 1] += starts[static_cast<std::size_t>(m)];
+    }
     l.update.resize(std::max(l.irregular[0].size(), l.irregular[1].size()));
   }
 }
@@ -130,6 +143,30 @@ std::vector<std::pair<std::size_t, std::size_t>> Multigrid<D>::shell(const Grid<
 }
 
 template <int D>
+std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::size_t>> Multigrid<D>::grouped_shell(const Grid<D>& g) const {
+  const auto pairs = shell(g);
+  const int planes = g.n[D - 1];
+  // The group of a source: 2 x its plane + its colour (the parity of its coordinates' sum).
+  const auto group = [&](std::size_t k) {
+    int sum = 0, plane = 0;
+    for (int d = D - 1; d >= 0; --d) {
+      const int c = static_cast<int>(k / static_cast<std::size_t>(g.stride[d])) - Grid<D>::ghosts;
+      k %= static_cast<std::size_t>(g.stride[d]);
+      sum += c;
+      if (d == D - 1) plane = c;
+    }
+    return static_cast<std::size_t>(2 * plane + (sum & 1));
+  };
+  std::vector<std::size_t> starts(2 * static_cast<std::size_t>(planes) + 1, 0);
+  for (const auto& pair : pairs) ++starts[group(pair.second) + 1];
+  for (std::size_t i = 1; i < starts.size(); ++i) starts[i] += starts[i - 1];
+  std::vector<std::pair<std::size_t, std::size_t>> sorted(pairs.size());
+  std::vector<std::size_t> next(starts.begin(), starts.end() - 1);
+  for (const auto& pair : pairs) sorted[next[group(pair.second)]++] = pair;
+  return {std::move(sorted), std::move(starts)};
+}
+
+template <int D>
 void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
   for (const Level& l : levels_)
     if (l.g.size == g.size && l.g.n == g.n) {
@@ -142,55 +179,76 @@ void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
   for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
 }
 
-// Red-black Gauss-Seidel: within a colour every update reads only the other colour, so the rows
-// go to the threads and the result does not depend on their number.
+// Red-black Gauss-Seidel: within a colour every update reads only the other colour, so the
+// result does not depend on the order of the updates. A sweep goes once through memory instead
+// of once per colour: plane m's red half-sweep, then plane m - 1's black one (which reads red
+// planes m - 2 .. m, all done), each half-sweep then refreshing the ghosts its cells are the
+// sources of. The threads take runs of planes; the black half-sweeps of each run's first and
+// last plane, which read the neighbouring runs' red planes (and on a periodic last axis the far
+// end's), wait for every thread's red ones. Each cell reads the same values as in two passes, so
+// the result is the same, for any number of threads.
 template <int D>
 void Multigrid<D>::smooth(Level& l, int sweeps) const {
+  const Grid<D>& g = l.g;
+  const int planes = g.n[D - 1];
+  fill_ghosts(g, l.p);  // the interior may have changed since (the prolongation): every ghost once
+  for (int s = 0; s < sweeps; ++s) {
+#pragma omp parallel if (g.cells() >= 16384)
+    {
+      const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+      const int a = planes * t / threads, z = planes * (t + 1) / threads;  // this thread's planes
+      if (a < z) {
+        half_sweep(l, a, 0);
+        for (int m = a + 1; m < z; ++m) {
+          half_sweep(l, m, 0);
+          if (m - 1 > a) half_sweep(l, m - 1, 1);
+        }
+      }
+#pragma omp barrier
+      if (a < z) {
+        half_sweep(l, a, 1);
+        if (z - 1 > a) half_sweep(l, z - 1, 1);
+      }
+    }
+  }
+}
+
+// Variable coefficients: the plane's cells of this colour next to a solid first, into l.update
+// (they read only the other colour, which the half-sweep leaves alone); the constant stencil on
+// every cell of the colour; then their values put back. p += omega ((sum_faces beta p_n - h^2 b)
+// / sum_faces beta - p); a closed cell is set to 0.
+template <int D>
+void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
   const Grid<D>& g = l.g;
   const double h2 = g.h * g.h;
   double* p = l.p.data();
   const double* b = l.b.data();
   const std::ptrdiff_t s0 = g.stride[0];
   constexpr double w = omega<D>;
-  for (int s = 0; s < sweeps; ++s)
-    for (int colour = 0; colour < 2; ++colour) {
-      fill_ghosts(g, l.p);
-      // Variable coefficients: the cells next to a solid first, into l.update (they read only
-      // the other colour, which this half-sweep leaves alone); the constant stencil everywhere;
-      // then their values put back. p += omega ((sum_faces beta p_n - h^2 b) / sum_faces beta - p);
-      // a closed cell is set to 0.
-      const std::vector<std::size_t>& irregular = l.irregular[static_cast<std::size_t>(colour)];
-      const std::ptrdiff_t count = variable_ ? static_cast<std::ptrdiff_t>(irregular.size()) : 0;
-#pragma omp parallel for schedule(static) if (count >= 4096)
-      for (std::ptrdiff_t i = 0; i < count; ++i) {
-        const std::size_t q = irregular[static_cast<std::size_t>(i)];
-        const double diag = l.diag[q];
-        l.update[static_cast<std::size_t>(i)] = diag > 0 ? p[q] + w * ((flux(l, p, q) - h2 * b[q]) / diag - p[q]) : 0.0;
-      }
-      const auto row = [&](int j, int k) {
-        const int first = (j + k + colour) & 1;
-        Cell<D> c;
-        c[0] = first, c[1] = j;
-        if constexpr (D == 3) c[2] = k;
-        const std::size_t start = g.at(c);
-        for (int i = first; i < g.n[0]; i += 2) {
-          const std::size_t q = start + static_cast<std::size_t>(i - first);
-          double sum = p[q + s0] + p[q - s0];
-          for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
-          p[q] += w * ((sum - h2 * b[q]) / (2 * D) - p[q]);
-        }
-      };
-      if constexpr (D == 2) {
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
-        for (int j = 0; j < g.n[1]; ++j) row(j, 0);
-      } else {
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
-        for (int k = 0; k < g.n[2]; ++k)
-          for (int j = 0; j < g.n[1]; ++j) row(j, k);
-      }
-      for (std::ptrdiff_t i = 0; i < count; ++i) p[irregular[static_cast<std::size_t>(i)]] = l.update[static_cast<std::size_t>(i)];
+  const std::size_t c = static_cast<std::size_t>(colour), plane = static_cast<std::size_t>(m);
+  const std::size_t first = variable_ ? l.irregular_plane[c][plane] : 0, last = variable_ ? l.irregular_plane[c][plane + 1] : 0;
+  for (std::size_t i = first; i < last; ++i) {
+    const std::size_t q = l.irregular[c][i];
+    const double diag = l.diag[q];
+    l.update[i] = diag > 0 ? p[q] + w * ((flux(l, p, q) - h2 * b[q]) / diag - p[q]) : 0.0;
+  }
+  const int rows = D == 2 ? 1 : g.n[1];
+  for (int j = 0; j < rows; ++j) {
+    Cell<D> cell;
+    cell[0] = ((D == 2 ? m : j + m) + colour) & 1;  // the row's first cell of this colour
+    if constexpr (D == 2) cell[1] = m;
+    else cell[1] = j, cell[2] = m;
+    const std::size_t start = g.at(cell);
+    for (int i = cell[0]; i < g.n[0]; i += 2) {
+      const std::size_t q = start + static_cast<std::size_t>(i - cell[0]);
+      double sum = p[q + s0] + p[q - s0];
+      for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
+      p[q] += w * ((sum - h2 * b[q]) * (1.0 / (2 * D)) - p[q]);
     }
-  fill_ghosts(g, l.p);
+  }
+  for (std::size_t i = first; i < last; ++i) p[l.irregular[c][i]] = l.update[i];
+  const std::size_t group = 2 * plane + c;
+  for (std::size_t i = l.shell_group[group]; i < l.shell_group[group + 1]; ++i) p[l.shell[i].first] = p[l.shell[i].second];
 }
 
 // sum_faces beta x_n at cell k of level l (variable coefficients; x's ghosts filled), x the
@@ -206,10 +264,10 @@ double Multigrid<D>::flux(const Level& l, const double* x, std::size_t k) const 
 }
 
 template <int D>
-double Multigrid<D>::compute_residual(Level& l, bool want_max) const {
+double Multigrid<D>::compute_residual(Level& l, bool want_max, bool fill) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
-  fill_ghosts(g, l.p);
+  if (fill) fill_ghosts(g, l.p);
   const double* p = l.p.data();
   const double* b = l.b.data();
   double* r = l.r.data();
@@ -318,7 +376,7 @@ void Multigrid<D>::vcycle(std::size_t k) {
     return;
   }
   smooth(fine, 2);
-  compute_residual(fine, false);
+  compute_residual(fine, false, false);
   Level& coarse = levels_[k + 1];
   std::fill(coarse.p.begin(), coarse.p.end(), 0.0);
   const double share = 1.0 / (1 << D);
@@ -457,6 +515,9 @@ template <int D>
 int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles) {
   Level& top = levels_.front();
   const Grid<D>& g = top.g;
+  if (p.size() != g.size || b.size() != g.size)
+    throw std::invalid_argument("Multigrid::solve: p and b need " + std::to_string(g.size) + " samples each (the grid with its ghosts), got " +
+                                std::to_string(p.size()) + " and " + std::to_string(b.size()));
   const double cells = static_cast<double>(g.cells());
   // Singular (no fixed value anywhere): b's mean out. With variable coefficients only over the
   // cells with an open face: a cell wholly inside a body has no equation (its residual is held
@@ -469,14 +530,14 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
     top.b[k] = open(k) ? b[k] - mean : 0.0;
     return std::abs(top.b[k]);
   });
-  top.p = p;
+  std::swap(top.p, p);  // the first guess in (and the answer out) without copies: same sizes
   int cycles = 0;
   last_ = compute_residual(top);
   while (last_ > tolerance * scale && cycles < max_cycles) {
     const double before = last_;
     vcycle(0);
     ++cycles;
-    last_ = compute_residual(top);
+    last_ = compute_residual(top, true, false);  // a V-cycle leaves the ghosts filled
     // Variable coefficients: a V-cycle that did not halve the residual hands over to krylov.
     if (variable_ && last_ > tolerance * scale && last_ > 0.5 * before) {
       cycles += krylov(tolerance * scale, max_cycles - cycles);
@@ -486,7 +547,7 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
   const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return top.p[k]; }) / cells;
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) { top.p[k] -= pmean; });
   fill_ghosts(g, top.p);
-  p = top.p;
+  std::swap(top.p, p);
   return cycles;
 }
 

@@ -37,20 +37,29 @@ class Multigrid {
   struct Level {
     Grid<D> g;
     std::vector<double> p, b, r;
-    std::vector<std::pair<std::size_t, std::size_t>> shell;  // (ghost, its source)
+    // (ghost, its source), grouped by the source's plane (the last axis's coordinate) and colour
+    // (the red-black ordering's): group 2 m + c is shell[shell_group[2 m + c] .. [2 m + c + 1]).
+    std::vector<std::pair<std::size_t, std::size_t>> shell;
+    std::vector<std::size_t> shell_group;
     std::array<std::vector<double>, D> beta;                 // variable coefficients (or empty)
     // Variable coefficients: per cell the sum of its faces' beta (0: a closed cell); per colour
     // of the red-black ordering the cells with a face whose beta is not 1 (the rest take the
     // constant-coefficient stencil), and room for their new values.
     std::vector<double> diag;
     std::array<std::vector<std::size_t>, 2> irregular;
+    std::array<std::vector<std::size_t>, 2> irregular_plane;  // plane m: [m] .. [m + 1] of irregular
     std::vector<double> update;
   };
+  // The shell of grid g grouped as Level::shell is, and the groups' offsets.
+  std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::size_t>> grouped_shell(const Grid<D>& g) const;
+  // One colour's half-sweep on one plane of level l, then the ghosts its cells are sources of.
+  void half_sweep(Level& l, int plane, int colour) const;
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
   double flux(const Level& l, const double* x, std::size_t k) const;
   // r = b - L p on every cell; returns max |r| (0 unless want_max).
-  double compute_residual(Level& l, bool want_max = true) const;
+  // fill: the ghosts of l.p first (not needed right after smooth, which leaves them filled).
+  double compute_residual(Level& l, bool want_max = true, bool fill = true) const;
   void vcycle(std::size_t k);
   void coarsest(Level& l) const;
   bool open_cell(const Level& l, std::size_t k) const;
