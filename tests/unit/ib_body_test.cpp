@@ -170,6 +170,46 @@ TEST(IbBody, TheDistancesAreTheNearestOnAnyThreadCount) {
   EXPECT_GT(checked, 2000);
 }
 
+// A rigid body's search tree is built once in its body frame and searched with the query points
+// taken there: its fractions must be those of the same surface given as placed vertices (a
+// deforming body, whose tree is built from them each step), bit for bit, at a first pose and
+// after it moved and turned (the rest tree reused).
+TEST(IbBody, ARigidBodysTreeInItsFrameFindsWhatThePlacedSurfaceDoes) {
+  const Grid<3> g({40, 36, 32}, 1.0 / 32);
+  Shape s = sphere(0.3, 24, 48);
+  for (Vec& v : s.vertices) v[1] *= 0.6, v[2] *= 0.4;  // an ellipsoid: no symmetry to hide a wrong frame
+  Bodies<3> rigid(g, {s}, 0), deforming(g, {s}, 0);
+  const auto turned = [](double angle, Vec axis) {  // Rodrigues' rotation matrix, row-major
+    const double n = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    for (double& a : axis) a /= n;
+    const double c = std::cos(angle), si = std::sin(angle);
+    std::array<double, 9> r;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r[3 * i + j] = (i == j ? c : 0.0) + (1 - c) * axis[i] * axis[j];
+    r[1] -= si * axis[2], r[2] += si * axis[1], r[3] += si * axis[2], r[5] -= si * axis[0], r[6] -= si * axis[1], r[7] += si * axis[0];
+    return r;
+  };
+  for (const auto& [position, angle] : {std::pair{Vec{0.61, 0.55, 0.5}, 0.7}, std::pair{Vec{0.66, 0.52, 0.47}, -1.9}}) {
+    Placement p;
+    p.position = position;
+    p.rotation = turned(angle, {0.3, -0.5, 1.0});
+    std::vector<double> vertices, velocities(3 * s.vertices.size(), 0.0);
+    for (const Vec& r : s.vertices)
+      for (int a = 0; a < 3; ++a) vertices.push_back(p.position[a] + p.rotation[3 * a] * r[0] + p.rotation[3 * a + 1] * r[1] + p.rotation[3 * a + 2] * r[2]);
+    Placement q = p;
+    q.vertices = vertices.data(), q.vertex_velocities = velocities.data();
+    rigid.place(0, {p});
+    deforming.place(0, {q});
+    int partial = 0;
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(rigid.fractions()[d], deforming.fractions()[d]) << "component " << d << " at angle " << angle;
+      for (double chi : rigid.fractions()[d]) partial += chi > 0 && chi < 1;
+    }
+    EXPECT_GT(partial, 2000);  // the band was searched (about 3,000 faces)
+    EXPECT_EQ(rigid.mask(), deforming.mask());
+  }
+}
+
 // An open polyline (a fin as a sheet) is two cells thick however thin it was given.
 TEST(IbBody, ASheetIsAtLeastTwoCellsThick) {
   const Grid<2> g({64, 64}, 1.0 / 64);

@@ -79,37 +79,6 @@ TEST(Multigrid, NeumannAndThreeDimensions) {
   EXPECT_LT(max_error(g3, p3, e3), 1e-8);
 }
 
-// The loops split rows among threads (red-black smoothing, residual with its max, transfers):
-// the answer must not depend on the thread count, bit for bit, with and without a periodic wrap.
-template <int D>
-std::vector<double> solved_on(int threads, const Grid<D>& g, std::array<bool, D> periodic) {
-  Multigrid<D> mg(g, periodic);
-  auto [exact, b] = manufactured<D>(g, mg, [](const std::array<double, D>& x) {
-    double v = std::sin(x[0] + 0.3);
-    for (int d = 1; d < D; ++d) v *= std::cos((d + 1) * x[d]) + 0.1 * x[d];
-    return v;
-  });
-  std::vector<double> p(g.size, 0.0);
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
-  mg.solve(p, b, 1e-9, 3);
-  omp_set_num_threads(before);
-  return p;
-}
-
-TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
-  const Grid<2> g({256, 128}, M_PI / 64);
-  const Grid<3> g3({32, 32, 32}, M_PI / 16);
-  for (const bool wrap : {true, false}) {
-    const auto one = solved_on<2>(1, g, {false, wrap});
-    EXPECT_EQ(one, solved_on<2>(2, g, {false, wrap}));
-    EXPECT_EQ(one, solved_on<2>(3, g, {false, wrap}));
-    const auto one3 = solved_on<3>(1, g3, {true, false, wrap});
-    EXPECT_EQ(one3, solved_on<3>(2, g3, {true, false, wrap}));
-    EXPECT_EQ(one3, solved_on<3>(3, g3, {true, false, wrap}));
-  }
-}
-
 // The fractions chi_at(x, h) gives on each face (x from the grid's centre), one ghost layer.
 template <int D, class Chi>
 std::array<std::vector<double>, D> face_fractions(const Grid<D>& g, Chi chi_at) {
@@ -207,6 +176,48 @@ TEST(Multigrid, VariableCoefficientsAroundASolidDisc) {
 
 TEST(Multigrid, VariableCoefficientsAroundASolidSphere) {
   for (int n : {32, 64}) periodic_ball<3>(n);
+}
+
+// The loops split rows among threads (red-black smoothing, its planes' runs and the black
+// half-sweeps that wait for the neighbouring runs, residual with its max, transfers): the answer
+// must not depend on the thread count, bit for bit, with and without a periodic wrap on the last
+// axis, and with variable coefficients (the cells next to a solid take their own stencil plane
+// by plane).
+template <int D>
+std::vector<double> solved_on(int threads, const Grid<D>& g, std::array<bool, D> periodic, bool with_solid = false) {
+  Multigrid<D> mg(g, periodic);
+  auto [exact, b] = manufactured<D>(g, mg, [](const std::array<double, D>& x) {
+    double v = std::sin(x[0] + 0.3);
+    for (int d = 1; d < D; ++d) v *= std::cos((d + 1) * x[d]) + 0.1 * x[d];
+    return v;
+  });
+  const auto chi = face_fractions(g, [&](const std::array<double, D>& x, double) {
+    double r2 = 0;
+    for (double xe : x) r2 += xe * xe;
+    return std::clamp((0.25 * g.n[0] * g.h - std::sqrt(r2)) / (2 * g.h), 0.0, 1.0);
+  });
+  if (with_solid) mg.set_solid(&chi);
+  std::vector<double> p(g.size, 0.0);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  mg.solve(p, b, 1e-9, 3);
+  omp_set_num_threads(before);
+  return p;
+}
+
+TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
+  const Grid<2> g({256, 128}, M_PI / 64);
+  const Grid<3> g3({32, 32, 32}, M_PI / 16);
+  for (const bool with_solid : {false, true})
+    for (const bool wrap : {true, false}) {
+      const auto one = solved_on<2>(1, g, {false, wrap}, with_solid);
+      EXPECT_EQ(one, solved_on<2>(2, g, {false, wrap}, with_solid)) << with_solid << wrap;
+      EXPECT_EQ(one, solved_on<2>(3, g, {false, wrap}, with_solid)) << with_solid << wrap;
+      const auto one3 = solved_on<3>(1, g3, {true, false, wrap}, with_solid);
+      EXPECT_EQ(one3, solved_on<3>(2, g3, {true, false, wrap}, with_solid)) << with_solid << wrap;
+      EXPECT_EQ(one3, solved_on<3>(3, g3, {true, false, wrap}, with_solid)) << with_solid << wrap;
+      EXPECT_EQ(one3, solved_on<3>(5, g3, {true, false, wrap}, with_solid)) << with_solid << wrap;
+    }
 }
 
 // A thin ellipse as the backend rasterises it (0.08 m by 0.008 m, 5.3 cells thick, centred in a
