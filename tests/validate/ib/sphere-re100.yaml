@@ -11,7 +11,9 @@
 # In this domain (make validate, 2026-12-17): C_D 1.1989 at D / h = 10 (182 s on 2 threads, beside
 # other runs); 1.1296 at D / h = 20 (t = 12-15; its rows there 1.1291-1.1304, so inside the
 # interval by less than its own spread in that window; 39 min on 2 threads beside other runs),
-# extrapolated at first order from the two grids' t = 12-15 means (1.2006, 1.1296) 1.0587.
+# extrapolated at first order from the two grids' t = 12-15 means (1.2006, 1.1296) 1.0587. Rerun
+# after the fused multigrid sweep (the 3D smoother's rounding moved): D / h = 10 the same to 15
+# digits, D / h = 20 and the extrapolation to 5 (1.12963, 1.05867); 180 s and 21.4 min on 2 threads.
 # Measured before that (2026-12-17, 7.2 D wide), weighted projection (man fishkit-ib): C_D 1.2075 at
 # D / h = 10 (69 s on 2 threads); 1.1366 at D / h = 20 (t = 12-15, where D / h = 10 gives 1.2089),
 # extrapolated at first order 1.064. The plain projection (order 0, 7.2 D wide): C_D 1.2394 at D / h
