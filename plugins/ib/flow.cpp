@@ -15,13 +15,6 @@ std::array<bool, D> periodic_axes(const std::array<Boundary<D>, D>& b) {
   for (int d = 0; d < D; ++d) p[d] = b[d].periodic();
   return p;
 }
-
-template <int D>
-void axpy_all(std::vector<double>& y, double a, const std::vector<double>& x) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(y.size());
-#pragma omp parallel for schedule(static) if (n >= 16384)
-  for (std::ptrdiff_t k = 0; k < n; ++k) y[k] += a * x[k];
-}
 }  // namespace
 
 template <int D>
@@ -284,9 +277,16 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
   fill(u_);  // the velocity may have been set from outside; after each projection it is filled
   advance_outlets(dt);
   fill(u_);
-  for (int d = 0; d < D; ++d) u0_.u[d] = u_.u[d];
   rhs(u_, r_);
-  for (int d = 0; d < D; ++d) axpy_all<D>(u_.u[d], dt, r_.u[d]);
+  // The predictor u = u0 + dt r out of place: the step's start kept as u0 by a swap, not a copy.
+  for (int d = 0; d < D; ++d) {
+    std::swap(u0_.u[d], u_.u[d]);
+    double* x = u_.u[d].data();
+    const double *x0 = u0_.u[d].data(), *r = r_.u[d].data();
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(u_.u[d].size());
+#pragma omp parallel for schedule(static) if (n >= 16384)
+    for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = x0[k] + dt * r[k];
+  }
   if (forcing) forcing(u_, 0.5);
   solve_projection(u_, phi_predictor_);
   if (projected) projected(phi_predictor_, 0.5);
