@@ -14,10 +14,10 @@ target_compile_definitions(unit_tests PRIVATE
 add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_analytic fishkit_plugin_hydro fishkit_plugin_ib fishkit_plugin_abi_mismatch fishkit_plugin_probe fishkit_plugin_nan fishkit_plugin_optimum)
 # ctest runs two tests at once on two cores: one OpenMP thread each (the ib backend's loops).
 # Under the sanitizers the long physics runs stay out (each 20-35 s there; they run in the release
-# build): the coupling at five density ratios, the articulated swimmer at four, the weighted eel, the periodic-box
-# conservation run and the optimiser's constraint study. Their code paths run under the sanitizers
-# in the shorter tests beside them (IbCoupling.PlainExplicitCouplingDiverges..., IbBackend.*,
-# Optimise.FindsTheKnownOptimum...).
+# build): the coupling at five density ratios, the articulated swimmer at four, the weighted eel,
+# the periodic-box conservation run and the optimiser's constraint study. Their code paths run
+# under the sanitizers in the shorter tests beside them (IbCoupling.PlainExplicitCouplingDiverges...,
+# IbBackend.*, Optimise.FindsTheKnownOptimum...).
 set(unit_filter "*")
 if(FISHKIT_SANITIZE)
   set(unit_filter "-IbCoupling.StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensity:IbCoupling.AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity:IbCoupling.TheTreesAddedMassHoldsTheEelWithTheWeightedProjection:IbCoupling.ASwimmerInAPeriodicBoxKeepsTheTotalMomentum:Optimise.ConstraintsAreRespected")

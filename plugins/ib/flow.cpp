@@ -15,6 +15,18 @@ std::array<bool, D> periodic_axes(const std::array<Boundary<D>, D>& b) {
   for (int d = 0; d < D; ++d) p[d] = b[d].periodic();
   return p;
 }
+
+// u = f(u0, u, r) on every sample of every component (the ghosts too), in parallel.
+template <int D, class F>
+void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r, F f) {
+  for (int d = 0; d < D; ++d) {
+    double* x = u.u[d].data();
+    const double *x0 = u0.u[d].data(), *rd = r.u[d].data();
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(u.u[d].size());
+#pragma omp parallel for schedule(static) if (n >= 16384)
+    for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = f(x0[k], x[k], rd[k]);
+  }
+}
 }  // namespace
 
 template <int D>
@@ -279,26 +291,14 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
   fill(u_);
   rhs(u_, r_);
   // The predictor u = u0 + dt r out of place: the step's start kept as u0 by a swap, not a copy.
-  for (int d = 0; d < D; ++d) {
-    std::swap(u0_.u[d], u_.u[d]);
-    double* x = u_.u[d].data();
-    const double *x0 = u0_.u[d].data(), *r = r_.u[d].data();
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(u_.u[d].size());
-#pragma omp parallel for schedule(static) if (n >= 16384)
-    for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = x0[k] + dt * r[k];
-  }
+  for (int d = 0; d < D; ++d) std::swap(u0_.u[d], u_.u[d]);
+  combine_all(u_, u0_, r_, [dt](double x0, double, double r) { return x0 + dt * r; });
   if (forcing) forcing(u_, 0.5);
   solve_projection(u_, phi_predictor_);
   if (projected) projected(phi_predictor_, 0.5);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_predictor_[k] / dt; });
   rhs(u_, r_);
-  for (int d = 0; d < D; ++d) {
-    double* x = u_.u[d].data();
-    const double *x0 = u0_.u[d].data(), *r = r_.u[d].data();
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(u_.u[d].size());
-#pragma omp parallel for schedule(static) if (n >= 16384)
-    for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = 0.5 * (x0[k] + x[k] + dt * r[k]);
-  }
+  combine_all(u_, u0_, r_, [dt](double x0, double x, double r) { return 0.5 * (x0 + x + dt * r); });
   if (forcing) forcing(u_, 1.0);
   solve_projection(u_, phi_);
   if (projected) projected(phi_, 1.0);
