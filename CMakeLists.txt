@@ -15,6 +15,38 @@ option(FISHKIT_TESTS "Build the tests" ON)
 option(FISHKIT_BENCH "Build the benchmarks" ON)
 option(FISHKIT_NATIVE "Optimise for this machine's processor (-O3 -march=native); not portable" OFF)
 
+# The ib solver core's loops in 32-byte vectors (AVX2) where the build machine has them: the same
+# answers to the bit as the baseline x86-64 build (-mno-fma: every product is rounded before it is
+# added, as there), 10-20 % less time a step on the ib benchmarks (man fishkit-ib). auto: AVX2 if
+# this machine runs it (as GROMACS picks its SIMD); avx2: always (a build for another machine);
+# none: the baseline instruction set (a build to copy to a processor without AVX2). FISHKIT_NATIVE
+# supersedes it.
+set(FISHKIT_SIMD auto CACHE STRING "SIMD for the ib solver core: auto, avx2 or none")
+set_property(CACHE FISHKIT_SIMD PROPERTY STRINGS auto avx2 none)
+if(NOT FISHKIT_SIMD MATCHES "^(auto|avx2|none)$")
+  message(FATAL_ERROR "FISHKIT_SIMD is '${FISHKIT_SIMD}', expected auto, avx2 or none")
+endif()
+set(FISHKIT_IB_AVX2 OFF)
+if(NOT FISHKIT_NATIVE AND NOT FISHKIT_SIMD STREQUAL "none")
+  include(CheckCXXSourceRuns)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mavx2 FISHKIT_COMPILER_AVX2)
+  if(FISHKIT_COMPILER_AVX2)
+    set(CMAKE_REQUIRED_FLAGS -mavx2)
+    check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }" FISHKIT_HOST_AVX2)
+    unset(CMAKE_REQUIRED_FLAGS)
+  endif()
+  if(FISHKIT_SIMD STREQUAL "avx2")
+    if(NOT FISHKIT_COMPILER_AVX2)
+      message(FATAL_ERROR "FISHKIT_SIMD=avx2: the compiler does not take -mavx2 (not an x86-64 target?); use auto or none")
+    endif()
+    set(FISHKIT_IB_AVX2 ON)
+  elseif(FISHKIT_HOST_AVX2)
+    set(FISHKIT_IB_AVX2 ON)
+  endif()
+endif()
+message(STATUS "fishkit: the ib solver core with AVX2: ${FISHKIT_IB_AVX2} (FISHKIT_SIMD=${FISHKIT_SIMD})")
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FISHKIT_NATIVE)
   add_compile_options(-O3 -march=native)

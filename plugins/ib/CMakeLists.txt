@@ -12,3 +12,9 @@ target_link_libraries(fishkit_ib_core PUBLIC ZLIB::ZLIB)
 
 fishkit_add_plugin(NAME ib SCHEMA ${PROJECT_SOURCE_DIR}/schemas/backends/ib.schema.json SOURCES ib.cpp)
 target_link_libraries(fishkit_plugin_ib PRIVATE fishkit_ib_core)
+# AVX2 (the top-level FISHKIT_SIMD) for the core only; the plugin's own file, which checks that
+# the processor has it before any of the core runs, keeps the baseline instruction set.
+if(FISHKIT_IB_AVX2)
+  target_compile_options(fishkit_ib_core PRIVATE -mavx2 -mno-fma)
+  target_compile_definitions(fishkit_plugin_ib PRIVATE FISHKIT_IB_AVX2=1)
+endif()

@@ -393,6 +393,13 @@ int guarded(fish_backend* self, F&& f) {
 }
 
 fish_backend* create(const char* config_json, const fish_model_desc* model, char* error, size_t error_size) {
+#ifdef FISHKIT_IB_AVX2
+  if (!__builtin_cpu_supports("avx2")) {
+    std::snprintf(error, error_size, "%s",
+                  "this build of the ib backend uses AVX2, which this processor lacks: rebuild fishkit with cmake -DFISHKIT_SIMD=none");
+    return nullptr;
+  }
+#endif
   try {
     const auto config = nlohmann::json::parse(config_json);
     if (const int threads = config.value("threads", 0); threads > 0) omp_set_num_threads(threads);
