@@ -15,10 +15,121 @@ namespace {
 // 1.1, 6.2 at 1.15, 8.1 at 1.3; 3D: 9.6 at 1, 7.7 at 1.15, 7.1 at 1.25, 7.25 at 1.35).
 template <int D>
 constexpr double omega = D == 2 ? 1.15 : 1.25;
+
+// One colour's constant-coefficient update along a row in the split layout: the cells me[0 .. n),
+// their x neighbours side[i] (right) and side[i - 1] (left), the neighbours along the other axes
+// at me +- stride (up and down, the same half of the next rows). Its own function so that the
+// pointers can be __restrict: the loop then runs on whole vectors.
+template <int D>
+[[gnu::noinline]] void sweep_row(double* __restrict me, const double* __restrict side, const double* __restrict up1, const double* __restrict down1,
+                                 const double* __restrict up2, const double* __restrict down2, const double* __restrict b, int n, double h2) {
+  constexpr double w = omega<D>;
+  for (int i = 0; i < n; ++i) {
+    double sum = side[i] + side[i - 1];
+    sum += up1[i] + down1[i];
+    if constexpr (D == 3) sum += up2[i] + down2[i];
+    me[i] += w * ((sum - h2 * b[i]) * (1.0 / (2 * D)) - me[i]);
+  }
+}
+
+// The residual b - L p along one half of a row, the same neighbours as sweep_row.
+template <int D>
+[[gnu::noinline]] void residual_row(double* __restrict r, const double* __restrict me, const double* __restrict side, const double* __restrict up1,
+                                    const double* __restrict down1, const double* __restrict up2, const double* __restrict down2,
+                                    const double* __restrict b, int n, double inv_h2) {
+  for (int i = 0; i < n; ++i) {
+    double lap = -2 * D * me[i];
+    lap += side[i] + side[i - 1];
+    lap += up1[i] + down1[i];
+    if constexpr (D == 3) lap += up2[i] + down2[i];
+    r[i] = b[i] - lap * inv_h2;
+  }
+}
 }  // namespace
 
+// Each padded row: its even samples to the first half, its odd ones to the second.
 template <int D>
-Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : periodic_(periodic) {
+void Multigrid<D>::to_split(const Grid<D>& g, const double* in, double* out) {
+  const Split sp(g);
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(g.size / sp.row);
+  const std::size_t odd = sp.row / 2;
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+  for (std::ptrdiff_t row = 0; row < rows; ++row) {
+    const double* a = in + static_cast<std::size_t>(row) * sp.row;
+    double* z = out + static_cast<std::size_t>(row) * sp.row;
+    for (std::size_t i = 0; i < sp.half; ++i) z[i] = a[2 * i];
+    for (std::size_t i = 0; i < odd; ++i) z[sp.half + i] = a[2 * i + 1];
+  }
+}
+
+template <int D>
+void Multigrid<D>::to_usual(const Grid<D>& g, const double* in, double* out) {
+  const Split sp(g);
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(g.size / sp.row);
+  const std::size_t odd = sp.row / 2;
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+  for (std::ptrdiff_t row = 0; row < rows; ++row) {
+    const double* a = in + static_cast<std::size_t>(row) * sp.row;
+    double* z = out + static_cast<std::size_t>(row) * sp.row;
+    for (std::size_t i = 0; i < sp.half; ++i) z[2 * i] = a[i];
+    for (std::size_t i = 0; i < odd; ++i) z[2 * i + 1] = a[sp.half + i];
+  }
+}
+
+// f(k, s) along an interior row from its first cell (usual index start), in order: x = 2 i is the
+// even sample i + 1, x = 2 i + 1 the odd sample i + 1 (ghosts is even).
+template <int D, class Split, class F>
+inline void row_pairs(const Grid<D>& g, const Split& sp, std::size_t start, F&& f) {
+  const std::size_t base = start - Grid<D>::ghosts, n = static_cast<std::size_t>(g.n[0]);
+  for (std::size_t i = 0; 2 * i < n; ++i) {
+    f(start + 2 * i, base + 1 + i);
+    if (2 * i + 1 < n) f(start + 2 * i + 1, base + sp.half + 1 + i);
+  }
+}
+
+// parallel_cells' and parallel_reduce's loops (the same rows to the same threads, the same order),
+// each cell's split index found without a division.
+template <int D>
+template <class F>
+void Multigrid<D>::split_cells(const Grid<D>& g, F&& f) {
+  const Split sp(g);
+  const int rows = g.rows();
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+  for (int row = 0; row < rows; ++row) row_pairs(g, sp, g.row_start(row), f);
+}
+
+template <int D>
+template <class F, class Combine>
+double Multigrid<D>::split_reduce(const Grid<D>& g, double identity, Combine combine, F&& f) {
+  const Split sp(g);
+  const int slabs = g.n[D - 1], rows = D == 2 ? 1 : g.n[1];
+  std::vector<double> partial(static_cast<std::size_t>(slabs), identity);
+#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+  for (int m = 0; m < slabs; ++m) {
+    double acc = identity;
+    for (int j = 0; j < rows; ++j)
+      row_pairs(g, sp, g.row_start(D == 2 ? m : j + g.n[1] * m), [&](std::size_t k, std::size_t s) { acc = combine(acc, f(k, s)); });
+    partial[static_cast<std::size_t>(m)] = acc;
+  }
+  double total = identity;
+  for (const double p : partial) total = combine(total, p);
+  return total;
+}
+
+template <int D>
+template <class F>
+double Multigrid<D>::split_sum(const Grid<D>& g, F&& f) {
+  return split_reduce(g, 0.0, [](double a, double b) { return a + b; }, f);
+}
+
+template <int D>
+template <class F>
+double Multigrid<D>::split_max(const Grid<D>& g, F&& f) {
+  return split_reduce(g, -HUGE_VAL, [](double a, double b) { return a > b ? a : b; }, f);
+}
+
+template <int D>
+Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : periodic_(periodic), usual_shell_(shell(g)) {
   Grid<D> level = g;
   while (true) {
     auto [pairs, groups] = grouped_shell(level);
@@ -110,6 +221,28 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
     }
     l.update.resize(std::max(l.irregular[0].size(), l.irregular[1].size()));
   }
+  // The finest grid's open cells in the usual layout, for solve's mean of b.
+  {
+    const Level& top = levels_.front();
+    open_.assign(top.g.size, 0);
+    for_each_cell(top.g, [&](const Cell<D>&, std::size_t k) { open_[k] = top.diag[k] > 0; });
+    open_count_ = parallel_sum(top.g, [&](const Cell<D>&, std::size_t k) { return open_[k] ? 1.0 : 0.0; });
+  }
+  // Into the split layout (built in the usual one: the coarse faces from the fine ones).
+  std::vector<double> usual;
+  for (Level& l : levels_) {
+    const Split sp(l.g);
+    for (int d = 0; d < D; ++d) {
+      usual.swap(l.beta[d]);
+      l.beta[d].resize(usual.size());
+      to_split(l.g, usual.data(), l.beta[d].data());
+    }
+    usual.swap(l.diag);
+    l.diag.resize(usual.size());
+    to_split(l.g, usual.data(), l.diag.data());
+    for (auto& list : l.irregular)
+      for (std::size_t& k : list) k = sp(k);
+  }
 }
 
 // One ghost layer is enough for the operator and the prolongation. A ghost takes the sample
@@ -162,21 +295,22 @@ std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::siz
   for (std::size_t i = 1; i < starts.size(); ++i) starts[i] += starts[i - 1];
   std::vector<std::pair<std::size_t, std::size_t>> sorted(pairs.size());
   std::vector<std::size_t> next(starts.begin(), starts.end() - 1);
-  for (const auto& pair : pairs) sorted[next[group(pair.second)]++] = pair;
+  const Split sp(g);
+  for (const auto& pair : pairs) sorted[next[group(pair.second)]++] = {sp(pair.first), sp(pair.second)};
   return {std::move(sorted), std::move(starts)};
 }
 
 template <int D>
 void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
-  for (const Level& l : levels_)
-    if (l.g.size == g.size && l.g.n == g.n) {
-      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(l.shell.size());
-      const auto* pairs = l.shell.data();
-#pragma omp parallel for schedule(static) if (n >= 8192)
-      for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].first] = f[pairs[i].second];
-      return;
-    }
   for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
+}
+
+template <int D>
+void Multigrid<D>::refresh(const Level& l, std::vector<double>& f) const {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(l.shell.size());
+  const auto* pairs = l.shell.data();
+#pragma omp parallel for schedule(static) if (n >= 8192)
+  for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].first] = f[pairs[i].second];
 }
 
 // Red-black Gauss-Seidel: within a colour every update reads only the other colour, so the
@@ -191,7 +325,7 @@ template <int D>
 void Multigrid<D>::smooth(Level& l, int sweeps) const {
   const Grid<D>& g = l.g;
   const int planes = g.n[D - 1];
-  fill_ghosts(g, l.p);  // the interior may have changed since (the prolongation): every ghost once
+  refresh(l, l.p);  // the interior may have changed since (the prolongation): every ghost once
   for (int s = 0; s < sweeps; ++s) {
 #pragma omp parallel if (g.cells() >= 16384)
     {
@@ -223,7 +357,6 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
   const double h2 = g.h * g.h;
   double* p = l.p.data();
   const double* b = l.b.data();
-  const std::ptrdiff_t s0 = g.stride[0];
   constexpr double w = omega<D>;
   const std::size_t c = static_cast<std::size_t>(colour), plane = static_cast<std::size_t>(m);
   const std::size_t first = variable_ ? l.irregular_plane[c][plane] : 0, last = variable_ ? l.irregular_plane[c][plane + 1] : 0;
@@ -232,19 +365,22 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
     const double diag = l.diag[q];
     l.update[i] = diag > 0 ? p[q] + w * ((flux(l, p, q) - h2 * b[q]) / diag - p[q]) : 0.0;
   }
+  // The colour's cells of a row: x of parity x0, so X = x + ghosts too (ghosts is even): the
+  // half x0 of the split row from its second sample (X = 2 + x0), their x neighbours the other
+  // half's samples from the first (x0 = 0: X - 1 and X + 1 at i - 1 and i) or second (x0 = 1).
+  static_assert(Grid<D>::ghosts == 2);
+  const Split sp(g);
+  const std::ptrdiff_t s1 = g.stride[1], s2 = g.stride[D - 1];
   const int rows = D == 2 ? 1 : g.n[1];
   for (int j = 0; j < rows; ++j) {
-    Cell<D> cell;
-    cell[0] = ((D == 2 ? m : j + m) + colour) & 1;  // the row's first cell of this colour
+    const int x0 = ((D == 2 ? m : j + m) + colour) & 1;
+    Cell<D> cell{};
     if constexpr (D == 2) cell[1] = m;
     else cell[1] = j, cell[2] = m;
-    const std::size_t start = g.at(cell);
-    for (int i = cell[0]; i < g.n[0]; i += 2) {
-      const std::size_t q = start + static_cast<std::size_t>(i - cell[0]);
-      double sum = p[q + s0] + p[q - s0];
-      for (int d = 1; d < D; ++d) sum += p[q + g.stride[d]] + p[q - g.stride[d]];
-      p[q] += w * ((sum - h2 * b[q]) * (1.0 / (2 * D)) - p[q]);
-    }
+    const std::size_t base = g.at(cell) - Grid<D>::ghosts;
+    const std::size_t me = base + (x0 ? sp.half : 0) + 1, side = base + (x0 ? 0 : sp.half) + 1 + static_cast<std::size_t>(x0);
+    const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
+    sweep_row<D>(p + me, p + side, p + me + s1, p + me - s1, p + me + s2, p + me - s2, b + me, n, h2);
   }
   for (std::size_t i = first; i < last; ++i) p[l.irregular[c][i]] = l.update[i];
   const std::size_t group = 2 * plane + c;
@@ -254,9 +390,20 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
 // sum_faces beta x_n at cell k of level l (variable coefficients; x's ghosts filled), x the
 // level's p or the coarsest solve's search direction: the flux into the cell is this less diag x.
 template <int D>
+std::pair<std::size_t, std::size_t> Multigrid<D>::x_neighbours(const Level& l, std::size_t s) {
+  const Split sp(l.g);
+  const std::size_t at = s % sp.row, base = s - at;
+  // The even sample 2 i has its neighbours at the odd ones i - 1 and i; the odd 2 i + 1 at the even i and i + 1.
+  if (at < sp.half) return {base + sp.half + at - 1, base + sp.half + at};
+  return {base + at - sp.half, base + at - sp.half + 1};
+}
+
+template <int D>
 double Multigrid<D>::flux(const Level& l, const double* x, std::size_t k) const {
+  const auto [left, right] = x_neighbours(l, k);
   double sum = 0;
-  for (int d = 0; d < D; ++d) {
+  sum += l.beta[0][right] * x[right] + l.beta[0][k] * x[left];
+  for (int d = 1; d < D; ++d) {
     const std::size_t sd = static_cast<std::size_t>(l.g.stride[d]);
     sum += l.beta[d][k + sd] * x[k + sd] + l.beta[d][k] * x[k - sd];
   }
@@ -267,22 +414,21 @@ template <int D>
 double Multigrid<D>::compute_residual(Level& l, bool want_max, bool fill) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
-  if (fill) fill_ghosts(g, l.p);
+  if (fill) refresh(l, l.p);
   const double* p = l.p.data();
   const double* b = l.b.data();
   double* r = l.r.data();
-  std::array<std::ptrdiff_t, D> s;
-  for (int d = 0; d < D; ++d) s[d] = g.stride[d];
-  const int n0 = g.n[0], rows = g.rows();
-  // Row by row on raw pointers (a loop the compiler vectorises).
+  const Split sp(g);
+  const std::ptrdiff_t s1 = g.stride[1], s2 = g.stride[D - 1];
+  const int rows = g.rows();
+  // Row by row, each half of a split row as one loop (as in half_sweep).
 #pragma omp parallel for schedule(static) if (g.cells() >= 16384)
   for (int row = 0; row < rows; ++row) {
-    const std::size_t start = g.row_start(row);
-    for (int i = 0; i < n0; ++i) {
-      const std::size_t k = start + static_cast<std::size_t>(i);
-      double lap = -2 * D * p[k];
-      for (int d = 0; d < D; ++d) lap += p[k + s[d]] + p[k - s[d]];
-      r[k] = b[k] - lap * inv_h2;
+    const std::size_t base = g.row_start(row) - Grid<D>::ghosts;
+    for (int x0 = 0; x0 < 2; ++x0) {
+      const std::size_t me = base + (x0 ? sp.half : 0) + 1, side = base + (x0 ? 0 : sp.half) + 1 + static_cast<std::size_t>(x0);
+      const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
+      residual_row<D>(r + me, p + me, p + side, p + me + s1, p + me - s1, p + me + s2, p + me - s2, b + me, n, inv_h2);
     }
   }
   // Variable coefficients: the cells next to a solid again, with their own stencil.
@@ -301,12 +447,16 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max, bool fill) const 
   double largest = 0;
 #pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= 16384)
   for (int row = 0; row < rows; ++row) {
-    const std::size_t start = g.row_start(row);
+    const std::size_t base = g.row_start(row) - Grid<D>::ghosts;
     double m[4] = {0, 0, 0, 0};
-    int i = 0;
-    for (; i + 4 <= n0; i += 4)
-      for (int lane = 0; lane < 4; ++lane) m[lane] = std::max(m[lane], std::abs(r[start + static_cast<std::size_t>(i + lane)]));
-    for (; i < n0; ++i) m[0] = std::max(m[0], std::abs(r[start + static_cast<std::size_t>(i)]));
+    for (int x0 = 0; x0 < 2; ++x0) {
+      const double* half = r + base + (x0 ? sp.half : 0) + 1;
+      const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
+      int i = 0;
+      for (; i + 4 <= n; i += 4)
+        for (int lane = 0; lane < 4; ++lane) m[lane] = std::max(m[lane], std::abs(half[i + lane]));
+      for (; i < n; ++i) m[0] = std::max(m[0], std::abs(half[i]));
+    }
     largest = std::max({largest, m[0], m[1], m[2], m[3]});
   }
   return largest;
@@ -327,45 +477,51 @@ void Multigrid<D>::coarsest(Level& l) const {
   const double inv_h2 = 1 / (g.h * g.h);
   std::fill(l.p.begin(), l.p.end(), 0.0);
   std::vector<double> r(g.size, 0.0), d(g.size, 0.0), q(g.size, 0.0);
+  // The interior cells' split indices in the usual order (every sum below is taken in it).
+  std::vector<std::size_t> cells;
+  cells.reserve(g.cells());
+  const Split sp(g);
+  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { cells.push_back(sp(k)); });
   const auto open = [&](std::size_t k) { return !variable_ || open_cell(l, k); };
   double mean = 0, count = 0;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+  for (const std::size_t k : cells)
     if (open(k)) mean += l.b[k], count += 1;
-  });
   if (count > 0) mean /= count;
   double rr = 0;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+  for (const std::size_t k : cells) {
     r[k] = open(k) ? -(l.b[k] - mean) : 0.0, d[k] = r[k];
     rr += r[k] * r[k];
-  });
+  }
   const double stop = 1e-6 * rr;  // (1e-3)^2
   for (std::size_t it = 0; it < 4 * g.cells() && rr > stop && rr > 0; ++it) {
-    fill_ghosts(g, d);
+    refresh(l, d);
     double dq = 0;
-    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+    for (const std::size_t k : cells) {
       double lap = 0;
       if (variable_) {
         lap = flux(l, d.data(), k) - l.diag[k] * d[k];
       } else {
+        const auto [left, right] = x_neighbours(l, k);
         lap = -2 * D * d[k];
-        for (int e = 0; e < D; ++e) lap += d[k + g.stride[e]] + d[k - g.stride[e]];
+        lap += d[right] + d[left];
+        for (int e = 1; e < D; ++e) lap += d[k + g.stride[e]] + d[k - g.stride[e]];
       }
       q[k] = -lap * inv_h2;
       dq += d[k] * q[k];
-    });
+    }
     if (!(dq > 0)) break;
     const double alpha = rr / dq;
     double next = 0;
-    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+    for (const std::size_t k : cells) {
       l.p[k] += alpha * d[k];
       r[k] -= alpha * q[k];
       next += r[k] * r[k];
-    });
+    }
     const double beta = next / rr;
     rr = next;
-    for_each_cell(g, [&](const Cell<D>&, std::size_t k) { d[k] = r[k] + beta * d[k]; });
+    for (const std::size_t k : cells) d[k] = r[k] + beta * d[k];
   }
-  fill_ghosts(g, l.p);
+  refresh(l, l.p);
 }
 
 template <int D>
@@ -380,22 +536,32 @@ void Multigrid<D>::vcycle(std::size_t k) {
   Level& coarse = levels_[k + 1];
   std::fill(coarse.p.begin(), coarse.p.end(), 0.0);
   const double share = 1.0 / (1 << D);
-  // The children of a coarse cell: offsets from the first child's index.
-  std::array<std::ptrdiff_t, 1 << D> children;
-  for (int child = 0; child < (1 << D); ++child) {
-    children[child] = 0;
-    for (int d = 0; d < D; ++d) children[child] += ((child >> d) & 1) * fine.g.stride[d];
+  const Split fine_split(fine.g), coarse_split(coarse.g);
+  // Restriction, coarse row by coarse row. The children of coarse cell x: fine cells 2 x + (child
+  // & 1) of the fine rows (child >> 1) & 1 and (child >> 2) & 1 above the coarse row's doubled
+  // one; in the split layout each child kind is a contiguous run (x + 1 in its half), summed in
+  // the child order.
+  const int coarse_rows = coarse.g.rows();
+#pragma omp parallel for schedule(static) if (coarse.g.cells() >= 16384)
+  for (int row = 0; row < coarse_rows; ++row) {
+    Cell<D> c{};
+    c[0] = -Grid<D>::ghosts, c[1] = row % coarse.g.n[1];
+    if constexpr (D == 3) c[2] = row / coarse.g.n[1];
+    std::array<const double*, 1 << D> child;
+    for (int ch = 0; ch < (1 << D); ++ch) {
+      Cell<D> f = c;
+      for (int d = 1; d < D; ++d) f[d] = 2 * c[d] + ((ch >> d) & 1);
+      child[static_cast<std::size_t>(ch)] = fine.r.data() + fine.g.at(f) + ((ch & 1) ? fine_split.half : 0) + 1;
+    }
+    const std::size_t base = coarse.g.at(c);
+    for (int x = 0; x < coarse.g.n[0]; ++x) {
+      double sum = 0;
+      for (int ch = 0; ch < (1 << D); ++ch) sum += child[static_cast<std::size_t>(ch)][x];
+      coarse.b[coarse_split.at(static_cast<std::size_t>(x + Grid<D>::ghosts), base)] = sum * share;
+    }
   }
-  parallel_cells(coarse.g, [&](const Cell<D>& c, std::size_t kc) {
-    Cell<D> f;
-    for (int d = 0; d < D; ++d) f[d] = 2 * c[d];
-    const std::size_t first = fine.g.at(f);
-    double sum = 0;
-    for (int child = 0; child < (1 << D); ++child) sum += fine.r[first + children[child]];
-    coarse.b[kc] = sum * share;
-  });
   vcycle(k + 1);
-  fill_ghosts(coarse.g, coarse.p);
+  refresh(coarse, coarse.p);
   // Linear prolongation: weights 3/4 (the parent) and 1/4 (its neighbour towards the child) per
   // axis. Per fine row, the coarse rows around it are first combined across the other axes
   // (3/4 and 1/4 per axis) into one row, then spread along x, two fine cells per coarse cell:
@@ -405,22 +571,30 @@ void Multigrid<D>::vcycle(std::size_t k) {
   const int nc = coarse.g.n[0];
   const auto row = [&](int j, int k, std::vector<double>& line) {
     Cell<D> f{}, parent{};
+    f[0] = parent[0] = -Grid<D>::ghosts;
     f[1] = j, parent[1] = j >> 1;
     if constexpr (D == 3) f[2] = k, parent[2] = k >> 1;
-    const double* c0 = cp + coarse.g.at(parent) - 1;  // from the ghost at x = -1
+    const double* c0 = cp + coarse.g.at(parent);  // the parent's split row
     const std::ptrdiff_t sy = ((j & 1) ? 1 : -1) * coarse.g.stride[1];
+    const auto across = [&](const double* c) {
+      if constexpr (D == 2) {
+        return 0.75 * c[0] + 0.25 * c[sy];
+      } else {
+        const std::ptrdiff_t sz = ((k & 1) ? 1 : -1) * coarse.g.stride[2];
+        return 0.75 * (0.75 * c[0] + 0.25 * c[sy]) + 0.25 * (0.75 * c[sz] + 0.25 * c[sy + sz]);
+      }
+    };
+    // t[i] for coarse x = i - 1 (from the ghost at x = -1; X = i + 1): even i from the odd half
+    // (at i / 2), odd i from the even one (at (i + 1) / 2).
     double* t = line.data();
-    if constexpr (D == 2) {
-      for (int i = 0; i < nc + 2; ++i) t[i] = 0.75 * c0[i] + 0.25 * c0[i + sy];
-    } else {
-      const std::ptrdiff_t sz = ((k & 1) ? 1 : -1) * coarse.g.stride[2];
-      for (int i = 0; i < nc + 2; ++i)
-        t[i] = 0.75 * (0.75 * c0[i] + 0.25 * c0[i + sy]) + 0.25 * (0.75 * c0[i + sz] + 0.25 * c0[i + sy + sz]);
-    }
-    double* out = fp + fine.g.at(f);
+    for (int i = 0; i < nc + 2; i += 2) t[i] = across(c0 + coarse_split.half + i / 2);
+    for (int i = 1; i < nc + 2; i += 2) t[i] = across(c0 + (i + 1) / 2);
+    // Fine x = 2 i (X = 2 i + 2) is even sample i + 1, x = 2 i + 1 odd sample i + 1.
+    double* even = fp + fine.g.at(f) + 1;
+    double* odd = even + fine_split.half;
     for (int i = 0; i < nc; ++i) {
-      out[2 * i] += 0.75 * t[i + 1] + 0.25 * t[i];
-      out[2 * i + 1] += 0.75 * t[i + 1] + 0.25 * t[i + 2];
+      even[i] += 0.75 * t[i + 1] + 0.25 * t[i];
+      odd[i] += 0.75 * t[i + 1] + 0.25 * t[i + 2];
     }
   };
   if constexpr (D == 2) {
@@ -479,7 +653,7 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
     std::swap(top.r, nld_);
   };
   const auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
-    return parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return a[k] * b[k]; });
+    return split_sum(g, [&](std::size_t, std::size_t s) { return a[s] * b[s]; });
   };
   int cycles = 0;
   if (last_ > stop && cycles < max_cycles) {
@@ -492,17 +666,17 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
     apply();
     const double alpha = rz / -dot(d_, nld_);
     if (!(std::isfinite(alpha) && alpha > 0)) break;  // not a descent direction: stop where it is
-    parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
-      x_[k] += alpha * d_[k];
-      r_[k] += alpha * nld_[k];
+    split_cells(g, [&](std::size_t, std::size_t s) {
+      x_[s] += alpha * d_[s];
+      r_[s] += alpha * nld_[s];
     });
-    last_ = parallel_max(g, [&](const Cell<D>&, std::size_t k) { return std::abs(r_[k]); });
+    last_ = split_max(g, [&](std::size_t, std::size_t s) { return std::abs(r_[s]); });
     if (!(last_ > stop) || cycles >= max_cycles) break;
     precondition();
     ++cycles;
     const double beta = alpha * dot(nld_, z_) / rz;
     rz = dot(r_, z_);
-    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { d_[k] = z_[k] + beta * d_[k]; });
+    split_cells(g, [&](std::size_t, std::size_t s) { d_[s] = z_[s] + beta * d_[s]; });
   }
   std::swap(top.p, x_);
   // The recurrence's residual drifts from b - L x by rounding only; the true one is reported.
@@ -523,14 +697,28 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
   // cells with an open face: a cell wholly inside a body has no equation (its residual is held
   // at 0), and the divergence a deforming or articulated body's own velocity field has there
   // (links overlapping at a joint) must not enter the open cells' compatibility condition.
-  const auto open = [&](std::size_t k) { return !variable_ || open_cell(top, k); };
-  const double count = variable_ ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return open(k) ? 1.0 : 0.0; }) : cells;
-  const double mean = count > 0 ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return open(k) ? b[k] : 0.0; }) / count : 0.0;
-  const double scale = parallel_max(g, [&](const Cell<D>&, std::size_t k) {
-    top.b[k] = open(k) ? b[k] - mean : 0.0;
-    return std::abs(top.b[k]);
-  });
-  std::swap(top.p, p);  // the first guess in (and the answer out) without copies: same sizes
+  const double count = variable_ ? open_count_ : cells;
+  const double mean = count > 0 ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return !variable_ || open_[k] ? b[k] : 0.0; }) / count : 0.0;
+  // b less its mean into the level (split), and its largest magnitude: row by row, each half of
+  // the split row from every other sample of b's.
+  const Split sp(g);
+  const int rows = g.rows();
+  double scale = 0;
+#pragma omp parallel for schedule(static) reduction(max : scale) if (g.cells() >= 16384)
+  for (int row = 0; row < rows; ++row) {
+    const std::size_t start = g.row_start(row), base = start - Grid<D>::ghosts;
+    for (int x0 = 0; x0 < 2; ++x0) {
+      const double* from = b.data() + start + x0;
+      const std::size_t to = base + (x0 ? sp.half : 0) + 1;
+      const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
+      for (int i = 0; i < n; ++i) {
+        const std::size_t s = to + static_cast<std::size_t>(i);
+        top.b[s] = !variable_ || top.diag[s] > 0 ? from[2 * i] - mean : 0.0;
+        scale = std::max(scale, std::abs(top.b[s]));
+      }
+    }
+  }
+  to_split(g, p.data(), top.p.data());  // the first guess
   int cycles = 0;
   last_ = compute_residual(top);
   while (last_ > tolerance * scale && cycles < max_cycles) {
@@ -544,10 +732,12 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
       break;
     }
   }
-  const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return top.p[k]; }) / cells;
-  parallel_cells(g, [&](const Cell<D>&, std::size_t k) { top.p[k] -= pmean; });
-  fill_ghosts(g, top.p);
-  std::swap(top.p, p);
+  to_usual(g, top.p.data(), p.data());
+  const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
+  parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= pmean; });
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(usual_shell_.size());
+#pragma omp parallel for schedule(static) if (n >= 8192)
+  for (std::ptrdiff_t i = 0; i < n; ++i) p[usual_shell_[static_cast<std::size_t>(i)].first] = p[usual_shell_[static_cast<std::size_t>(i)].second];
   return cycles;
 }
 

@@ -6,6 +6,13 @@
 // is singular, b's mean is removed and p's mean kept at zero. Coarsening stops when an axis cannot
 // be halved; the coarsest grid is solved by conjugate gradients. With variable coefficients the
 // V-cycles precondition conjugate gradients (krylov).
+//
+// Inside, every level's fields are stored with each padded row along x split by the parity of
+// its index X = x + ghosts: the even samples first, then the odd ones (Split). A colour's cells
+// of a row are then contiguous, and so are their x neighbours (the other half), so the smoother's
+// loops run on whole vectors instead of every other sample. solve takes and returns the usual
+// layout; the arithmetic per cell is the same, and every sum is taken in the usual order, so the
+// answer is the same bits as with the usual layout.
 #pragma once
 
 #include <array>
@@ -26,6 +33,7 @@ class Multigrid {
   int solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles);
 
 
+  // Fills the first ghost layer of f (the usual layout) by the boundary rule.
   void fill_ghosts(const Grid<D>& g, std::vector<double>& f) const;
   // Variable coefficients: div(beta grad p) = b with beta = 1 - chi per face (chi: a solid
   // fraction per face, the finest grid's layout), coarse faces the mean of their fine faces;
@@ -34,6 +42,13 @@ class Multigrid {
   double last_residual() const { return last_; }
 
  private:
+  // The split layout of a grid's samples: the flat index of the usual layout's sample k.
+  struct Split {
+    std::size_t row, half;  // samples a padded row (stride[1]); even samples in it, (row + 1) / 2
+    explicit Split(const Grid<D>& g) : row(static_cast<std::size_t>(g.stride[1])), half((row + 1) / 2) {}
+    std::size_t at(std::size_t x_index, std::size_t row_start) const { return row_start + ((x_index & 1) ? half + (x_index >> 1) : (x_index >> 1)); }
+    std::size_t operator()(std::size_t k) const { return at(k % row, k - k % row); }
+  };
   struct Level {
     Grid<D> g;
     std::vector<double> p, b, r;
@@ -50,7 +65,24 @@ class Multigrid {
     std::array<std::vector<std::size_t>, 2> irregular_plane;  // plane m: [m] .. [m + 1] of irregular
     std::vector<double> update;
   };
-  // The shell of grid g grouped as Level::shell is, and the groups' offsets.
+  // f (a level's size) from the usual layout into the split one, and back.
+  static void to_split(const Grid<D>& g, const double* in, double* out);
+  static void to_usual(const Grid<D>& g, const double* in, double* out);
+  // f(k, s) for every interior cell, k its index in the usual layout and s in the split one; and
+  // a reduction in parallel_reduce's order (so the same bits).
+  template <class F>
+  static void split_cells(const Grid<D>& g, F&& f);
+  template <class F, class Combine>
+  static double split_reduce(const Grid<D>& g, double identity, Combine combine, F&& f);
+  template <class F>
+  static double split_sum(const Grid<D>& g, F&& f);
+  template <class F>
+  static double split_max(const Grid<D>& g, F&& f);
+  // The first ghost layer of a level's field (split layout).
+  void refresh(const Level& l, std::vector<double>& f) const;
+  // The x neighbours (left, right) of the cell at split index s of level l.
+  static std::pair<std::size_t, std::size_t> x_neighbours(const Level& l, std::size_t s);
+  // The shell of grid g grouped as Level::shell is (split indices), and the groups' offsets.
   std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::size_t>> grouped_shell(const Grid<D>& g) const;
   // One colour's half-sweep on one plane of level l, then the ghosts its cells are sources of.
   void half_sweep(Level& l, int plane, int colour) const;
@@ -66,6 +98,9 @@ class Multigrid {
   int krylov(double stop, int max_cycles);
 
   std::array<bool, D> periodic_;
+  std::vector<std::pair<std::size_t, std::size_t>> usual_shell_;  // the finest grid's, the usual layout
+  std::vector<char> open_;                                         // its open cells (usual layout)
+  double open_count_ = 0;
   std::vector<Level> levels_;
   double last_ = 0;
   bool variable_ = false;
