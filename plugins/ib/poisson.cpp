@@ -387,17 +387,18 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
   for (std::size_t i = l.shell_group[group]; i < l.shell_group[group + 1]; ++i) p[l.shell[i].first] = p[l.shell[i].second];
 }
 
-// sum_faces beta x_n at cell k of level l (variable coefficients; x's ghosts filled), x the
-// level's p or the coarsest solve's search direction: the flux into the cell is this less diag x.
+// The even sample X = 2 i of a split row has its x neighbours at the odd samples i - 1 and i;
+// the odd X = 2 i + 1 at the even i and i + 1.
 template <int D>
 std::pair<std::size_t, std::size_t> Multigrid<D>::x_neighbours(const Level& l, std::size_t s) {
   const Split sp(l.g);
   const std::size_t at = s % sp.row, base = s - at;
-  // The even sample 2 i has its neighbours at the odd ones i - 1 and i; the odd 2 i + 1 at the even i and i + 1.
   if (at < sp.half) return {base + sp.half + at - 1, base + sp.half + at};
   return {base + at - sp.half, base + at - sp.half + 1};
 }
 
+// sum_faces beta x_n at cell k of level l (variable coefficients; x's ghosts filled), x the
+// level's p or the coarsest solve's search direction: the flux into the cell is this less diag x.
 template <int D>
 double Multigrid<D>::flux(const Level& l, const double* x, std::size_t k) const {
   const auto [left, right] = x_neighbours(l, k);
