@@ -76,44 +76,26 @@ void Multigrid<D>::to_usual(const Grid<D>& g, const double* in, double* out) {
   }
 }
 
-// f(k, s) along an interior row from its first cell (usual index start), in order: x = 2 i is the
-// even sample i + 1, x = 2 i + 1 the odd sample i + 1 (ghosts is even).
-template <int D, class Split, class F>
-inline void row_pairs(const Grid<D>& g, const Split& sp, std::size_t start, F&& f) {
-  const std::size_t base = start - Grid<D>::ghosts, n = static_cast<std::size_t>(g.n[0]);
-  for (std::size_t i = 0; 2 * i < n; ++i) {
-    f(start + 2 * i, base + 1 + i);
-    if (2 * i + 1 < n) f(start + 2 * i + 1, base + sp.half + 1 + i);
-  }
-}
-
-// parallel_cells' and parallel_reduce's loops (the same rows to the same threads, the same order),
-// each cell's split index found without a division.
+// parallel_cells and parallel_reduce (the same rows to the same threads, the same order), each
+// cell's split index found from its x without a division.
 template <int D>
 template <class F>
 void Multigrid<D>::split_cells(const Grid<D>& g, F&& f) {
   const Split sp(g);
-  const int rows = g.rows();
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
-  for (int row = 0; row < rows; ++row) row_pairs(g, sp, g.row_start(row), f);
+  parallel_cells(g, [&](const Cell<D>& c, std::size_t k) {
+    const std::size_t x = static_cast<std::size_t>(c[0] + Grid<D>::ghosts);
+    f(k, sp.at(x, k - x));
+  });
 }
 
 template <int D>
 template <class F, class Combine>
 double Multigrid<D>::split_reduce(const Grid<D>& g, double identity, Combine combine, F&& f) {
   const Split sp(g);
-  const int slabs = g.n[D - 1], rows = D == 2 ? 1 : g.n[1];
-  std::vector<double> partial(static_cast<std::size_t>(slabs), identity);
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
-  for (int m = 0; m < slabs; ++m) {
-    double acc = identity;
-    for (int j = 0; j < rows; ++j)
-      row_pairs(g, sp, g.row_start(D == 2 ? m : j + g.n[1] * m), [&](std::size_t k, std::size_t s) { acc = combine(acc, f(k, s)); });
-    partial[static_cast<std::size_t>(m)] = acc;
-  }
-  double total = identity;
-  for (const double p : partial) total = combine(total, p);
-  return total;
+  return parallel_reduce(g, identity, combine, [&](const Cell<D>& c, std::size_t k) {
+    const std::size_t x = static_cast<std::size_t>(c[0] + Grid<D>::ghosts);
+    return f(k, sp.at(x, k - x));
+  });
 }
 
 template <int D>
