@@ -47,32 +47,22 @@ template <int D>
 }
 }  // namespace
 
-// Each padded row: its even samples to the first half, its odd ones to the second.
+// Each padded row into the split layout (its even samples to the first half, its odd ones to the
+// second: split) or back (!split): sample i of a half is sample 2 i (even) or 2 i + 1 (odd) of
+// the usual row.
 template <int D>
-void Multigrid<D>::to_split(const Grid<D>& g, const double* in, double* out) {
+template <bool split>
+void Multigrid<D>::reorder(const Grid<D>& g, const double* in, double* out) {
   const Split sp(g);
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(g.size / sp.row);
-  const std::size_t odd = sp.row / 2;
+  constexpr std::size_t to = split ? 1 : 2, from = split ? 2 : 1;  // the strides written and read
+  const std::size_t odd_to = split ? sp.half : 1, odd_from = split ? 1 : sp.half, odd = sp.row / 2;
 #pragma omp parallel for schedule(static) if (g.cells() >= 16384)
   for (std::ptrdiff_t row = 0; row < rows; ++row) {
     const double* a = in + static_cast<std::size_t>(row) * sp.row;
     double* z = out + static_cast<std::size_t>(row) * sp.row;
-    for (std::size_t i = 0; i < sp.half; ++i) z[i] = a[2 * i];
-    for (std::size_t i = 0; i < odd; ++i) z[sp.half + i] = a[2 * i + 1];
-  }
-}
-
-template <int D>
-void Multigrid<D>::to_usual(const Grid<D>& g, const double* in, double* out) {
-  const Split sp(g);
-  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(g.size / sp.row);
-  const std::size_t odd = sp.row / 2;
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
-  for (std::ptrdiff_t row = 0; row < rows; ++row) {
-    const double* a = in + static_cast<std::size_t>(row) * sp.row;
-    double* z = out + static_cast<std::size_t>(row) * sp.row;
-    for (std::size_t i = 0; i < sp.half; ++i) z[2 * i] = a[i];
-    for (std::size_t i = 0; i < odd; ++i) z[2 * i + 1] = a[sp.half + i];
+    for (std::size_t i = 0; i < sp.half; ++i) z[to * i] = a[from * i];
+    for (std::size_t i = 0; i < odd; ++i) z[odd_to + to * i] = a[odd_from + from * i];
   }
 }
 
@@ -217,11 +207,11 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
     for (int d = 0; d < D; ++d) {
       usual.swap(l.beta[d]);
       l.beta[d].resize(usual.size());
-      to_split(l.g, usual.data(), l.beta[d].data());
+      reorder<true>(l.g, usual.data(), l.beta[d].data());
     }
     usual.swap(l.diag);
     l.diag.resize(usual.size());
-    to_split(l.g, usual.data(), l.diag.data());
+    reorder<true>(l.g, usual.data(), l.diag.data());
     for (auto& list : l.irregular)
       for (std::size_t& k : list) k = sp(k);
   }
@@ -701,7 +691,7 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
       }
     }
   }
-  to_split(g, p.data(), top.p.data());  // the first guess
+  reorder<true>(g, p.data(), top.p.data());  // the first guess
   int cycles = 0;
   last_ = compute_residual(top);
   while (last_ > tolerance * scale && cycles < max_cycles) {
@@ -715,7 +705,7 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
       break;
     }
   }
-  to_usual(g, top.p.data(), p.data());
+  reorder<false>(g, top.p.data(), p.data());
   const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= pmean; });
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(usual_shell_.size());

@@ -65,9 +65,9 @@ class Multigrid {
     std::array<std::vector<std::size_t>, 2> irregular_plane;  // plane m: [m] .. [m + 1] of irregular
     std::vector<double> update;
   };
-  // f (a level's size) from the usual layout into the split one, and back.
-  static void to_split(const Grid<D>& g, const double* in, double* out);
-  static void to_usual(const Grid<D>& g, const double* in, double* out);
+  // A field of grid g from the usual layout into the split one (split), or back.
+  template <bool split>
+  static void reorder(const Grid<D>& g, const double* in, double* out);
   // f(k, s) for every interior cell, k its index in the usual layout and s in the split one; and
   // a reduction in parallel_reduce's order (so the same bits).
   template <class F>
