@@ -5,6 +5,8 @@
 #include <map>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "nearest.hpp"
 
 namespace fish::ib {
@@ -248,15 +250,20 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     });
   }
   // Inside by ray parity along x: the crossings of each line of cell centres (fixed y, z) with
-  // the surface, the line nudged off the mesh's vertices by a fraction of a cell.
+  // the surface, the line nudged off the mesh's vertices by a fraction of a cell. The elements
+  // are shared among the threads, each with its own lists; a line's lists are joined and sorted,
+  // so the order they were found in does not matter.
   std::vector<char> inside(count, 0);
   if (!open) {
     std::size_t lines = 1;
     for (int d = 1; d < D; ++d) lines *= static_cast<std::size_t>(box.n[d]);
-    std::vector<std::vector<double>> crossings(lines);
+    const std::ptrdiff_t elements = static_cast<std::ptrdiff_t>(shape.elements.size());
+    const int threads = elements >= 1024 ? omp_get_max_threads() : 1;
+    std::vector<std::vector<std::vector<double>>> found(static_cast<std::size_t>(threads), std::vector<std::vector<double>>(lines));
     const double nudge[2] = {1.2345678e-7 * h, 2.3456789e-7 * h};
     const auto line_coordinate = [&](int d, int m) { return g.origin[d] + (m + 0.5) * h + nudge[d - 1]; };
-    for (const auto& e : shape.elements) {
+    // The crossings of element e with the lines, into one thread's lists.
+    const auto cross = [&](const std::array<std::int64_t, 3>& e, std::vector<std::vector<double>>& crossings) {
       if constexpr (D == 2) {
         const Vec &p0 = x[e[0]], &p1 = x[e[1]];
         const int j0 = std::max(box.lo[1], static_cast<int>(std::floor((std::min(p0[1], p1[1]) - g.origin[1]) / h - 0.5)));
@@ -286,9 +293,17 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
             crossings[static_cast<std::size_t>(j - box.lo[1]) + static_cast<std::size_t>(k - box.lo[2]) * static_cast<std::size_t>(box.n[1])].push_back(xc);
           }
       }
+    };
+#pragma omp parallel num_threads(threads)
+    {
+      auto& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t t = 0; t < elements; ++t) cross(shape.elements[static_cast<std::size_t>(t)], mine);
     }
+#pragma omp parallel for schedule(dynamic, 16) if (threads > 1 && lines >= 64)
     for (std::size_t l = 0; l < lines; ++l) {
-      auto& cr = crossings[l];
+      auto& cr = found[0][l];
+      for (std::size_t t = 1; t < found.size(); ++t) cr.insert(cr.end(), found[t][l].begin(), found[t][l].end());
       if (cr.empty()) continue;
       std::sort(cr.begin(), cr.end());
       std::size_t next = 0;

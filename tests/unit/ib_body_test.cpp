@@ -138,8 +138,9 @@ TEST(IbBody, ASphereOccupiesItsVolume) {
 }
 
 // The rasteriser finds each cell's nearest element in a bounding-box tree and splits the box
-// among threads: its body mask must be the smoothed fraction of the true nearest distance (here by
-// brute force over every triangle, the sign from the sphere) in every cell of the band where
+// among threads, and the inside test's elements too (2,208 triangles here, over the 1,024 from
+// which it does): its body mask must be the smoothed fraction of the true nearest distance (here
+// by brute force over every triangle, the sign from the sphere) in every cell of the band where
 // that distance matters, to rounding (1e-12), and bit for bit the same on 1 and 2 threads.
 TEST(IbBody, TheDistancesAreTheNearestOnAnyThreadCount) {
   const Grid<3> g({32, 32, 32}, 1.0 / 32);
