@@ -274,7 +274,14 @@ std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::siz
 
 template <int D>
 void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
-  for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
+  if (g.size != levels_.front().g.size || g.n != levels_.front().g.n) {
+    for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
+    return;
+  }
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(usual_shell_.size());
+  const auto* pairs = usual_shell_.data();
+#pragma omp parallel for schedule(static) if (n >= 8192)
+  for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].first] = f[pairs[i].second];
 }
 
 template <int D>
@@ -686,7 +693,7 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
       const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
       for (int i = 0; i < n; ++i) {
         const std::size_t s = to + static_cast<std::size_t>(i);
-        top.b[s] = !variable_ || top.diag[s] > 0 ? from[2 * i] - mean : 0.0;
+        top.b[s] = !variable_ || open_cell(top, s) ? from[2 * i] - mean : 0.0;
         scale = std::max(scale, std::abs(top.b[s]));
       }
     }
@@ -708,9 +715,7 @@ int Multigrid<D>::solve(std::vector<double>& p, const std::vector<double>& b, do
   reorder<false>(g, top.p.data(), p.data());
   const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= pmean; });
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(usual_shell_.size());
-#pragma omp parallel for schedule(static) if (n >= 8192)
-  for (std::ptrdiff_t i = 0; i < n; ++i) p[usual_shell_[static_cast<std::size_t>(i)].first] = p[usual_shell_[static_cast<std::size_t>(i)].second];
+  fill_ghosts(g, p);
   return cycles;
 }
 

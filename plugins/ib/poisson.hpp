@@ -33,7 +33,8 @@ class Multigrid {
   int solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles);
 
 
-  // Fills the first ghost layer of f (the usual layout) by the boundary rule.
+  // Fills the first ghost layer of f (the usual layout) by the boundary rule (for the finest
+  // grid from the pairs listed once).
   void fill_ghosts(const Grid<D>& g, std::vector<double>& f) const;
   // Variable coefficients: div(beta grad p) = b with beta = 1 - chi per face (chi: a solid
   // fraction per face, the finest grid's layout), coarse faces the mean of their fine faces;
