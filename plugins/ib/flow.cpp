@@ -32,7 +32,7 @@ void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r,
 template <int D>
 Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance)
     : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), phi_(g),
-      phi_predictor_(g), div_(g), poisson_(g, periodic_axes<D>(boundaries)) {
+      phi_predictor_(g), div_(g), p_before_(g), phi_before_(g), phi_predictor_before_(g), poisson_(g, periodic_axes<D>(boundaries)) {
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
@@ -243,7 +243,7 @@ void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
 }
 
 template <int D>
-void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
+void Flow<D>::solve_projection(Staggered<D>& u, const Scalar<D>& guess, Scalar<D>& potential) {
   fill(u);
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h;
@@ -252,7 +252,7 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
-  cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, 100);
+  cycles_ += poisson_.solve(guess.v, potential.v, div_.v, tolerance_, 100);
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();
     const double* phi = potential.v.data();
@@ -269,7 +269,7 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
 
 template <int D>
 void Flow<D>::project(Staggered<D>& u, double dt) {
-  solve_projection(u, phi_);
+  solve_projection(u, phi_, phi_);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_[k] / dt; });
 }
 
@@ -286,6 +286,13 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
       }
     outlets_set_ = true;
   }
+  // What rewind() restores: the outlets' state before it advances, the start velocity (kept as
+  // u0 below) and the previous pressure and potentials (swapped aside: the step writes its own
+  // over the buffers of the step before, every sample of them).
+  for (int a = 0; a < D; ++a)
+    for (int side = 0; side < 2; ++side) outlets_before_[a][side] = value_[a][side][a];
+  std::swap(p_.v, p_before_.v), std::swap(phi_.v, phi_before_.v), std::swap(phi_predictor_.v, phi_predictor_before_.v);
+  rewindable_ = true;
   fill(u_);  // the velocity may have been set from outside; after each projection it is filled
   advance_outlets(dt);
   fill(u_);
@@ -294,15 +301,28 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
   for (int d = 0; d < D; ++d) std::swap(u0_.u[d], u_.u[d]);
   combine_all(u_, u0_, r_, [dt](double x0, double, double r) { return x0 + dt * r; });
   if (forcing) forcing(u_, 0.5);
-  solve_projection(u_, phi_predictor_);
+  solve_projection(u_, phi_predictor_before_, phi_predictor_);
   if (projected) projected(phi_predictor_, 0.5);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_predictor_[k] / dt; });
   rhs(u_, r_);
   combine_all(u_, u0_, r_, [dt](double x0, double x, double r) { return 0.5 * (x0 + x + dt * r); });
   if (forcing) forcing(u_, 1.0);
-  solve_projection(u_, phi_);
+  solve_projection(u_, phi_before_, phi_);
   if (projected) projected(phi_, 1.0);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_[k] / dt; });
+}
+
+template <int D>
+void Flow<D>::rewind() {
+  if (!rewindable_) throw std::logic_error("Flow::rewind: no step to take back (none since the last rewind or set_state)");
+  for (int d = 0; d < D; ++d) std::swap(u_.u[d], u0_.u[d]);
+  std::swap(p_.v, p_before_.v), std::swap(phi_.v, phi_before_.v), std::swap(phi_predictor_.v, phi_predictor_before_.v);
+  for (int a = 0; a < D; ++a)
+    for (int side = 0; side < 2; ++side) value_[a][side][a] = outlets_before_[a][side];
+  // u0 differs from the start only where the outlets' advance reached (the outlet faces and the
+  // ghosts): filled again from the restored state, every sample is the start's.
+  fill(u_);
+  rewindable_ = false;
 }
 
 template <int D>
@@ -330,26 +350,42 @@ double Flow<D>::max_divergence() const {
 template <int D>
 std::vector<double> Flow<D>::state() const {
   std::vector<double> s;
-  save_state(s);
+  s.reserve(state_size());
+  write_state([&](const double* part, std::size_t n) { s.insert(s.end(), part, part + n); });
   return s;
 }
 
 template <int D>
-void Flow<D>::save_state(std::vector<double>& s) const {
-  s.clear();
-  for (int d = 0; d < D; ++d) s.insert(s.end(), u_.u[d].begin(), u_.u[d].end());
-  s.insert(s.end(), p_.v.begin(), p_.v.end());
-  s.insert(s.end(), phi_.v.begin(), phi_.v.end());
-  s.insert(s.end(), phi_predictor_.v.begin(), phi_predictor_.v.end());
+void Flow<D>::write_state(const std::function<void(const double*, std::size_t)>& out) const {
+  for (int d = 0; d < D; ++d) out(u_.u[d].data(), u_.u[d].size());
+  for (const Scalar<D>* f : {&p_, &phi_, &phi_predictor_}) out(f->v.data(), f->v.size());
   for (int a = 0; a < D; ++a)
-    for (int side = 0; side < 2; ++side) s.insert(s.end(), value_[a][side][a].begin(), value_[a][side][a].end());
-  s.push_back(frame_velocity_);
+    for (int side = 0; side < 2; ++side) {
+      const End<D>& e = side == 0 ? boundaries_[a].low : boundaries_[a].high;
+      if (outlets_set_ || e.type != Side::outlet) {
+        out(value_[a][side][a].data(), value_[a][side][a].size());
+        continue;
+      }
+      // Before the first step an outlet's state is still the field's (what step() takes then):
+      // set_state marks it taken, so a run restored from here steps as the first one does.
+      const std::ptrdiff_t offset = (side == 0 ? 0 : grid_.n[a]) * grid_.stride[a];
+      std::vector<double> faces(slab_[a].size());
+      for (std::size_t i = 0; i < faces.size(); ++i) faces[i] = u_.u[a][slab_[a][i] + offset];
+      out(faces.data(), faces.size());
+    }
+  out(&frame_velocity_, 1);
+}
+
+template <int D>
+std::size_t Flow<D>::state_size() const {
+  std::size_t n = (D + 3) * grid_.size + 1;
+  for (int a = 0; a < D; ++a) n += 2 * value_[a][0][a].size();
+  return n;
 }
 
 template <int D>
 void Flow<D>::set_state(const std::vector<double>& s) {
-  std::size_t expected = (D + 3) * grid_.size + 1;
-  for (int a = 0; a < D; ++a) expected += 2 * value_[a][0][a].size();
+  const std::size_t expected = state_size();
   if (s.size() != expected) throw std::invalid_argument("the flow state has " + std::to_string(s.size()) + " numbers, this grid needs " + std::to_string(expected));
   auto it = s.begin();
   const auto take = [&](std::vector<double>& v) {
@@ -364,6 +400,7 @@ void Flow<D>::set_state(const std::vector<double>& s) {
     for (int side = 0; side < 2; ++side) take(value_[a][side][a]);
   frame_velocity_ = *it;
   outlets_set_ = true;
+  rewindable_ = false;
 }
 
 template class Flow<2>;

@@ -60,8 +60,16 @@ class Flow {
   // The whole state a restart needs (velocity, pressure, the two projections' last potentials as
   // their next first guesses, the outlets' normal velocities), flat, and back.
   std::vector<double> state() const;
-  void save_state(std::vector<double>& s) const;  // the same into s, reusing its storage
+  // The same handed over part by part (a checkpoint writes them without a copy of the whole).
+  void write_state(const std::function<void(const double* part, std::size_t n)>& out) const;
   void set_state(const std::vector<double>& s);
+  std::size_t state_size() const;  // the numbers in state()
+  // Back to the state before the last step(), so that the step may be taken again (implicit
+  // coupling's next sub-iteration): nothing is copied for it. A step keeps its start velocity as
+  // u0 (a swap), writes its potentials and pressure into the previous step's buffers (swapped in
+  // at its start), and saves the outlets' state (a slab) before advancing it; rewind swaps back.
+  // Once per step: a second rewind, or one before any step, throws std::logic_error.
+  void rewind();
 
   // Called after each stage's explicit update and before its projection with that stage's
   // weight in the step's momentum (1/2 for the predictor, 1 for the corrector, see step()).
@@ -94,9 +102,10 @@ class Flow {
 
  private:
   void advance_outlets(double dt);
-  // u -= grad phi; phi holds the first guess (the same projection's potential a step ago: the
-  // predictor's and the corrector's differ by about a factor 2, so each keeps its own).
-  void solve_projection(Staggered<D>& u, Scalar<D>& phi);
+  // u -= grad phi; guess: the first guess (the same projection's potential a step ago: the
+  // predictor's and the corrector's differ by about a factor 2, so each keeps its own); phi may
+  // be the guess itself.
+  void solve_projection(Staggered<D>& u, const Scalar<D>& guess, Scalar<D>& phi);
 
   Grid<D> grid_;
   double nu_, tolerance_;
@@ -109,9 +118,14 @@ class Flow {
   std::array<std::array<std::array<std::vector<double>, D>, 2>, D> value_;
   double frame_velocity_ = 0;
   bool outlets_set_ = false;  // the outlets' state is taken from the field at the first step
+  bool rewindable_ = false;   // a step was taken since the last rewind or set_state
   int cycles_ = 0;
   Staggered<D> u_, u0_, r_;
   Scalar<D> p_, phi_, phi_predictor_, div_;
+  // The previous step's pressure and potentials (the current step's first guesses), and the
+  // outlets' state at the start of the last step: what rewind() restores.
+  Scalar<D> p_before_, phi_before_, phi_predictor_before_;
+  std::array<std::array<std::vector<double>, 2>, D> outlets_before_;
   Multigrid<D> poisson_;
   const std::array<std::vector<double>, D>* solid_ = nullptr;
 };

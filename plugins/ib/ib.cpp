@@ -1,6 +1,7 @@
 // The ib backend: the Navier-Stokes core (flow.hpp) with the bodies immersed (body.hpp), behind
-// the backend table. One instance holds a 2D or a 3D solver (Instance<D>); the driver's trial
-// steps restart from the accepted state, so implicit coupling may call solve again.
+// the backend table. One instance holds a 2D or a 3D solver (Instance<D>); a trial step repeated
+// (implicit coupling calls solve again) first rewinds the flow to the accepted state (Flow::rewind,
+// no copy: accept only leaves the trial in place).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -157,7 +158,6 @@ class Instance final : public Solver {
     if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
     weighted_ = projection == "weighted";
     previous_.resize(bodies_->size());
-    accepted_ = flow_->state();
   }
 
   void solve(double t, double dt, const fish_body_motion* motion, fish_wrench* loads) override {
@@ -180,10 +180,11 @@ class Instance final : public Solver {
       check_on_grid(at, t);
       return;
     }
-    if (trial_) flow_->set_state(accepted_);
+    if (trial_) flow_->rewind(), trial_ = false;
     trial_offset_ = offset_ + flow_->frame_velocity() * dt;
     bodies_->place(trial_offset_, at);
     check_on_grid(at, t + dt);
+    trial_ = true;  // from here the flow moves on: a repeat of this trial rewinds it first
     if (weighted_) {
       // The multigrid's coefficients from the fractions, again only when a body moved.
       if (bodies_->moved() || !solid_set_) flow_->set_solid(&bodies_->fractions());
@@ -193,7 +194,6 @@ class Instance final : public Solver {
     } else {
       flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
     }
-    trial_ = true;
     if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
     // The momentum exchange and the occupied fluid's momentum change (body.hpp).
     for (std::size_t k = 0; k < at.size(); ++k) {
@@ -221,13 +221,19 @@ class Instance final : public Solver {
     offset_ = trial_offset_;
     if (trial_) previous_ = bodies_->occupied();  // after the initial call: the fluid's own (solve)
     if (follow_) flow_->set_frame_velocity(reference_velocity_);
-    flow_->save_state(accepted_);  // every step: into the kept buffer
     trial_ = false;
+  }
+
+  // Output and checkpoints are of the accepted state: the loop calls them after accept (the flow
+  // holds a pending trial's state until then).
+  void accepted_only(const char* what) const {
+    if (trial_) throw std::logic_error(std::string(what) + " between solve and accept: the flow holds the pending trial's state, not the accepted one");
   }
 
   double max_dt() const override { return flow_->stable_dt(cfl_, bodies_->max_speed()); }
 
   void write_fields(const char* dir, std::int64_t frame) override {
+    accepted_only("write_fields");
     const Grid<D>& g = flow_->grid();
     const Staggered<D>& u = flow_->velocity();
     // Cell-centre velocities on the interior and one layer around (faces up to n + 1 exist).
@@ -281,19 +287,21 @@ class Instance final : public Solver {
 
   // Checkpoint: a text line naming the format and the grid, then the accepted state's doubles raw.
   void save(const char* path) const override {
+    accepted_only("save");
     std::FILE* f = std::fopen(path, "wb");
     if (!f) throw std::runtime_error(std::string("cannot write ") + path);
     const Grid<D>& g = flow_->grid();
     std::fprintf(f, "fishkit-ib 1 %d", D);
     for (int d = 0; d < D; ++d) std::fprintf(f, " %d", g.n[d]);
-    std::fprintf(f, " %zu %zu\n", accepted_.size(), previous_.size());
+    std::fprintf(f, " %zu %zu\n", flow_->state_size(), previous_.size());
     std::vector<double> extra{offset_, trial_offset_, reference_velocity_};
     for (const Occupied& o : previous_) {
       extra.insert(extra.end(), o.momentum.begin(), o.momentum.end());
       extra.insert(extra.end(), o.moment.begin(), o.moment.end());
     }
-    const bool ok = std::fwrite(accepted_.data(), sizeof(double), accepted_.size(), f) == accepted_.size() &&
-                    std::fwrite(extra.data(), sizeof(double), extra.size(), f) == extra.size();
+    bool ok = true;
+    flow_->write_state([&](const double* part, std::size_t n) { ok = ok && std::fwrite(part, sizeof(double), n, f) == n; });
+    ok = ok && std::fwrite(extra.data(), sizeof(double), extra.size(), f) == extra.size();
     if (std::fclose(f) != 0 || !ok) throw std::runtime_error(std::string("cannot write ") + path);
   }
 
@@ -304,19 +312,18 @@ class Instance final : public Solver {
     char expected[160];
     int len = std::snprintf(expected, sizeof expected, "fishkit-ib 1 %d", D);
     for (int d = 0; d < D; ++d) len += std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %d", g.n[d]);
-    std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %zu %zu\n", accepted_.size(), previous_.size());
+    std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %zu %zu\n", flow_->state_size(), previous_.size());
     std::string head;
     for (int ch; (ch = std::fgetc(f)) != EOF;) {
       head.push_back(static_cast<char>(ch));
       if (ch == '\n' || head.size() > 200) break;
     }
-    std::vector<double> state(accepted_.size()), extra(3 + 6 * previous_.size());
+    std::vector<double> state(flow_->state_size()), extra(3 + 6 * previous_.size());
     const bool ok = head == expected && std::fread(state.data(), sizeof(double), state.size(), f) == state.size() &&
                     std::fread(extra.data(), sizeof(double), extra.size(), f) == extra.size();
     std::fclose(f);
     if (!ok) throw std::runtime_error(std::string("not an ib checkpoint of this grid and model (or truncated): ") + path);
-    accepted_ = state;
-    flow_->set_state(accepted_);
+    flow_->set_state(state);
     offset_ = extra[0], trial_offset_ = extra[1], reference_velocity_ = extra[2];
     for (std::size_t k = 0; k < previous_.size(); ++k) {
       const double* x = extra.data() + 3 + 6 * k;
@@ -363,7 +370,6 @@ class Instance final : public Solver {
   std::vector<bool> deforming_, surfaced_;  // per body: deforming, has a surface
   std::vector<std::string> names_;
   std::vector<Occupied> previous_;  // the occupied fluid at the accepted step
-  std::vector<double> accepted_;    // the flow's accepted state
   std::size_t reference_ = 0;  // the reference body (the tree's root), which a following grid tracks
   double offset_ = 0, trial_offset_ = 0, reference_velocity_ = 0;
   bool trial_ = false;

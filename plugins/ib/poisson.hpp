@@ -30,7 +30,9 @@ class Multigrid {
 
   // Solves until the residual's max norm is below tolerance x max|b| (or max_cycles V-cycles);
   // p holds the first guess and the answer (interior; ghosts filled). Returns the cycles taken.
-  int solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles);
+  int solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles) { return solve(p, p, b, tolerance, max_cycles); }
+  // The same with the first guess apart (it may be p itself): p's samples are all written.
+  int solve(const std::vector<double>& guess, std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles);
 
 
   // Fills the first ghost layer of f (the usual layout) by the boundary rule (for the finest

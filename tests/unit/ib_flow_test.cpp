@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <vector>
 
 namespace fish::ib {
 namespace {
@@ -167,4 +169,41 @@ TEST(FlowBoundaries, StateRestoresBitForBit) {
   a.step(0.01), c.step(0.01);
   EXPECT_EQ(a.state(), c.state());
   EXPECT_THROW(c.set_state({1, 2, 3}), std::invalid_argument);
+}
+
+// Before the first step an outlet's state is the initial field's: a flow restored from a state
+// taken then (a checkpoint at step 0) steps as the original does, the stream already flowing out.
+TEST(FlowBoundaries, StateBeforeTheFirstStepRestoresBitForBit) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::wall()};
+  b[0].low.velocity = {1, 0};
+  Flow<2> a(Grid<2>({32, 16}, 1.0 / 16), 0.01, b), c(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
+  std::fill(a.velocity().u[0].begin(), a.velocity().u[0].end(), 1.0);
+  c.set_state(a.state());
+  for (int s = 0; s < 3; ++s) a.step(0.01), c.step(0.01);
+  EXPECT_EQ(a.state(), c.state());
+  EXPECT_GT(a.velocity().u[0][a.grid().at({31, 8})], 0.5);  // the outlet kept the stream
+}
+
+// rewind() takes the last step back to the bit (velocity, pressure, potentials, the outlets'
+// state), so the step taken again is the same; once per step.
+TEST(FlowBoundaries, RewindTakesTheLastStepBack) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::wall()};
+  b[0].low.velocity = {1, 0.1};
+  Flow<2> a(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
+  EXPECT_THROW(a.rewind(), std::logic_error);  // no step yet
+  for (int s = 0; s < 3; ++s) a.step(0.01);
+  const std::vector<double> before = a.state();
+  a.step(0.01);
+  const std::vector<double> after = a.state();
+  ASSERT_NE(before, after);
+  a.rewind();
+  EXPECT_EQ(a.state(), before);
+  EXPECT_THROW(a.rewind(), std::logic_error);  // once per step
+  a.step(0.02);  // another dt from the same start
+  a.rewind();
+  EXPECT_EQ(a.state(), before);
+  a.step(0.01);
+  EXPECT_EQ(a.state(), after);
+  a.set_state(before);
+  EXPECT_THROW(a.rewind(), std::logic_error);  // a state set is not a step to take back
 }

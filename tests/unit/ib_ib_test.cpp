@@ -158,7 +158,9 @@ TEST(IbBackend, TheWeightedProjectionGivesTheAddedMassToo) {
 }
 
 // Checkpoint after some steps, restore into a fresh instance, step both: the same loads and the
-// same field bytes (a 2D cylinder in a channel with an inlet and an outlet, and a 3D sphere).
+// same field bytes (a 2D cylinder in a channel with an inlet and an outlet, and a 3D sphere). So
+// too from the checkpoint before the first step (the stream already leaving by the outlet).
+// Output and checkpoints are of the accepted state: refused while a trial is pending.
 TEST(IbBackend, ARestartIsBitForBit) {
   const fs::path dir = fs::temp_directory_path() / "fishkit_ib_restart";
   fs::remove_all(dir);
@@ -173,9 +175,17 @@ TEST(IbBackend, ARestartIsBitForBit) {
     const auto motion = [](double t) { return at(0.5 + 0.1 * t, 0.5, 0.5, 0.1, 0.05 * std::cos(t)); };
     a.solve(0, 0, {motion(0)}, la);
     a.accept();
+    a.save(dir / "checkpoint0");
+    fish::backend::Instance z(ib_plugin(), c, d);
+    z.load(dir / "checkpoint0");
+    std::vector<fish_wrench> lz;
     for (int s = 0; s < 4; ++s) {
       a.solve(0.02 * s, 0.02, {motion(0.02 * (s + 1))}, la);
-      a.accept();
+      EXPECT_THROW(a.save(dir / "pending"), fish::backend::BackendError);
+      EXPECT_THROW(a.write_fields(dir / "a", 99), fish::backend::BackendError);
+      z.solve(0.02 * s, 0.02, {motion(0.02 * (s + 1))}, lz);
+      a.accept(), z.accept();
+      for (int i = 0; i < 3; ++i) EXPECT_EQ(la[0].force[i], lz[0].force[i]) << dimension << "D step " << s << " from step 0";
     }
     a.save(dir / "checkpoint");
     b.load(dir / "checkpoint");
