@@ -262,12 +262,17 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     std::vector<std::vector<std::vector<double>>> found(static_cast<std::size_t>(threads), std::vector<std::vector<double>>(lines));
     const double nudge[2] = {1.2345678e-7 * h, 2.3456789e-7 * h};
     const auto line_coordinate = [&](int d, int m) { return g.origin[d] + (m + 0.5) * h + nudge[d - 1]; };
+    // The lines along axis d that an element spanning lo .. hi there can cross: those within
+    // 1e-6 h of the span (more than the nudge and any rounding of the crossing test, which fails
+    // farther out), so a small element between two lines is passed over at once.
+    const auto first_line = [&](int d, double lo) { return static_cast<int>(std::ceil((lo - g.origin[d]) / h - 0.5 - 1e-6)); };
+    const auto last_line = [&](int d, double hi) { return static_cast<int>(std::floor((hi - g.origin[d]) / h - 0.5 + 1e-6)); };
     // The crossings of element e with the lines, into one thread's lists.
     const auto cross = [&](const std::array<std::int64_t, 3>& e, std::vector<std::vector<double>>& crossings) {
       if constexpr (D == 2) {
         const Vec &p0 = x[e[0]], &p1 = x[e[1]];
-        const int j0 = std::max(box.lo[1], static_cast<int>(std::floor((std::min(p0[1], p1[1]) - g.origin[1]) / h - 0.5)));
-        const int j1 = std::min(box.lo[1] + box.n[1] - 1, static_cast<int>(std::ceil((std::max(p0[1], p1[1]) - g.origin[1]) / h - 0.5)));
+        const int j0 = std::max(box.lo[1], first_line(1, std::min(p0[1], p1[1])));
+        const int j1 = std::min(box.lo[1] + box.n[1] - 1, last_line(1, std::max(p0[1], p1[1])));
         for (int j = j0; j <= j1; ++j) {
           const double y = line_coordinate(1, j);
           if ((p0[1] > y) == (p1[1] > y)) continue;
@@ -275,11 +280,11 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
         }
       } else {
         const Vec &p0 = x[e[0]], &p1 = x[e[1]], &p2 = x[e[2]];
-        int lo1 = box.lo[1] + box.n[1], hi1 = box.lo[1] - 1, lo2 = box.lo[2] + box.n[2], hi2 = box.lo[2] - 1;
-        lo1 = std::max(box.lo[1], static_cast<int>(std::floor((std::min({p0[1], p1[1], p2[1]}) - g.origin[1]) / h - 0.5)));
-        hi1 = std::min(box.lo[1] + box.n[1] - 1, static_cast<int>(std::ceil((std::max({p0[1], p1[1], p2[1]}) - g.origin[1]) / h - 0.5)));
-        lo2 = std::max(box.lo[2], static_cast<int>(std::floor((std::min({p0[2], p1[2], p2[2]}) - g.origin[2]) / h - 0.5)));
-        hi2 = std::min(box.lo[2] + box.n[2] - 1, static_cast<int>(std::ceil((std::max({p0[2], p1[2], p2[2]}) - g.origin[2]) / h - 0.5)));
+        const int lo1 = std::max(box.lo[1], first_line(1, std::min({p0[1], p1[1], p2[1]})));
+        const int hi1 = std::min(box.lo[1] + box.n[1] - 1, last_line(1, std::max({p0[1], p1[1], p2[1]})));
+        if (lo1 > hi1) return;
+        const int lo2 = std::max(box.lo[2], first_line(2, std::min({p0[2], p1[2], p2[2]})));
+        const int hi2 = std::min(box.lo[2] + box.n[2] - 1, last_line(2, std::max({p0[2], p1[2], p2[2]})));
         for (int k = lo2; k <= hi2; ++k)
           for (int j = lo1; j <= hi1; ++j) {
             const double y = line_coordinate(1, j), zc = line_coordinate(2, k);
