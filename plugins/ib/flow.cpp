@@ -23,7 +23,7 @@ void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r,
     double* x = u.u[d].data();
     const double *x0 = u0.u[d].data(), *rd = r.u[d].data();
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(u.u[d].size());
-#pragma omp parallel for schedule(static) if (n >= 16384)
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) >= parallel_min_cells)
     for (std::ptrdiff_t k = 0; k < n; ++k) x[k] = f(x0[k], x[k], rd[k]);
   }
 }
@@ -236,7 +236,7 @@ void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
   for (int e = 0; e < D; ++e) uu[e] = u.u[e].data(), st[e] = g.stride[e];
   for_axes<D>([&](auto component) {
     constexpr int d = component;
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
     for (int row = 0; row < rows; ++row)
       rhs_row<D, d>(r.u[d].data(), uu[d], uu, st, static_cast<std::ptrdiff_t>(g.row_start(row)), g.n[0], inv_h, inv_h2, ale, nu_);
   });

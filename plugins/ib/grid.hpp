@@ -11,6 +11,11 @@
 
 namespace fish::ib {
 
+// Loops over fewer cells (or samples) than this run on one thread: a parallel region's start and
+// end barriers cost more than such a loop gains (a few microseconds a region). Every loop gives
+// the same bits on any number of threads, so this changes only the time.
+inline constexpr std::size_t parallel_min_cells = 16384;
+
 template <int D>
 using Cell = std::array<int, D>;
 
@@ -101,11 +106,11 @@ void for_each_sample(const Grid<D>& g, F&& f) {
 template <int D, class F>
 void parallel_cells(const Grid<D>& g, F&& f) {
   if constexpr (D == 2) {
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) f(Cell<2>{i, j}, g.at({i, j}));
   } else {
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
     for (int k = 0; k < g.n[2]; ++k)
       for (int j = 0; j < g.n[1]; ++j)
         for (int i = 0; i < g.n[0]; ++i) f(Cell<3>{i, j, k}, g.at({i, j, k}));
@@ -119,7 +124,7 @@ template <int D, class F, class Combine>
 double parallel_reduce(const Grid<D>& g, double identity, Combine combine, F&& f) {
   const int rows = g.n[D - 1];
   std::vector<double> partial(static_cast<std::size_t>(rows), identity);
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
   for (int r = 0; r < rows; ++r) {
     double acc = identity;
     if constexpr (D == 2) {

@@ -57,7 +57,7 @@ void Multigrid<D>::reorder(const Grid<D>& g, const double* in, double* out) {
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(g.size / sp.row);
   constexpr std::size_t to = split ? 1 : 2, from = split ? 2 : 1;  // the strides written and read
   const std::size_t odd_to = split ? sp.half : 1, odd_from = split ? 1 : sp.half, odd = sp.row / 2;
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
   for (std::ptrdiff_t row = 0; row < rows; ++row) {
     const double* a = in + static_cast<std::size_t>(row) * sp.row;
     double* z = out + static_cast<std::size_t>(row) * sp.row;
@@ -125,7 +125,7 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
     b0.resize((*chi)[d].size());
     const double* c = (*chi)[d].data();
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(b0.size());
-#pragma omp parallel for schedule(static) if (n >= 16384)
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) >= parallel_min_cells)
     for (std::ptrdiff_t k = 0; k < n; ++k) b0[static_cast<std::size_t>(k)] = 1.0 - c[k];
   }
   for (std::size_t l = 1; l < levels_.size(); ++l) {
@@ -137,7 +137,7 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
       // included): the mean of the 2^(D-1) fine faces it covers. Slabs of the last axis to the
       // threads.
       const int slabs = coarse.g.n[D - 1] + 1;
-#pragma omp parallel for schedule(static) if (coarse.g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (coarse.g.cells() >= parallel_min_cells)
       for (int m = 0; m < slabs; ++m) {
         Cell<D> lo, hi;
         for (int e = 0; e < D; ++e) lo[e] = 0, hi[e] = coarse.g.n[e];
@@ -306,7 +306,7 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
   const int planes = g.n[D - 1];
   refresh(l, l.p);  // the interior may have changed since (the prolongation): every ghost once
   for (int s = 0; s < sweeps; ++s) {
-#pragma omp parallel if (g.cells() >= 16384)
+#pragma omp parallel if (g.cells() >= parallel_min_cells)
     {
       const int threads = omp_get_num_threads(), t = omp_get_thread_num();
       const int a = planes * t / threads, z = planes * (t + 1) / threads;  // this thread's planes
@@ -402,7 +402,7 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max, bool fill) const 
   const std::ptrdiff_t s1 = g.stride[1], s2 = g.stride[D - 1];
   const int rows = g.rows();
   // Row by row, each half of a split row as one loop (as in half_sweep).
-#pragma omp parallel for schedule(static) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
   for (int row = 0; row < rows; ++row) {
     const std::size_t base = g.row_start(row) - Grid<D>::ghosts;
     for (int x0 = 0; x0 < 2; ++x0) {
@@ -425,7 +425,7 @@ double Multigrid<D>::compute_residual(Level& l, bool want_max, bool fill) const 
   // The max apart from the stencils (which then vectorise), per row in four independent lanes;
   // exact in any order.
   double largest = 0;
-#pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= parallel_min_cells)
   for (int row = 0; row < rows; ++row) {
     const std::size_t base = g.row_start(row) - Grid<D>::ghosts;
     double m[4] = {0, 0, 0, 0};
@@ -522,7 +522,7 @@ void Multigrid<D>::vcycle(std::size_t k) {
   // one; in the split layout each child kind is a contiguous run (x + 1 in its half), summed in
   // the child order.
   const int coarse_rows = coarse.g.rows();
-#pragma omp parallel for schedule(static) if (coarse.g.cells() >= 16384)
+#pragma omp parallel for schedule(static) if (coarse.g.cells() >= parallel_min_cells)
   for (int row = 0; row < coarse_rows; ++row) {
     Cell<D> c{};
     c[0] = -Grid<D>::ghosts, c[1] = row % coarse.g.n[1];
@@ -578,14 +578,14 @@ void Multigrid<D>::vcycle(std::size_t k) {
     }
   };
   if constexpr (D == 2) {
-#pragma omp parallel if (fine.g.cells() >= 16384)
+#pragma omp parallel if (fine.g.cells() >= parallel_min_cells)
     {
       std::vector<double> line(static_cast<std::size_t>(nc) + 2);
 #pragma omp for schedule(static)
       for (int j = 0; j < fine.g.n[1]; ++j) row(j, 0, line);
     }
   } else {
-#pragma omp parallel if (fine.g.cells() >= 16384)
+#pragma omp parallel if (fine.g.cells() >= parallel_min_cells)
     {
       std::vector<double> line(static_cast<std::size_t>(nc) + 2);
 #pragma omp for schedule(static)
@@ -684,7 +684,7 @@ int Multigrid<D>::solve(const std::vector<double>& guess, std::vector<double>& p
   const Split sp(g);
   const int rows = g.rows();
   double scale = 0;
-#pragma omp parallel for schedule(static) reduction(max : scale) if (g.cells() >= 16384)
+#pragma omp parallel for schedule(static) reduction(max : scale) if (g.cells() >= parallel_min_cells)
   for (int row = 0; row < rows; ++row) {
     const std::size_t start = g.row_start(row), base = start - Grid<D>::ghosts;
     for (int x0 = 0; x0 < 2; ++x0) {
