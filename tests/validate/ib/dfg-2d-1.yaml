@@ -11,6 +11,9 @@
 # extrapolated along the normal from outside the smoothed band (ib_check psurface, linear from
 # 1.5 h and 2.5 h); from the same field a quadratic through 1.5, 2.5, 3.5 h gives 0.11760 and a
 # cubic through 1.5-4.5 h 0.11776 (the profile is curved on the scale of the interval's width).
+# On coarser grids (2026-12-18, weighted): delta p 0.11434 at D / h = 15.6 and 0.11602 at 31.2, so
+# it rises through the interval slowly (observed order 0.56); extrapolated to h = 0 0.1183 (first
+# order) or 0.1196 (the observed order): not a converged offset below the interval.
 name: dfg-2d-1
 dimension: 2
 fluid: {density: 1, viscosity: 1.0e-3}

@@ -16,6 +16,12 @@
 # grids c_D,max converges at the observed order 1.07 towards 3.193 (Richardson), c_L,max is not
 # monotone (0.846, 1.004, 0.987), St at order 1.33 towards 0.3027. bdim_order 1 (weighted):
 # c_D,max 3.161 at both D / h = 15.6 and 31.2, c_L,max 0.701 and 0.902, St 0.3025, 0.3039.
+# The time step again (2026-12-18, weighted): at D / h = 31.2 and CFL 0.125 c_D,max 3.3165,
+# c_L,max 1.0205, St 0.2983 (with 0.5 and 0.25 above: not converged in dt, moving away from the
+# interval); at D / h = 15.6 and CFL 0.5 / 0.25 / 0.125 c_D,max 3.3697 / 3.3863 / 3.3853, c_L,max
+# 0.846 / 0.825 / 0.796. So the CFL-0.5 figures checked here carry a time-step error of a few
+# hundredths in c_D,max that changes with the grid, and the three-grid Richardson value above
+# mixes it in.
 name: dfg-2d-2
 dimension: 2
 fluid: {density: 1, viscosity: 1.0e-3}
