@@ -280,9 +280,7 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
     for (int a = 0; a < D; ++a)
       for (int side = 0; side < 2; ++side) {
         const End<D>& e = side == 0 ? boundaries_[a].low : boundaries_[a].high;
-        if (e.type != Side::outlet) continue;
-        const std::ptrdiff_t offset = (side == 0 ? 0 : grid_.n[a]) * grid_.stride[a];
-        for (std::size_t i = 0; i < slab_[a].size(); ++i) value_[a][side][a][i] = u_.u[a][slab_[a][i] + offset];
+        if (e.type == Side::outlet) field_outlet(a, side, value_[a][side][a]);
       }
     outlets_set_ = true;
   }
@@ -310,6 +308,13 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
   solve_projection(u_, phi_before_, phi_);
   if (projected) projected(phi_, 1.0);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_[k] / dt; });
+}
+
+template <int D>
+void Flow<D>::field_outlet(int a, int side, std::vector<double>& v) const {
+  const std::ptrdiff_t offset = (side == 0 ? 0 : grid_.n[a]) * grid_.stride[a];
+  v.resize(slab_[a].size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = u_.u[a][slab_[a][i] + offset];
 }
 
 template <int D>
@@ -368,9 +373,8 @@ void Flow<D>::write_state(const std::function<void(const double*, std::size_t)>&
       }
       // Before the first step an outlet's state is still the field's (what step() takes then):
       // set_state marks it taken, so a run restored from here steps as the first one does.
-      const std::ptrdiff_t offset = (side == 0 ? 0 : grid_.n[a]) * grid_.stride[a];
-      std::vector<double> faces(slab_[a].size());
-      for (std::size_t i = 0; i < faces.size(); ++i) faces[i] = u_.u[a][slab_[a][i] + offset];
+      std::vector<double> faces;
+      field_outlet(a, side, faces);
       out(faces.data(), faces.size());
     }
   out(&frame_velocity_, 1);

@@ -102,6 +102,9 @@ class Flow {
 
  private:
   void advance_outlets(double dt);
+  // The field's normal velocity on the faces of end side of axis a (an outlet's state at the first
+  // step), into v.
+  void field_outlet(int a, int side, std::vector<double>& v) const;
   // u -= grad phi; guess: the first guess (the same projection's potential a step ago: the
   // predictor's and the corrector's differ by about a factor 2, so each keeps its own); phi may
   // be the guess itself.
