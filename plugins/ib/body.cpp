@@ -420,7 +420,7 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
 }
 
 template <int D>
-std::vector<Occupied> Bodies<D>::momenta(const std::array<std::vector<double>, D>& velocity) const {
+std::vector<Occupied> Bodies<D>::momenta(const std::array<Field, D>& velocity) const {
   const double cell = std::pow(grid_.h, D);
   std::vector<Occupied> out(shapes_.size());
   for (int d = 0; d < D; ++d)
@@ -454,7 +454,7 @@ void Bodies<D>::apply(Staggered<D>& u, double weight) {
   const double cell = std::pow(g.h, D);
   std::vector<double> change;
   for (int d = 0; d < D; ++d) {
-    std::vector<double>& f = u.u[d];
+    Field& f = u.u[d];
     change.assign(touched_[d].size(), 0.0);
     for (std::size_t t = 0; t < touched_[d].size(); ++t) {
       const std::size_t k = touched_[d][t];
@@ -496,7 +496,7 @@ void Bodies<D>::apply(Staggered<D>& u, double weight) {
 // to take out, and so counted there. Here nothing takes it out again, so it is counted now: the
 // momentum the body gave the fluid through the pressure, -(the pressure's impulse on the body).
 template <int D>
-void Bodies<D>::absorb(const std::vector<double>& phi, double weight) {
+void Bodies<D>::absorb(const Field& phi, double weight) {
   const Grid<D>& g = grid_;
   const double cell = std::pow(g.h, D);
   for (int d = 0; d < D; ++d)
@@ -511,9 +511,9 @@ void Bodies<D>::absorb(const std::vector<double>& phi, double weight) {
 }
 
 template <int D>
-std::vector<double> Bodies<D>::mask() const {
+Field Bodies<D>::mask() const {
   const Grid<D>& g = grid_;
-  std::vector<double> m(g.size, 0.0);
+  Field m(g.size, 0.0);
   for (const Box& box : boxes_) {
     if (box.phi.empty()) continue;
     Cell<D> last;

@@ -94,7 +94,7 @@ class Bodies {
   // With the projection weighted by 1 - chi: the momentum the projection's potential phi gave the
   // fluid through the bodies (chi grad phi per face, the pressure impulse on each body) joins
   // each body's exchange with the stage's weight.
-  void absorb(const std::vector<double>& phi, double weight);
+  void absorb(const Field& phi, double weight);
   const std::vector<Exchange>& exchange() const { return exchange_; }
   const std::vector<Occupied>& occupied() const { return occupied_; }
   // The momentum the fluid field u itself holds where the bodies are, sum chi u h^D (per body):
@@ -102,7 +102,7 @@ class Bodies {
   std::vector<Occupied> held(const Staggered<D>& u) const { return momenta(u.u); }
 
   // chi per component at every face of the grid.
-  const std::array<std::vector<double>, D>& fractions() const { return chi_; }
+  const std::array<Field, D>& fractions() const { return chi_; }
   const Shape& shape(std::size_t b) const { return shapes_[b]; }
   const Surface& surface(std::size_t b) const { return surfaces_[b]; }
   const Placement& placement(std::size_t b) const { return at_[b]; }
@@ -113,7 +113,7 @@ class Bodies {
   // wholly outside, or one without a surface).
   bool touches_grid(std::size_t b) const { return !boxes_[b].phi.empty(); }
   // The largest chi of any body at each cell centre (for the fields' mask), 0 elsewhere.
-  std::vector<double> mask() const;
+  Field mask() const;
 
  private:
   struct Box {  // a body's cells, lo .. lo + n - 1 on each axis, with one extra layer below
@@ -129,7 +129,7 @@ class Bodies {
   void rasterise(std::size_t b, double offset, const Placement& p);
   Vec face_position(std::size_t k, int d) const;
   // sum chi v h^D per body (and its moment about the earth origin) of a face velocity field v.
-  std::vector<Occupied> momenta(const std::array<std::vector<double>, D>& velocity) const;
+  std::vector<Occupied> momenta(const std::array<Field, D>& velocity) const;
 
   Grid<D> grid_;
   std::vector<Shape> shapes_;
@@ -138,11 +138,11 @@ class Bodies {
   std::vector<Placement> at_;
   double offset_ = 0;
   // Per component: chi, u_s, the owning body per face, and the faces touched (to clear them).
-  std::array<std::vector<double>, D> chi_, us_;
-  std::array<std::vector<std::int32_t>, D> owner_;
+  std::array<Field, D> chi_, us_;
+  std::array<FieldOf<std::int32_t>, D> owner_;
   std::array<std::vector<std::size_t>, D> touched_;
   std::array<std::vector<Vec>, D> mu1n_;          // per touched face: mu_1 n (order 1)
-  std::array<std::vector<std::int32_t>, D> slot_;  // per face: its index in touched_, or -1
+  std::array<FieldOf<std::int32_t>, D> slot_;  // per face: its index in touched_, or -1
   std::vector<Surface> surfaces_;
   // A rigid body's element boxes in its body frame, built at its first placement: its rest
   // surface never changes, so the search tree need not be rebuilt as it moves.

@@ -133,7 +133,7 @@ void Flow<D>::advance_outlets(double dt) {
     const Boundary<D>& b = boundaries_[a];
     if (b.periodic()) continue;
     const std::ptrdiff_t s = g.stride[a];
-    const std::vector<double>& f = u_.u[a];
+    const Field& f = u_.u[a];
     for (int side = 0; side < 2; ++side) {
       const End<D>& e = side == 0 ? b.low : b.high;
       const double sign = side == 0 ? -1 : 1;
@@ -392,7 +392,7 @@ void Flow<D>::set_state(const std::vector<double>& s) {
   const std::size_t expected = state_size();
   if (s.size() != expected) throw std::invalid_argument("the flow state has " + std::to_string(s.size()) + " numbers, this grid needs " + std::to_string(expected));
   auto it = s.begin();
-  const auto take = [&](std::vector<double>& v) {
+  const auto take = [&](auto& v) {
     std::copy(it, it + static_cast<std::ptrdiff_t>(v.size()), v.begin());
     it += static_cast<std::ptrdiff_t>(v.size());
   };

@@ -53,7 +53,7 @@ class Flow {
   // (phi_1 / 2 + phi_2) / dt (the predictor's potential enters the corrector halved). Taking the
   // corrector's alone (2 phi_2 / dt, equal without bodies in a steady flow) mixes in the
   // immersion's own correction near bodies: DFG 2D-1's delta p came out 20 % high that way.
-  const std::vector<double>& pressure() const { return p_.v; }
+  const Field& pressure() const { return p_.v; }
   // The grid's velocity along x (the frame's), constant over a step.
   void set_frame_velocity(double uf) { frame_velocity_ = uf; }
   double frame_velocity() const { return frame_velocity_; }
@@ -82,7 +82,7 @@ class Flow {
   // u -= (1 - chi) grad phi (Weymouth & Yue 2011's BDIM projection; WaterLily's L = mu_0), so it
   // leaves the bodies' velocity where chi = 1. nullptr: the plain projection.
   // Call after the bodies move: the multigrid's coefficients are computed here, once per step.
-  void set_solid(const std::array<std::vector<double>, D>* chi) {
+  void set_solid(const std::array<Field, D>* chi) {
     solid_ = chi;
     poisson_.set_solid(chi);
   }
@@ -130,7 +130,7 @@ class Flow {
   Scalar<D> p_before_, phi_before_, phi_predictor_before_;
   std::array<std::array<std::vector<double>, 2>, D> outlets_before_;
   Multigrid<D> poisson_;
-  const std::array<std::vector<double>, D>* solid_ = nullptr;
+  const std::array<Field, D>* solid_ = nullptr;
 };
 
 }  // namespace fish::ib

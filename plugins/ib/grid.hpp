@@ -4,9 +4,12 @@
 // in direction d (cell i's face at x_d = origin_d + i h); scalars (pressure) at cell centres.
 #pragma once
 
+#include <sys/mman.h>
+
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace fish::ib {
@@ -18,6 +21,34 @@ inline constexpr std::size_t parallel_min_cells = 16384;
 
 template <int D>
 using Cell = std::array<int, D>;
+
+// The memory of the grid's arrays: the whole 2 MiB pages inside an array of 2 MiB or more are
+// advised to the kernel as transparent huge pages (madvise; a no-op where they are off), the
+// partial pages at its ends left as they are, so no memory is added. Touching a 3D field page by
+// page costs a fault each 4 KiB, on a virtual machine several microseconds. Only where the
+// memory comes from changes, not any value.
+template <class T>
+struct FieldAllocator {
+  using value_type = T;
+  static constexpr std::uintptr_t huge_page = std::uintptr_t{2} << 20;
+  FieldAllocator() = default;
+  template <class U>
+  FieldAllocator(const FieldAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    T* p = std::allocator<T>{}.allocate(n);
+    const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(p), end = begin + n * sizeof(T);
+    const std::uintptr_t lo = (begin + huge_page - 1) / huge_page * huge_page, hi = end / huge_page * huge_page;
+    if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // advice: its failure leaves ordinary pages
+    return p;
+  }
+  void deallocate(T* p, std::size_t n) noexcept { std::allocator<T>{}.deallocate(p, n); }
+  template <class U>
+  bool operator==(const FieldAllocator<U>&) const noexcept { return true; }
+};
+// A field's samples (and any other array of a grid's size).
+using Field = std::vector<double, FieldAllocator<double>>;
+template <class T>
+using FieldOf = std::vector<T, FieldAllocator<T>>;
 
 template <int D>
 struct Grid {
@@ -72,7 +103,7 @@ void for_each_cell(const Grid<D>& g, F&& f) {
 // A scalar per cell (with ghosts).
 template <int D>
 struct Scalar {
-  std::vector<double> v;
+  Field v;
   explicit Scalar(const Grid<D>& g, double value = 0) : v(g.size, value) {}
   double& operator[](std::size_t k) { return v[k]; }
   double operator[](std::size_t k) const { return v[k]; }
@@ -81,7 +112,7 @@ struct Scalar {
 // A staggered vector: component d on the low faces in direction d.
 template <int D>
 struct Staggered {
-  std::array<std::vector<double>, D> u;
+  std::array<Field, D> u;
   explicit Staggered(const Grid<D>& g) {
     for (auto& c : u) c.assign(g.size, 0.0);
   }

@@ -240,14 +240,14 @@ class Instance final : public Solver {
     Cell<D> big;
     for (int d = 0; d < D; ++d) big[d] = g.n[d];
     std::size_t count = g.cells();
-    std::array<std::vector<double>, D> uc;
+    std::array<Field, D> uc;
     for (auto& x : uc) x.assign(g.size, 0.0);
     for_each_sample(g, [&](const Cell<D>& c, std::size_t k) {
       for (int d = 0; d < D; ++d)
         if (c[d] < -1 || c[d] > g.n[d]) return;
       for (int d = 0; d < D; ++d) uc[d][k] = 0.5 * (u.u[d][k] + u.u[d][k + g.stride[d]]);
     });
-    const std::vector<double> mask = bodies_->mask();
+    const Field mask = bodies_->mask();
     std::vector<VtiArray> arrays;
     const auto wants = [&](const char* name) { return std::find(fields_.begin(), fields_.end(), name) != fields_.end(); };
     VtiArray vel{"velocity", 3, {}}, pressure{"pressure", 1, {}}, vort{"vorticity", D == 2 ? 1 : 3, {}}, q{"q_criterion", 1, {}}, m{"mask", 1, {}};

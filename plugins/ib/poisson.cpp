@@ -105,8 +105,8 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
   Grid<D> level = g;
   while (true) {
     auto [pairs, groups] = grouped_shell(level);
-    levels_.push_back({level, std::vector<double>(level.size, 0.0), std::vector<double>(level.size, 0.0),
-                       std::vector<double>(level.size, 0.0), std::move(pairs), std::move(groups), {}, {}, {}, {}, {}});
+    levels_.push_back({level, Field(level.size, 0.0), Field(level.size, 0.0),
+                       Field(level.size, 0.0), std::move(pairs), std::move(groups), {}, {}, {}, {}, {}});
     bool halves = true;
     for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
     if (!halves) break;
@@ -117,11 +117,11 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
 }
 
 template <int D>
-void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
+void Multigrid<D>::set_solid(const std::array<Field, D>* chi) {
   variable_ = chi != nullptr;
   if (!variable_) return;
   for (int d = 0; d < D; ++d) {
-    std::vector<double>& b0 = levels_[0].beta[d];
+    Field& b0 = levels_[0].beta[d];
     b0.resize((*chi)[d].size());
     const double* c = (*chi)[d].data();
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(b0.size());
@@ -201,7 +201,7 @@ void Multigrid<D>::set_solid(const std::array<std::vector<double>, D>* chi) {
     open_count_ = parallel_sum(top.g, [&](const Cell<D>&, std::size_t k) { return open_[k] ? 1.0 : 0.0; });
   }
   // Into the split layout (built in the usual one: the coarse faces from the fine ones).
-  std::vector<double> usual;
+  Field usual;
   for (Level& l : levels_) {
     const Split sp(l.g);
     for (int d = 0; d < D; ++d) {
@@ -273,7 +273,7 @@ std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::siz
 }
 
 template <int D>
-void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
+void Multigrid<D>::fill_ghosts(const Grid<D>& g, Field& f) const {
   if (g.size != levels_.front().g.size || g.n != levels_.front().g.n) {
     for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
     return;
@@ -285,7 +285,7 @@ void Multigrid<D>::fill_ghosts(const Grid<D>& g, std::vector<double>& f) const {
 }
 
 template <int D>
-void Multigrid<D>::refresh(const Level& l, std::vector<double>& f) const {
+void Multigrid<D>::refresh(const Level& l, Field& f) const {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(l.shell.size());
   const auto* pairs = l.shell.data();
 #pragma omp parallel for schedule(static) if (n >= 8192)
@@ -456,7 +456,7 @@ void Multigrid<D>::coarsest(Level& l) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
   std::fill(l.p.begin(), l.p.end(), 0.0);
-  std::vector<double> r(g.size, 0.0), d(g.size, 0.0), q(g.size, 0.0);
+  Field r(g.size, 0.0), d(g.size, 0.0), q(g.size, 0.0);
   // The interior cells' split indices in the usual order (every sum below is taken in it).
   std::vector<std::size_t> cells;
   cells.reserve(g.cells());
@@ -632,7 +632,7 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
     std::swap(top.p, d_);
     std::swap(top.r, nld_);
   };
-  const auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+  const auto dot = [&](const Field& a, const Field& b) {
     return split_sum(g, [&](std::size_t, std::size_t s) { return a[s] * b[s]; });
   };
   int cycles = 0;
@@ -666,7 +666,7 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
 }
 
 template <int D>
-int Multigrid<D>::solve(const std::vector<double>& guess, std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles) {
+int Multigrid<D>::solve(const Field& guess, Field& p, const Field& b, double tolerance, int max_cycles) {
   Level& top = levels_.front();
   const Grid<D>& g = top.g;
   if (guess.size() != g.size || p.size() != g.size || b.size() != g.size)

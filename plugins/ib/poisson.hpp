@@ -30,18 +30,18 @@ class Multigrid {
 
   // Solves until the residual's max norm is below tolerance x max|b| (or max_cycles V-cycles);
   // p holds the first guess and the answer (interior; ghosts filled). Returns the cycles taken.
-  int solve(std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles) { return solve(p, p, b, tolerance, max_cycles); }
+  int solve(Field& p, const Field& b, double tolerance, int max_cycles) { return solve(p, p, b, tolerance, max_cycles); }
   // The same with the first guess apart (it may be p itself): p's samples are all written.
-  int solve(const std::vector<double>& guess, std::vector<double>& p, const std::vector<double>& b, double tolerance, int max_cycles);
+  int solve(const Field& guess, Field& p, const Field& b, double tolerance, int max_cycles);
 
 
   // Fills the first ghost layer of f (the usual layout) by the boundary rule (for the finest
   // grid from the pairs listed once).
-  void fill_ghosts(const Grid<D>& g, std::vector<double>& f) const;
+  void fill_ghosts(const Grid<D>& g, Field& f) const;
   // Variable coefficients: div(beta grad p) = b with beta = 1 - chi per face (chi: a solid
   // fraction per face, the finest grid's layout), coarse faces the mean of their fine faces;
   // nullptr: beta = 1. Cells with no open face (all beta 0) are left at 0 with no residual.
-  void set_solid(const std::array<std::vector<double>, D>* chi);
+  void set_solid(const std::array<Field, D>* chi);
   double last_residual() const { return last_; }
 
  private:
@@ -54,16 +54,16 @@ class Multigrid {
   };
   struct Level {
     Grid<D> g;
-    std::vector<double> p, b, r;
+    Field p, b, r;
     // (ghost, its source), grouped by the source's plane (the last axis's coordinate) and colour
     // (the red-black ordering's): group 2 m + c is shell[shell_group[2 m + c] .. [2 m + c + 1]).
     std::vector<std::pair<std::size_t, std::size_t>> shell;
     std::vector<std::size_t> shell_group;
-    std::array<std::vector<double>, D> beta;                 // variable coefficients (or empty)
+    std::array<Field, D> beta;                 // variable coefficients (or empty)
     // Variable coefficients: per cell the sum of its faces' beta (0: a closed cell); per colour
     // of the red-black ordering the cells with a face whose beta is not 1 (the rest take the
     // constant-coefficient stencil), and room for their new values.
-    std::vector<double> diag;
+    Field diag;
     std::array<std::vector<std::size_t>, 2> irregular;
     std::array<std::vector<std::size_t>, 2> irregular_plane;  // plane m: [m] .. [m + 1] of irregular
     std::vector<double> update;
@@ -82,7 +82,7 @@ class Multigrid {
   template <class F>
   static double split_max(const Grid<D>& g, F&& f);
   // The first ghost layer of a level's field (split layout).
-  void refresh(const Level& l, std::vector<double>& f) const;
+  void refresh(const Level& l, Field& f) const;
   // The x neighbours (left, right) of the cell at split index s of level l.
   static std::pair<std::size_t, std::size_t> x_neighbours(const Level& l, std::size_t s);
   // The shell of grid g grouped as Level::shell is (split indices), and the groups' offsets.
@@ -107,7 +107,7 @@ class Multigrid {
   std::vector<Level> levels_;
   double last_ = 0;
   bool variable_ = false;
-  std::vector<double> x_, r_, z_, d_, nld_, b_;  // krylov's vectors (the finest grid's layout)
+  Field x_, r_, z_, d_, nld_, b_;  // krylov's vectors (the finest grid's layout)
 };
 
 }  // namespace fish::ib

@@ -156,7 +156,7 @@ TEST(IbBody, TheDistancesAreTheNearestOnAnyThreadCount) {
   two.place(0, {p});
   omp_set_num_threads(threads);
   for (int d = 0; d < 3; ++d) EXPECT_EQ(one.fractions()[d], two.fractions()[d]);
-  const std::vector<double> mask = one.mask();
+  const Field mask = one.mask();
   int checked = 0;
   for_each_cell(g, [&](const Cell<3>& c, std::size_t k) {
     Vec q;

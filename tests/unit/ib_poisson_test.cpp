@@ -16,8 +16,8 @@ namespace fish::ib {
 namespace {
 
 template <int D, class F>
-std::pair<std::vector<double>, std::vector<double>> manufactured(const Grid<D>& g, const Multigrid<D>& mg, F&& f) {
-  std::vector<double> p(g.size, 0.0), b(g.size, 0.0);
+std::pair<Field, Field> manufactured(const Grid<D>& g, const Multigrid<D>& mg, F&& f) {
+  Field p(g.size, 0.0), b(g.size, 0.0);
   double mean = 0;
   for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
     std::array<double, D> x;
@@ -37,7 +37,7 @@ std::pair<std::vector<double>, std::vector<double>> manufactured(const Grid<D>& 
 }
 
 template <int D>
-double max_error(const Grid<D>& g, const std::vector<double>& a, const std::vector<double>& b) {
+double max_error(const Grid<D>& g, const Field& a, const Field& b) {
   double e = 0;
   for_each_cell(g, [&](const Cell<D>&, std::size_t k) { e = std::max(e, std::abs(a[k] - b[k])); });
   return e;
@@ -50,7 +50,7 @@ TEST(Multigrid, PeriodicSolutionInCyclesIndependentOfTheGrid) {
     const Grid<2> g({n, n}, 2 * M_PI / n);
     Multigrid<2> mg(g, {true, true});
     auto [exact, b] = manufactured<2>(g, mg, [](const std::array<double, 2>& x) { return std::sin(x[0]) * std::cos(2 * x[1]); });
-    std::vector<double> p(g.size, 0.0);
+    Field p(g.size, 0.0);
     cycles.push_back(mg.solve(p, b, 1e-10, 50));
     EXPECT_LT(max_error(g, p, exact), 1e-8) << n;
     EXPECT_LT(mg.last_residual(), 1e-10 * 5.0);  // the stop rule: tolerance x max|b|, max|b| <= 5 (eigenvalue 1 + 2^2)
@@ -65,7 +65,7 @@ TEST(Multigrid, NeumannAndThreeDimensions) {
   const Grid<2> g({48, 48}, M_PI / 48);
   Multigrid<2> mg(g, {false, false});
   auto [exact, b] = manufactured<2>(g, mg, [](const std::array<double, 2>& x) { return std::cos(x[0]) * std::cos(x[1]); });
-  std::vector<double> p(g.size, 0.0);
+  Field p(g.size, 0.0);
   EXPECT_LE(mg.solve(p, b, 1e-10, 50), 15);
   EXPECT_LT(max_error(g, p, exact), 1e-8);
 
@@ -74,15 +74,15 @@ TEST(Multigrid, NeumannAndThreeDimensions) {
   auto [e3, b3] = manufactured<3>(g3, mg3, [](const std::array<double, 3>& x) {
     return std::sin(x[0]) * std::cos(x[1]) * std::cos(2 * x[2]);
   });
-  std::vector<double> p3(g3.size, 0.0);
+  Field p3(g3.size, 0.0);
   EXPECT_LE(mg3.solve(p3, b3, 1e-10, 50), 15);
   EXPECT_LT(max_error(g3, p3, e3), 1e-8);
 }
 
 // The fractions chi_at(x, h) gives on each face (x from the grid's centre), one ghost layer.
 template <int D, class Chi>
-std::array<std::vector<double>, D> face_fractions(const Grid<D>& g, Chi chi_at) {
-  std::array<std::vector<double>, D> chi;
+std::array<Field, D> face_fractions(const Grid<D>& g, Chi chi_at) {
+  std::array<Field, D> chi;
   for (auto& c : chi) c.assign(g.size, 0.0);
   Cell<D> lo, hi;
   for (int d = 0; d < D; ++d) lo[d] = -1, hi[d] = g.n[d];
@@ -100,10 +100,10 @@ std::array<std::vector<double>, D> face_fractions(const Grid<D>& g, Chi chi_at) 
 // smooth p by the same flux form, anything in the cells with no open face): to 1e-10 within
 // max_cycles V-cycles, the answer p on the open cells (up to a constant).
 template <int D>
-void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std::vector<double>, D>& chi, int max_cycles) {
+void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<Field, D>& chi, int max_cycles) {
   const int n = g.n[0];
   Multigrid<D> mg(g, periodic);
-  std::vector<double> exact(g.size, 0.0), b(g.size, 0.0);
+  Field exact(g.size, 0.0), b(g.size, 0.0);
   for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
     exact[k] = std::sin(2 * M_PI * (c[0] + 0.5) / g.n[0]) * std::cos(4 * M_PI * (c[1] + 0.5) / g.n[1]);
     if constexpr (D == 3) exact[k] *= std::cos(2 * M_PI * (c[2] + 0.5) / g.n[2]);
@@ -127,7 +127,7 @@ void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<std:
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
       if (!open[k]) b[k] = inside;
     });
-    std::vector<double> p(g.size, 0.0);
+    Field p(g.size, 0.0);
     const int cycles = mg.solve(p, b, 1e-10, 60);
     // The solve's own stop: tolerance x max |b - mean| over the open cells (the mean nearly 0, so
     // 1 % of room). For the balls (max |b| 5.0-5.9) this is tighter than the 1e-9 it replaces.
@@ -184,7 +184,7 @@ TEST(Multigrid, VariableCoefficientsAroundASolidSphere) {
 // axis, and with variable coefficients (the cells next to a solid take their own stencil plane
 // by plane).
 template <int D>
-std::vector<double> solved_on(int threads, const Grid<D>& g, std::array<bool, D> periodic, bool with_solid = false) {
+Field solved_on(int threads, const Grid<D>& g, std::array<bool, D> periodic, bool with_solid = false) {
   Multigrid<D> mg(g, periodic);
   auto [exact, b] = manufactured<D>(g, mg, [](const std::array<double, D>& x) {
     double v = std::sin(x[0] + 0.3);
@@ -197,7 +197,7 @@ std::vector<double> solved_on(int threads, const Grid<D>& g, std::array<bool, D>
     return std::clamp((0.25 * g.n[0] * g.h - std::sqrt(r2)) / (2 * g.h), 0.0, 1.0);
   });
   if (with_solid) mg.set_solid(&chi);
-  std::vector<double> p(g.size, 0.0);
+  Field p(g.size, 0.0);
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
   mg.solve(p, b, 1e-9, 3);

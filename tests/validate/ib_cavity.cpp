@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   const Grid<2>& g = f.grid();
   // March to the steady state: until the velocity changes by less than 1e-6 per unit time.
   double t = 0, change = 1;
-  std::vector<double> before;
+  Field before;
   while (t < 200 && change > 1e-6) {
     before = f.velocity().u[0];
     const double dt = f.stable_dt(0.4);

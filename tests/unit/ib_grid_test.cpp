@@ -1,0 +1,72 @@
+// The ib grid's field memory (grid.hpp's FieldAllocator): the same values as a std::vector's, and
+// the whole 2 MiB pages inside a large array advised as huge pages, the rest of it not.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "grid.hpp"
+
+namespace {
+
+using fish::ib::Field;
+
+// The VmFlags of the mapping of /proc/self/smaps that holds address a ("" if none is found).
+std::string vm_flags_at(std::uintptr_t a) {
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t lo = 0, hi = 0;
+    char dash = 0;
+    std::istringstream head(line);
+    if (head >> std::hex >> lo >> dash >> hi && dash == '-') {
+      inside = a >= lo && a < hi;
+      continue;
+    }
+    if (inside && line.rfind("VmFlags:", 0) == 0) return line;
+  }
+  return "";
+}
+
+bool advised(std::uintptr_t a) { return vm_flags_at(a).find(" hg") != std::string::npos; }
+
+TEST(IbGrid, AFieldHoldsWhatAVectorHolds) {
+  Field big(1u << 20, 0.0), small(100, 1.5);
+  for (double x : big) ASSERT_EQ(x, 0.0);
+  for (std::size_t k = 0; k < big.size(); ++k) big[k] = static_cast<double>(k);
+  Field copy = big;
+  EXPECT_EQ(copy, big);
+  copy.swap(small);
+  EXPECT_EQ(copy.size(), 100u);
+  EXPECT_EQ(small[12345], 12345.0);
+  small.resize(3u << 20, -1.0);
+  EXPECT_EQ(small[(1u << 20) - 1], static_cast<double>((1u << 20) - 1));
+  EXPECT_EQ(small[(3u << 20) - 1], -1.0);
+}
+
+// The advice shows as the "hg" flag of the memory's mapping (Linux's smaps, where the kernel has
+// transparent huge pages; skipped elsewhere). The partial pages at the array's ends keep the
+// ordinary pages: no memory is added. (40 MiB is above glibc's largest mmap threshold, so the
+// array is a mapping of its own, whatever the tests before it allocated.)
+TEST(IbGrid, ALargeFieldIsAdvisedAsHugePagesInside) {
+  if (!std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled") || vm_flags_at(reinterpret_cast<std::uintptr_t>(&vm_flags_at)).empty())
+    GTEST_SKIP() << "no transparent huge pages or no /proc/self/smaps here";
+  constexpr std::uintptr_t page = std::uintptr_t{2} << 20;
+  const Field big(5u << 20, 0.0);  // 40 MiB: at least 18 whole huge pages inside
+  const auto begin = reinterpret_cast<std::uintptr_t>(big.data()), end = begin + big.size() * sizeof(double);
+  const std::uintptr_t lo = (begin + page - 1) / page * page, hi = end / page * page;
+  ASSERT_GT(hi, lo);
+  EXPECT_TRUE(advised(lo));
+  EXPECT_TRUE(advised(hi - 1));
+  if (begin < lo) {
+    EXPECT_FALSE(advised(begin));
+  }
+  if (hi < end) {
+    EXPECT_FALSE(advised(end - 1));
+  }
+}
+
+}  // namespace
