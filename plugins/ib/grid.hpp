@@ -9,7 +9,9 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <vector>
 
 namespace fish::ib {
@@ -22,26 +24,32 @@ inline constexpr std::size_t parallel_min_cells = 16384;
 template <int D>
 using Cell = std::array<int, D>;
 
-// The memory of the grid's arrays: the whole 2 MiB pages inside an array of 2 MiB or more are
-// advised to the kernel as transparent huge pages (madvise; a no-op where they are off), the
-// partial pages at its ends left as they are, so no memory is added. Touching a 3D field page by
+// The memory of the grid's arrays: an array of 2 MiB or more starts on a 2 MiB boundary and its
+// whole 2 MiB pages are advised to the kernel as transparent huge pages (madvise; a no-op where
+// they are off); the partial page at its end keeps ordinary pages, so no memory is added (the
+// alignment's slack before it is address space only, never touched). Touching a 3D field page by
 // page costs a fault each 4 KiB, on a virtual machine several microseconds. Only where the
 // memory comes from changes, not any value.
 template <class T>
 struct FieldAllocator {
   using value_type = T;
-  static constexpr std::uintptr_t huge_page = std::uintptr_t{2} << 20;
+  static constexpr std::size_t huge_page = std::size_t{2} << 20;
   FieldAllocator() = default;
   template <class U>
   FieldAllocator(const FieldAllocator<U>&) noexcept {}
   T* allocate(std::size_t n) {
-    T* p = std::allocator<T>{}.allocate(n);
-    const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(p), end = begin + n * sizeof(T);
-    const std::uintptr_t lo = (begin + huge_page - 1) / huge_page * huge_page, hi = end / huge_page * huge_page;
-    if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // advice: its failure leaves ordinary pages
-    return p;
+    if (n > std::allocator_traits<std::allocator<T>>::max_size(std::allocator<T>{})) throw std::bad_array_new_length();
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < huge_page) return std::allocator<T>{}.allocate(n);
+    void* p = nullptr;
+    if (::posix_memalign(&p, huge_page, bytes) != 0) throw std::bad_alloc();
+    ::madvise(p, bytes / huge_page * huge_page, MADV_HUGEPAGE);  // advice: its failure leaves ordinary pages
+    return static_cast<T*>(p);
   }
-  void deallocate(T* p, std::size_t n) noexcept { std::allocator<T>{}.deallocate(p, n); }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < huge_page) return std::allocator<T>{}.deallocate(p, n);
+    std::free(p);
+  }
   template <class U>
   bool operator==(const FieldAllocator<U>&) const noexcept { return true; }
 };

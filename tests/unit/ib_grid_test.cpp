@@ -1,5 +1,6 @@
 // The ib grid's field memory (grid.hpp's FieldAllocator): the same values as a std::vector's, and
-// the whole 2 MiB pages inside a large array advised as huge pages, the rest of it not.
+// a large array aligned to 2 MiB with its whole 2 MiB pages advised as huge pages, the partial one
+// at its end not.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -48,15 +49,16 @@ TEST(IbGrid, AFieldHoldsWhatAVectorHolds) {
 }
 
 // The advice shows as the "hg" flag of the memory's mapping (Linux's smaps, where the kernel has
-// transparent huge pages; skipped elsewhere). The partial pages at the array's ends keep the
+// transparent huge pages; skipped elsewhere). The partial page at the array's end keeps the
 // ordinary pages: no memory is added. (40 MiB is above glibc's largest mmap threshold, so the
 // array is a mapping of its own, whatever the tests before it allocated.)
 TEST(IbGrid, ALargeFieldIsAdvisedAsHugePagesInside) {
   if (!std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled") || vm_flags_at(reinterpret_cast<std::uintptr_t>(&vm_flags_at)).empty())
     GTEST_SKIP() << "no transparent huge pages or no /proc/self/smaps here";
   constexpr std::uintptr_t page = std::uintptr_t{2} << 20;
-  const Field big(5u << 20, 0.0);  // 40 MiB: at least 18 whole huge pages inside
+  const Field big((5u << 20) + 1000, 0.0);  // 40 MiB and a partial page
   const auto begin = reinterpret_cast<std::uintptr_t>(big.data()), end = begin + big.size() * sizeof(double);
+  EXPECT_EQ(begin % page, 0u);
   const std::uintptr_t lo = (begin + page - 1) / page * page, hi = end / page * page;
   ASSERT_GT(hi, lo);
   EXPECT_TRUE(advised(lo));
