@@ -31,8 +31,8 @@ void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r,
 
 template <int D>
 Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance)
-    : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), phi_(g),
-      phi_predictor_(g), div_(g), p_before_(g), phi_before_(g), phi_predictor_before_(g), poisson_(g, periodic_axes<D>(boundaries)) {
+    : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), div_(g),
+      phi_predictor_(g), phi_(g), p_before_(g), poisson_(g, periodic_axes<D>(boundaries)) {
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
@@ -243,7 +243,7 @@ void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
 }
 
 template <int D>
-void Flow<D>::solve_projection(Staggered<D>& u, const Scalar<D>& guess, Scalar<D>& potential) {
+void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
   fill(u);
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h;
@@ -252,7 +252,7 @@ void Flow<D>::solve_projection(Staggered<D>& u, const Scalar<D>& guess, Scalar<D
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
-  cycles_ += poisson_.solve(guess.v, potential.v, div_.v, tolerance_, 100);
+  cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, 100);
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();
     const double* phi = potential.v.data();
@@ -269,8 +269,29 @@ void Flow<D>::solve_projection(Staggered<D>& u, const Scalar<D>& guess, Scalar<D
 
 template <int D>
 void Flow<D>::project(Staggered<D>& u, double dt) {
-  solve_projection(u, phi_, phi_);
-  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_[k] / dt; });
+  solve_projection(u, phi_.now);
+  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_.now[k] / dt; });
+}
+
+template <int D>
+void Flow<D>::start_potential(Potential& phi, double dt) {
+  // (now, before, next) <- (next, now, before): the step writes the buffer that held the
+  // potential two steps back (or the one of a step taken back), and the last two stay as they
+  // are for rewind.
+  std::swap(phi.now.v, phi.next.v);
+  std::swap(phi.before.v, phi.next.v);
+  double* guess = phi.now.v.data();
+  const double *last = phi.before.v.data(), *earlier = phi.next.v.data();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(phi.now.v.size());
+  if (known_ < 2) {
+    std::copy(last, last + n, guess);
+    return;
+  }
+  // The pressure phi / dt extrapolated linearly in time to the step's end: p_n + (p_n - p_n-1)
+  // dt / dt_n, times dt.
+  const double a = dt / dts_[0], c_last = (1 + a) * dt / dts_[0], c_earlier = a * dt / dts_[1];
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) >= parallel_min_cells)
+  for (std::ptrdiff_t k = 0; k < n; ++k) guess[k] = c_last * last[k] - c_earlier * earlier[k];
 }
 
 template <int D>
@@ -285,11 +306,16 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
     outlets_set_ = true;
   }
   // What rewind() restores: the outlets' state before it advances, the start velocity (kept as
-  // u0 below) and the previous pressure and potentials (swapped aside: the step writes its own
-  // over the buffers of the step before, every sample of them).
+  // u0 below), the previous pressure (swapped aside: the step writes its own over the buffer of
+  // the step before, every sample of it), the potentials (each step writes a third buffer) and
+  // the steps known.
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) outlets_before_[a][side] = value_[a][side][a];
-  std::swap(p_.v, p_before_.v), std::swap(phi_.v, phi_before_.v), std::swap(phi_predictor_.v, phi_predictor_before_.v);
+  std::swap(p_.v, p_before_.v);
+  start_potential(phi_predictor_, dt);
+  start_potential(phi_, dt);
+  dts_before_ = dts_, known_before_ = known_;
+  dts_ = {dt, dts_[0]}, known_ = std::min(known_ + 1, 2);
   rewindable_ = true;
   fill(u_);  // the velocity may have been set from outside; after each projection it is filled
   advance_outlets(dt);
@@ -299,15 +325,15 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
   for (int d = 0; d < D; ++d) std::swap(u0_.u[d], u_.u[d]);
   combine_all(u_, u0_, r_, [dt](double x0, double, double r) { return x0 + dt * r; });
   if (forcing) forcing(u_, 0.5);
-  solve_projection(u_, phi_predictor_before_, phi_predictor_);
-  if (projected) projected(phi_predictor_, 0.5);
-  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_predictor_[k] / dt; });
+  solve_projection(u_, phi_predictor_.now);
+  if (projected) projected(phi_predictor_.now, 0.5);
+  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_predictor_.now[k] / dt; });
   rhs(u_, r_);
   combine_all(u_, u0_, r_, [dt](double x0, double x, double r) { return 0.5 * (x0 + x + dt * r); });
   if (forcing) forcing(u_, 1.0);
-  solve_projection(u_, phi_before_, phi_);
-  if (projected) projected(phi_, 1.0);
-  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_[k] / dt; });
+  solve_projection(u_, phi_.now);
+  if (projected) projected(phi_.now, 1.0);
+  parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_.now[k] / dt; });
 }
 
 template <int D>
@@ -321,7 +347,13 @@ template <int D>
 void Flow<D>::rewind() {
   if (!rewindable_) throw std::logic_error("Flow::rewind: no step to take back (none since the last rewind or set_state)");
   for (int d = 0; d < D; ++d) std::swap(u_.u[d], u0_.u[d]);
-  std::swap(p_.v, p_before_.v), std::swap(phi_.v, phi_before_.v), std::swap(phi_predictor_.v, phi_predictor_before_.v);
+  std::swap(p_.v, p_before_.v);
+  // (now, before, next) <- (before, next, now).
+  for (Potential* phi : {&phi_predictor_, &phi_}) {
+    std::swap(phi->now.v, phi->before.v);
+    std::swap(phi->before.v, phi->next.v);
+  }
+  dts_ = dts_before_, known_ = known_before_;
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) value_[a][side][a] = outlets_before_[a][side];
   // u0 differs from the start only where the outlets' advance reached (the outlet faces and the
@@ -363,7 +395,7 @@ std::vector<double> Flow<D>::state() const {
 template <int D>
 void Flow<D>::write_state(const std::function<void(const double*, std::size_t)>& out) const {
   for (int d = 0; d < D; ++d) out(u_.u[d].data(), u_.u[d].size());
-  for (const Scalar<D>* f : {&p_, &phi_, &phi_predictor_}) out(f->v.data(), f->v.size());
+  for (const Scalar<D>* f : {&p_, &phi_.now, &phi_predictor_.now, &phi_.before, &phi_predictor_.before}) out(f->v.data(), f->v.size());
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) {
       const End<D>& e = side == 0 ? boundaries_[a].low : boundaries_[a].high;
@@ -378,11 +410,13 @@ void Flow<D>::write_state(const std::function<void(const double*, std::size_t)>&
       out(faces.data(), faces.size());
     }
   out(&frame_velocity_, 1);
+  const double steps[3] = {dts_[0], dts_[1], static_cast<double>(known_)};
+  out(steps, 3);
 }
 
 template <int D>
 std::size_t Flow<D>::state_size() const {
-  std::size_t n = (D + 3) * grid_.size + 1;
+  std::size_t n = (D + 5) * grid_.size + 4;
   for (int a = 0; a < D; ++a) n += 2 * value_[a][0][a].size();
   return n;
 }
@@ -398,11 +432,17 @@ void Flow<D>::set_state(const std::vector<double>& s) {
   };
   for (int d = 0; d < D; ++d) take(u_.u[d]);
   take(p_.v);
-  take(phi_.v);
-  take(phi_predictor_.v);
+  take(phi_.now.v);
+  take(phi_predictor_.now.v);
+  take(phi_.before.v);
+  take(phi_predictor_.before.v);
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) take(value_[a][side][a]);
-  frame_velocity_ = *it;
+  frame_velocity_ = *it++;
+  dts_ = {it[0], it[1]};
+  known_ = static_cast<int>(it[2]);
+  if (known_ < 0 || known_ > 2 || (known_ > 0 && !(dts_[0] > 0)) || (known_ > 1 && !(dts_[1] > 0)))
+    throw std::invalid_argument("the flow state's step record is not valid (steps known " + std::to_string(it[2]) + ")");
   outlets_set_ = true;
   rewindable_ = false;
 }

@@ -57,8 +57,9 @@ class Flow {
   // The grid's velocity along x (the frame's), constant over a step.
   void set_frame_velocity(double uf) { frame_velocity_ = uf; }
   double frame_velocity() const { return frame_velocity_; }
-  // The whole state a restart needs (velocity, pressure, the two projections' last potentials as
-  // their next first guesses, the outlets' normal velocities), flat, and back.
+  // The whole state a restart needs (velocity, pressure, the two projections' last two potentials
+  // and steps, from which their next first guesses are extrapolated, the outlets' normal
+  // velocities), flat, and back.
   std::vector<double> state() const;
   // The same handed over part by part (a checkpoint writes them without a copy of the whole).
   void write_state(const std::function<void(const double* part, std::size_t n)>& out) const;
@@ -66,9 +67,10 @@ class Flow {
   std::size_t state_size() const;  // the numbers in state()
   // Back to the state before the last step(), so that the step may be taken again (implicit
   // coupling's next sub-iteration): nothing is copied for it. A step keeps its start velocity as
-  // u0 (a swap), writes its potentials and pressure into the previous step's buffers (swapped in
-  // at its start), and saves the outlets' state (a slab) before advancing it; rewind swaps back.
-  // Once per step: a second rewind, or one before any step, throws std::logic_error.
+  // u0 (a swap), writes its pressure into the previous step's buffer and each potential into a
+  // third one (swapped in at its start), and saves the outlets' state (a slab) before advancing
+  // it; rewind swaps back, so the step taken again is the same bits as the first with the same
+  // input. Once per step: a second rewind, or one before any step, throws std::logic_error.
   void rewind();
 
   // Called after each stage's explicit update and before its projection with that stage's
@@ -105,10 +107,24 @@ class Flow {
   // The field's normal velocity on the faces of end side of axis a (an outlet's state at the first
   // step), into v.
   void field_outlet(int a, int side, std::vector<double>& v) const;
-  // u -= grad phi; guess: the first guess (the same projection's potential a step ago: the
-  // predictor's and the corrector's differ by about a factor 2, so each keeps its own); phi may
-  // be the guess itself.
-  void solve_projection(Staggered<D>& u, const Scalar<D>& guess, Scalar<D>& phi);
+  // u -= grad phi, phi solved from the first guess it holds.
+  void solve_projection(Staggered<D>& u, Scalar<D>& phi);
+  // A projection's potential over the steps: the last step's (now), the one before (before),
+  // and a buffer for the next (next; after a rewind, the potential of the step taken back). The
+  // predictor's and the corrector's differ by about a factor 2, so each has its own.
+  struct Potential {
+    Scalar<D> now, before, next;
+    explicit Potential(const Grid<D>& g) : now(g), before(g), next(g) {}
+  };
+  // At a step's start: next becomes the step's potential, set to its first guess (the linear
+  // extrapolation in time of now and before as pressures, phi / dt, with two steps known; now
+  // with one), and now and before move back a step.
+  void start_potential(Potential& phi, double dt);
+
+  // The last two steps' dt and how many of them there are (0, 1 or 2), and the same before the
+  // last step (for rewind).
+  std::array<double, 2> dts_{0, 0}, dts_before_{0, 0};
+  int known_ = 0, known_before_ = 0;
 
   Grid<D> grid_;
   double nu_, tolerance_;
@@ -124,10 +140,11 @@ class Flow {
   bool rewindable_ = false;   // a step was taken since the last rewind or set_state
   int cycles_ = 0;
   Staggered<D> u_, u0_, r_;
-  Scalar<D> p_, phi_, phi_predictor_, div_;
-  // The previous step's pressure and potentials (the current step's first guesses), and the
-  // outlets' state at the start of the last step: what rewind() restores.
-  Scalar<D> p_before_, phi_before_, phi_predictor_before_;
+  Scalar<D> p_, div_;
+  Potential phi_predictor_, phi_;
+  // The previous step's pressure and the outlets' state at the start of the last step: with the
+  // potentials' buffers what rewind() restores.
+  Scalar<D> p_before_;
   std::array<std::array<std::vector<double>, 2>, D> outlets_before_;
   Multigrid<D> poisson_;
   const std::array<Field, D>* solid_ = nullptr;

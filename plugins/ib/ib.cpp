@@ -44,6 +44,10 @@ struct Solver {
   virtual double max_dt() const = 0;
 };
 
+// The checkpoint's format (its first line's number): 2 since the flow's state holds each
+// projection's potential two steps back and the steps' dt (the first guesses' extrapolation).
+constexpr int checkpoint_format = 2;
+
 Side side_of(const std::string& s) {
   if (s == "periodic") return Side::periodic;
   if (s == "wall") return Side::wall;
@@ -291,7 +295,7 @@ class Instance final : public Solver {
     std::FILE* f = std::fopen(path, "wb");
     if (!f) throw std::runtime_error(std::string("cannot write ") + path);
     const Grid<D>& g = flow_->grid();
-    std::fprintf(f, "fishkit-ib 1 %d", D);
+    std::fprintf(f, "fishkit-ib %d %d", checkpoint_format, D);
     for (int d = 0; d < D; ++d) std::fprintf(f, " %d", g.n[d]);
     std::fprintf(f, " %zu %zu\n", flow_->state_size(), previous_.size());
     std::vector<double> extra{offset_, trial_offset_, reference_velocity_};
@@ -310,7 +314,7 @@ class Instance final : public Solver {
     if (!f) throw std::runtime_error(std::string("cannot read ") + path);
     const Grid<D>& g = flow_->grid();
     char expected[160];
-    int len = std::snprintf(expected, sizeof expected, "fishkit-ib 1 %d", D);
+    int len = std::snprintf(expected, sizeof expected, "fishkit-ib %d %d", checkpoint_format, D);
     for (int d = 0; d < D; ++d) len += std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %d", g.n[d]);
     std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %zu %zu\n", flow_->state_size(), previous_.size());
     std::string head;
@@ -322,6 +326,9 @@ class Instance final : public Solver {
     const bool ok = head == expected && std::fread(state.data(), sizeof(double), state.size(), f) == state.size() &&
                     std::fread(extra.data(), sizeof(double), extra.size(), f) == extra.size();
     std::fclose(f);
+    if (head.rfind("fishkit-ib ", 0) == 0 && head.compare(0, 13, "fishkit-ib " + std::to_string(checkpoint_format) + " ") != 0)
+      throw std::runtime_error("an ib checkpoint of another format (" + head.substr(0, head.find(' ', 11)) + "; this fishkit reads format " +
+                               std::to_string(checkpoint_format) + ", whose state also holds the potentials two steps back): " + path);
     if (!ok) throw std::runtime_error(std::string("not an ib checkpoint of this grid and model (or truncated): ") + path);
     flow_->set_state(state);
     offset_ = extra[0], trial_offset_ = extra[1], reference_velocity_ = extra[2];

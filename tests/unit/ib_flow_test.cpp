@@ -207,3 +207,46 @@ TEST(FlowBoundaries, RewindTakesTheLastStepBack) {
   a.set_state(before);
   EXPECT_THROW(a.rewind(), std::logic_error);  // a state set is not a step to take back
 }
+
+// Each projection starts from its potential extrapolated in time from the last two steps (as
+// pressures, phi / dt): a stream past a disc held still by a forcing (the velocity set to 0 on
+// the faces inside it, a crude immersion; a real one changes the divergence near the body each
+// step as this does), the pressure tolerance the backend's (1e-6), takes fewer V-cycles so than
+// from the last step's potential alone (the state's last number is the steps known: set to 1
+// before each step, the first guess is the last potential), also with a step that changes (dt / 2
+// midway: the extrapolation scales with it): measured 347 against 458. The two flows end within
+// the solver's tolerance of each other (2.6e-7 measured).
+TEST(FlowBoundaries, TheFirstGuessIsExtrapolatedInTime) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::wall()};
+  b[0].low.velocity = {1, 0};
+  const Grid<2> g({96, 32}, 1.0 / 32);
+  const auto inside = [&](const Cell<2>& c, int d) {
+    const double x = (c[0] + (d == 0 ? 0.0 : 0.5)) * g.h - 0.8, y = (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h - 0.5;
+    return x * x + y * y < 0.15 * 0.15;
+  };
+  const auto disc = [&](Staggered<2>& u, double) {
+    for (int d = 0; d < 2; ++d)
+      for_each_cell(g, [&](const Cell<2>& c, std::size_t k) {
+        if (inside(c, d)) u.u[d][k] = 0;
+      });
+  };
+  Flow<2> extrapolated(g, 5e-3, b, 1e-6), last(g, 5e-3, b, 1e-6);
+  for (Flow<2>* f : {&extrapolated, &last}) std::fill(f->velocity().u[0].begin(), f->velocity().u[0].end(), 1.0);
+  const double dt = extrapolated.stable_dt(0.4, 1.5);
+  int cycles[2] = {0, 0};
+  for (int s = 0; s < 80; ++s) {
+    const double step = s < 40 ? dt : dt / 2;
+    std::vector<double> state = last.state();
+    state.back() = std::min(state.back(), 1.0);
+    last.set_state(state);
+    extrapolated.step(step, disc), last.step(step, disc);
+    if (s >= 2) cycles[0] += extrapolated.last_cycles(), cycles[1] += last.last_cycles();
+  }
+  std::printf("V-cycles over 78 steps: %d extrapolated, %d from the last potential\n", cycles[0], cycles[1]);
+  EXPECT_LT(cycles[0], 0.85 * cycles[1]);
+  double gap = 0;
+  for (int d = 0; d < 2; ++d)
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) { gap = std::max(gap, std::abs(extrapolated.velocity().u[d][k] - last.velocity().u[d][k])); });
+  std::printf("largest velocity difference %.2e\n", gap);
+  EXPECT_LT(gap, 1e-4);
+}

@@ -236,6 +236,37 @@ TEST(IbBackend, ABadGridIsRefusedWithItsReason) {
                fish::backend::BackendError);
 }
 
+// A checkpoint of the earlier format (1: no potentials two steps back) is refused as such, not
+// read as this one's state; a torn one as not a checkpoint.
+TEST(IbBackend, ACheckpointOfAnotherFormatIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_format";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fish::backend::Instance a(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
+  std::vector<fish_wrench> loads;
+  a.solve(0, 0, {at(0.5, 0.5, 0)}, loads);
+  a.accept();
+  a.save(dir / "now");
+  std::string text = bytes(dir / "now");
+  ASSERT_EQ(text.rfind("fishkit-ib 2 2 32 32 ", 0), 0u) << text.substr(0, 40);
+  a.load(dir / "now");  // its own reads back
+  std::ofstream(dir / "old", std::ios::binary) << "fishkit-ib 1" << text.substr(12);
+  try {
+    a.load(dir / "old");
+    FAIL() << "read a format 1 checkpoint";
+  } catch (const fish::backend::BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("an ib checkpoint of another format (fishkit-ib 1; this fishkit reads format 2"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "torn", std::ios::binary) << text.substr(0, text.size() / 2);
+  try {
+    a.load(dir / "torn");
+    FAIL() << "read a torn checkpoint";
+  } catch (const fish::backend::BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("not an ib checkpoint of this grid and model (or truncated)"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 // A body placed (or moved) wholly off the grid would feel no fluid at all: refused, naming it.
 TEST(IbBackend, ABodyOffTheGridIsRefused) {
   fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
