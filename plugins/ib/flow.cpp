@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -296,6 +297,8 @@ void Flow<D>::start_potential(Potential& phi, double dt) {
 
 template <int D>
 void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected) {
+  // The pressure is the potentials over dt, and the next guesses divide by it.
+  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("Flow::step: dt must be positive and finite, got " + std::to_string(dt));
   cycles_ = 0;
   if (!outlets_set_) {
     for (int a = 0; a < D; ++a)

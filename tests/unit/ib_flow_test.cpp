@@ -249,4 +249,9 @@ TEST(FlowBoundaries, TheFirstGuessIsExtrapolatedInTime) {
     for_each_cell(g, [&](const Cell<2>&, std::size_t k) { gap = std::max(gap, std::abs(extrapolated.velocity().u[d][k] - last.velocity().u[d][k])); });
   std::printf("largest velocity difference %.2e\n", gap);
   EXPECT_LT(gap, 1e-4);
+  // The next guesses divide by the steps' dt: a step of none is refused, the state untouched.
+  const std::vector<double> before = extrapolated.state();
+  EXPECT_THROW(extrapolated.step(0), std::invalid_argument);
+  EXPECT_THROW(extrapolated.step(-dt), std::invalid_argument);
+  EXPECT_EQ(extrapolated.state(), before);
 }
