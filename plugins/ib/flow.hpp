@@ -116,9 +116,9 @@ class Flow {
     Scalar<D> now, before, next;
     explicit Potential(const Grid<D>& g) : now(g), before(g), next(g) {}
   };
-  // At a step's start: next becomes the step's potential, set to its first guess (the linear
-  // extrapolation in time of now and before as pressures, phi / dt, with two steps known; now
-  // with one), and now and before move back a step.
+  // At a step's start the buffers rotate, (now, before, next) <- (next, now, before), and now,
+  // the step's potential, is set to its first guess: the linear extrapolation in time of the last
+  // two (before and next now) as pressures, phi / dt, with two steps known; the last with one.
   void start_potential(Potential& phi, double dt);
 
   // The last two steps' dt and how many of them there are (0, 1 or 2), and the same before the
