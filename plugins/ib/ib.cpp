@@ -326,7 +326,8 @@ class Instance final : public Solver {
     const bool ok = head == expected && std::fread(state.data(), sizeof(double), state.size(), f) == state.size() &&
                     std::fread(extra.data(), sizeof(double), extra.size(), f) == extra.size();
     std::fclose(f);
-    if (head.rfind("fishkit-ib ", 0) == 0 && head.compare(0, 13, "fishkit-ib " + std::to_string(checkpoint_format) + " ") != 0)
+    const std::string ours = "fishkit-ib " + std::to_string(checkpoint_format) + " ";
+    if (head.rfind("fishkit-ib ", 0) == 0 && head.rfind(ours, 0) != 0)
       throw std::runtime_error("an ib checkpoint of another format (" + head.substr(0, head.find(' ', 11)) + "; this fishkit reads format " +
                                std::to_string(checkpoint_format) + ", whose state also holds the potentials two steps back): " + path);
     if (!ok) throw std::runtime_error(std::string("not an ib checkpoint of this grid and model (or truncated): ") + path);

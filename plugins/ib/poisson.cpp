@@ -666,12 +666,12 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
 }
 
 template <int D>
-int Multigrid<D>::solve(const Field& guess, Field& p, const Field& b, double tolerance, int max_cycles) {
+int Multigrid<D>::solve(Field& p, const Field& b, double tolerance, int max_cycles) {
   Level& top = levels_.front();
   const Grid<D>& g = top.g;
-  if (guess.size() != g.size || p.size() != g.size || b.size() != g.size)
-    throw std::invalid_argument("Multigrid::solve: the guess, p and b need " + std::to_string(g.size) + " samples each (the grid with its ghosts), got " +
-                                std::to_string(guess.size()) + ", " + std::to_string(p.size()) + " and " + std::to_string(b.size()));
+  if (p.size() != g.size || b.size() != g.size)
+    throw std::invalid_argument("Multigrid::solve: p and b need " + std::to_string(g.size) + " samples each (the grid with its ghosts), got " +
+                                std::to_string(p.size()) + " and " + std::to_string(b.size()));
   const double cells = static_cast<double>(g.cells());
   // Singular (no fixed value anywhere): b's mean out. With variable coefficients only over the
   // cells with an open face: a cell wholly inside a body has no equation (its residual is held
@@ -698,7 +698,7 @@ int Multigrid<D>::solve(const Field& guess, Field& p, const Field& b, double tol
       }
     }
   }
-  reorder<true>(g, guess.data(), top.p.data());  // every sample of the first guess
+  reorder<true>(g, p.data(), top.p.data());  // every sample of the first guess
   int cycles = 0;
   last_ = compute_residual(top);
   while (last_ > tolerance * scale && cycles < max_cycles) {

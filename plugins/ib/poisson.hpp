@@ -30,9 +30,7 @@ class Multigrid {
 
   // Solves until the residual's max norm is below tolerance x max|b| (or max_cycles V-cycles);
   // p holds the first guess and the answer (interior; ghosts filled). Returns the cycles taken.
-  int solve(Field& p, const Field& b, double tolerance, int max_cycles) { return solve(p, p, b, tolerance, max_cycles); }
-  // The same with the first guess apart (it may be p itself): p's samples are all written.
-  int solve(const Field& guess, Field& p, const Field& b, double tolerance, int max_cycles);
+  int solve(Field& p, const Field& b, double tolerance, int max_cycles);
 
 
   // Fills the first ghost layer of f (the usual layout) by the boundary rule (for the finest
