@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -20,29 +21,31 @@ constexpr double omega = D == 2 ? 1.15 : 1.25;
 // their x neighbours side[i] (right) and side[i - 1] (left), the neighbours along the other axes
 // at me +- stride (up and down, the same half of the next rows). Its own function so that the
 // pointers can be __restrict: the loop then runs on whole vectors.
-template <int D>
-[[gnu::noinline]] void sweep_row(double* __restrict me, const double* __restrict side, const double* __restrict up1, const double* __restrict down1,
-                                 const double* __restrict up2, const double* __restrict down2, const double* __restrict b, int n, double h2) {
-  constexpr double w = omega<D>;
+template <int D, class T>
+[[gnu::noinline]] void sweep_row(T* __restrict me, const T* __restrict side, const T* __restrict up1, const T* __restrict down1,
+                                 const T* __restrict up2, const T* __restrict down2, const T* __restrict b, int n, T h2) {
+  constexpr T w = static_cast<T>(omega<D>), sixth = static_cast<T>(1.0 / (2 * D));
   for (int i = 0; i < n; ++i) {
-    double sum = side[i] + side[i - 1];
+    T sum = side[i] + side[i - 1];
     sum += up1[i] + down1[i];
     if constexpr (D == 3) sum += up2[i] + down2[i];
-    me[i] += w * ((sum - h2 * b[i]) * (1.0 / (2 * D)) - me[i]);
+    me[i] += w * ((sum - h2 * b[i]) * sixth - me[i]);
   }
 }
 
-// The residual b - L p along one half of a row, the same neighbours as sweep_row.
-template <int D>
-[[gnu::noinline]] void residual_row(double* __restrict r, const double* __restrict me, const double* __restrict side, const double* __restrict up1,
-                                    const double* __restrict down1, const double* __restrict up2, const double* __restrict down2,
-                                    const double* __restrict b, int n, double inv_h2) {
+// The residual b - L p along one half of a row, the same neighbours as sweep_row, in p's
+// precision, stored in r's (without b: b = 0).
+template <int D, bool with_b, class T, class Out>
+[[gnu::noinline]] void residual_row(Out* __restrict r, const T* __restrict me, const T* __restrict side, const T* __restrict up1,
+                                    const T* __restrict down1, const T* __restrict up2, const T* __restrict down2,
+                                    const T* __restrict b, int n, T inv_h2) {
   for (int i = 0; i < n; ++i) {
-    double lap = -2 * D * me[i];
+    T lap = -2 * D * me[i];
     lap += side[i] + side[i - 1];
     lap += up1[i] + down1[i];
     if constexpr (D == 3) lap += up2[i] + down2[i];
-    r[i] = b[i] - lap * inv_h2;
+    if constexpr (with_b) r[i] = static_cast<Out>(b[i] - lap * inv_h2);
+    else r[i] = static_cast<Out>(-lap * inv_h2);
   }
 }
 }  // namespace
@@ -51,18 +54,18 @@ template <int D>
 // second: split) or back (!split): sample i of a half is sample 2 i (even) or 2 i + 1 (odd) of
 // the usual row.
 template <int D>
-template <bool split>
-void Multigrid<D>::reorder(const Grid<D>& g, const double* in, double* out) {
+template <bool split, class In, class Out>
+void Multigrid<D>::reorder(const Grid<D>& g, const In* in, Out* out) {
   const Split sp(g);
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(g.size / sp.row);
   constexpr std::size_t to = split ? 1 : 2, from = split ? 2 : 1;  // the strides written and read
   const std::size_t odd_to = split ? sp.half : 1, odd_from = split ? 1 : sp.half, odd = sp.row / 2;
 #pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
   for (std::ptrdiff_t row = 0; row < rows; ++row) {
-    const double* a = in + static_cast<std::size_t>(row) * sp.row;
-    double* z = out + static_cast<std::size_t>(row) * sp.row;
-    for (std::size_t i = 0; i < sp.half; ++i) z[to * i] = a[from * i];
-    for (std::size_t i = 0; i < odd; ++i) z[odd_to + to * i] = a[odd_from + from * i];
+    const In* a = in + static_cast<std::size_t>(row) * sp.row;
+    Out* z = out + static_cast<std::size_t>(row) * sp.row;
+    for (std::size_t i = 0; i < sp.half; ++i) z[to * i] = static_cast<Out>(a[from * i]);
+    for (std::size_t i = 0; i < odd; ++i) z[odd_to + to * i] = static_cast<Out>(a[odd_from + from * i]);
   }
 }
 
@@ -105,8 +108,7 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
   Grid<D> level = g;
   while (true) {
     auto [pairs, groups] = grouped_shell(level);
-    levels_.push_back({level, Field(level.size, 0.0), Field(level.size, 0.0),
-                       Field(level.size, 0.0), std::move(pairs), std::move(groups), {}, {}, {}, {}, {}});
+    levels_.push_back({level, Fine(level.size, 0), Fine(level.size, 0), Fine(level.size, 0), std::move(pairs), std::move(groups), {}, {}, {}, {}, {}});
     bool halves = true;
     for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
     if (!halves) break;
@@ -114,106 +116,114 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
     for (int d = 0; d < D; ++d) n[d] = level.n[d] / 2;
     level = Grid<D>(n, 2 * level.h, level.origin);
   }
+  x_.assign(g.size, 0.0);
+  b_.assign(g.size, 0.0);
 }
 
 template <int D>
 void Multigrid<D>::set_solid(const std::array<Field, D>* chi) {
   variable_ = chi != nullptr;
   if (!variable_) return;
-  for (int d = 0; d < D; ++d) {
-    Field& b0 = levels_[0].beta[d];
-    b0.resize((*chi)[d].size());
-    const double* c = (*chi)[d].data();
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(b0.size());
-#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(n) >= parallel_min_cells)
-    for (std::ptrdiff_t k = 0; k < n; ++k) b0[static_cast<std::size_t>(k)] = 1.0 - c[k];
-  }
-  for (std::size_t l = 1; l < levels_.size(); ++l) {
-    const Level& fine = levels_[l - 1];
-    Level& coarse = levels_[l];
-    for (int d = 0; d < D; ++d) {
-      coarse.beta[d].assign(coarse.g.size, 1.0);
-      // Each coarse face (the low face of a coarse cell along d, the high boundary's ghost cell
-      // included): the mean of the 2^(D-1) fine faces it covers. Slabs of the last axis to the
-      // threads.
-      const int slabs = coarse.g.n[D - 1] + 1;
-#pragma omp parallel for schedule(static) if (coarse.g.cells() >= parallel_min_cells)
-      for (int m = 0; m < slabs; ++m) {
-        Cell<D> lo, hi;
-        for (int e = 0; e < D; ++e) lo[e] = 0, hi[e] = coarse.g.n[e];
-        lo[D - 1] = hi[D - 1] = m;
-        for_each_in_box<D>(lo, hi, [&](const Cell<D>& c) {
-          double sum = 0;
-          int count = 0;
-          for (int child = 0; child < (1 << D); ++child) {
-            if ((child >> d) & 1) continue;
-            Cell<D> f;
-            for (int e = 0; e < D; ++e) f[e] = 2 * c[e] + ((child >> e) & 1);
-            bool inside = true;
-            for (int e = 0; e < D; ++e) inside = inside && f[e] < fine.g.n[e] + Grid<D>::ghosts;
-            if (!inside) continue;
-            sum += fine.beta[d][fine.g.at(f)], ++count;
-          }
-          if (count) coarse.beta[d][coarse.g.at(c)] = sum / count;
-        });
+  // Each level built in double and the usual layout, the coarse faces from the fine ones (the
+  // finest read from chi), then copied into the split layout in the V-cycles' precision; the
+  // finest grid's also in double, for the residual.
+  const std::size_t count = levels_.size();
+  usual_beta_.resize(count);
+  const auto beta_at = [&](std::size_t i, int d, std::size_t k) { return i == 0 ? 1.0 - (*chi)[d][k] : usual_beta_[i][d][k]; };
+  std::vector<char> regular;
+  for (std::size_t i = 0; i < count; ++i) {
+    Level& l = levels_[i];
+    const Grid<D>& g = l.g;
+    const Split sp(g);
+    if (i > 0) {
+      const Grid<D>& fine = levels_[i - 1].g;
+      for (int d = 0; d < D; ++d) {
+        Field& coarse_beta = usual_beta_[i][d];
+        coarse_beta.assign(g.size, 1.0);
+        // Each coarse face (the low face of a coarse cell along d, the high boundary's ghost cell
+        // included): the mean of the 2^(D-1) fine faces it covers. Slabs of the last axis to the
+        // threads.
+        const int slabs = g.n[D - 1] + 1;
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
+        for (int m = 0; m < slabs; ++m) {
+          Cell<D> lo, hi;
+          for (int e = 0; e < D; ++e) lo[e] = 0, hi[e] = g.n[e];
+          lo[D - 1] = hi[D - 1] = m;
+          for_each_in_box<D>(lo, hi, [&](const Cell<D>& c) {
+            double sum = 0;
+            int faces = 0;
+            for (int child = 0; child < (1 << D); ++child) {
+              if ((child >> d) & 1) continue;
+              Cell<D> f;
+              for (int e = 0; e < D; ++e) f[e] = 2 * c[e] + ((child >> e) & 1);
+              bool inside = true;
+              for (int e = 0; e < D; ++e) inside = inside && f[e] < fine.n[e] + Grid<D>::ghosts;
+              if (!inside) continue;
+              sum += beta_at(i - 1, d, fine.at(f)), ++faces;
+            }
+            if (faces) coarse_beta[g.at(c)] = sum / faces;
+          });
+        }
       }
     }
-  }
-  // Per cell the sum of its faces' beta and whether every one is 1 (in parallel), then the
-  // irregular cells listed per colour in cell order (one pass over the flags).
-  std::vector<char> regular;
-  for (Level& l : levels_) {
-    l.diag.assign(l.g.size, 0.0);
-    regular.assign(l.g.size, 1);
-    parallel_cells(l.g, [&](const Cell<D>&, std::size_t k) {
-      double diag = 0;
+    // Per cell the sum of its faces' beta and whether every one is 1 (in parallel), then the
+    // irregular cells listed per colour in cell order (one pass over the flags).
+    usual_diag_.assign(g.size, 0.0);
+    regular.assign(g.size, 1);
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
+      double sum = 0;
       bool all_open = true;
       for (int d = 0; d < D; ++d) {
-        const double lo = l.beta[d][k], hi = l.beta[d][k + static_cast<std::size_t>(l.g.stride[d])];
-        diag += lo + hi;
+        const double lo = beta_at(i, d, k), hi = beta_at(i, d, k + static_cast<std::size_t>(g.stride[d]));
+        sum += lo + hi;
         all_open = all_open && lo == 1.0 && hi == 1.0;
       }
-      l.diag[k] = diag;
+      usual_diag_[k] = sum;
       regular[k] = all_open;
     });
     for (auto& list : l.irregular) list.clear();
-    for_each_cell(l.g, [&](const Cell<D>& c, std::size_t k) {
+    for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
       if (regular[k]) return;
       int parity = 0;
       for (int d = 0; d < D; ++d) parity += c[d];
-      l.irregular[static_cast<std::size_t>(parity & 1)].push_back(k);
+      l.irregular[static_cast<std::size_t>(parity & 1)].push_back(sp(k));
     });
     // Where each plane's cells start in the lists (they are in cell order, the last axis outermost).
-    const int planes = l.g.n[D - 1];
+    const int planes = g.n[D - 1];
     for (std::size_t colour = 0; colour < 2; ++colour) {
       std::vector<std::size_t>& starts = l.irregular_plane[colour];
       starts.assign(static_cast<std::size_t>(planes) + 1, 0);
-      for (const std::size_t k : l.irregular[colour]) ++starts[static_cast<std::size_t>(k / static_cast<std::size_t>(l.g.stride[D - 1])) - Grid<D>::ghosts + 1];
+      for (const std::size_t k : l.irregular[colour]) ++starts[static_cast<std::size_t>(k / static_cast<std::size_t>(g.stride[D - 1])) - Grid<D>::ghosts + 1];
       for (int m = 0; m < planes; ++m) starts[static_cast<std::size_t>(m) + 1] += starts[static_cast<std::size_t>(m)];
     }
     l.update.resize(std::max(l.irregular[0].size(), l.irregular[1].size()));
-  }
-  // The finest grid's open cells in the usual layout, for solve's mean of b.
-  {
-    const Level& top = levels_.front();
-    open_.assign(top.g.size, 0);
-    for_each_cell(top.g, [&](const Cell<D>&, std::size_t k) { open_[k] = top.diag[k] > 0; });
-    open_count_ = parallel_sum(top.g, [&](const Cell<D>&, std::size_t k) { return open_[k] ? 1.0 : 0.0; });
-  }
-  // Into the split layout (built in the usual one: the coarse faces from the fine ones).
-  Field usual;
-  for (Level& l : levels_) {
-    const Split sp(l.g);
-    for (int d = 0; d < D; ++d) {
-      usual.swap(l.beta[d]);
-      l.beta[d].resize(usual.size());
-      reorder<true>(l.g, usual.data(), l.beta[d].data());
+    // Into the split layout. A cell open in double stays open in single (a positive sum of beta
+    // below float's range would round to a closed cell).
+    l.diag.resize(g.size);
+    reorder<true>(g, usual_diag_.data(), l.diag.data());
+    if (i == 0) {
+      // The finest grid's open cells in the usual layout, for solve's mean of b; its beta and
+      // diag in double.
+      open_.assign(g.size, 0);
+      for_each_cell(g, [&](const Cell<D>&, std::size_t k) { open_[k] = usual_diag_[k] > 0; });
+      open_count_ = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return open_[k] ? 1.0 : 0.0; });
+      diag_.resize(g.size);
+      reorder<true>(g, usual_diag_.data(), diag_.data());
+      for (int d = 0; d < D; ++d) {
+        beta_[d].resize(g.size);
+        reorder<true>(g, (*chi)[d].data(), beta_[d].data());
+        l.beta[d].resize(g.size);
+        for (std::size_t s = 0; s < g.size; ++s) beta_[d][s] = 1.0 - beta_[d][s], l.beta[d][s] = static_cast<Real>(beta_[d][s]);
+      }
+    } else {
+      for (int d = 0; d < D; ++d) {
+        l.beta[d].resize(g.size);
+        reorder<true>(g, usual_beta_[i][d].data(), l.beta[d].data());
+      }
     }
-    usual.swap(l.diag);
-    l.diag.resize(usual.size());
-    reorder<true>(l.g, usual.data(), l.diag.data());
-    for (auto& list : l.irregular)
-      for (std::size_t& k : list) k = sp(k);
+    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+      if (usual_diag_[k] > 0 && !(l.diag[sp(k)] > 0)) l.diag[sp(k)] = std::numeric_limits<Real>::min();
+    });
   }
 }
 
@@ -285,7 +295,8 @@ void Multigrid<D>::fill_ghosts(const Grid<D>& g, Field& f) const {
 }
 
 template <int D>
-void Multigrid<D>::refresh(const Level& l, Field& f) const {
+template <class T>
+void Multigrid<D>::refresh(const Level& l, std::vector<T, FieldAllocator<T>>& f) const {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(l.shell.size());
   const auto* pairs = l.shell.data();
 #pragma omp parallel for schedule(static) if (n >= 8192)
@@ -333,16 +344,16 @@ void Multigrid<D>::smooth(Level& l, int sweeps) const {
 template <int D>
 void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
   const Grid<D>& g = l.g;
-  const double h2 = g.h * g.h;
-  double* p = l.p.data();
-  const double* b = l.b.data();
-  constexpr double w = omega<D>;
+  const Real h2 = static_cast<Real>(g.h * g.h);
+  Real* p = l.p.data();
+  const Real* b = l.b.data();
+  constexpr Real w = static_cast<Real>(omega<D>);
   const std::size_t c = static_cast<std::size_t>(colour), plane = static_cast<std::size_t>(m);
   const std::size_t first = variable_ ? l.irregular_plane[c][plane] : 0, last = variable_ ? l.irregular_plane[c][plane + 1] : 0;
   for (std::size_t i = first; i < last; ++i) {
     const std::size_t q = l.irregular[c][i];
-    const double diag = l.diag[q];
-    l.update[i] = diag > 0 ? p[q] + w * ((flux(l, p, q) - h2 * b[q]) / diag - p[q]) : 0.0;
+    const Real diag = l.diag[q];
+    l.update[i] = diag > 0 ? p[q] + w * ((flux(g, l.beta, p, q) - h2 * b[q]) / diag - p[q]) : Real(0);
   }
   // The colour's cells of a row: x of parity x0, so X = x + ghosts too (ghosts is even): the
   // half x0 of the split row from its second sample (X = 2 + x0), their x neighbours the other
@@ -359,7 +370,7 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
     const std::size_t base = g.at(cell) - Grid<D>::ghosts;
     const std::size_t me = base + (x0 ? sp.half : 0) + 1, side = base + (x0 ? 0 : sp.half) + 1 + static_cast<std::size_t>(x0);
     const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
-    sweep_row<D>(p + me, p + side, p + me + s1, p + me - s1, p + me + s2, p + me - s2, b + me, n, h2);
+    sweep_row<D, Real>(p + me, p + side, p + me + s1, p + me - s1, p + me + s2, p + me - s2, b + me, n, h2);
   }
   for (std::size_t i = first; i < last; ++i) p[l.irregular[c][i]] = l.update[i];
   const std::size_t group = 2 * plane + c;
@@ -369,77 +380,123 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
 // The even sample X = 2 i of a split row has its x neighbours at the odd samples i - 1 and i;
 // the odd X = 2 i + 1 at the even i and i + 1.
 template <int D>
-std::pair<std::size_t, std::size_t> Multigrid<D>::x_neighbours(const Level& l, std::size_t s) {
-  const Split sp(l.g);
+std::pair<std::size_t, std::size_t> Multigrid<D>::x_neighbours(const Grid<D>& g, std::size_t s) {
+  const Split sp(g);
   const std::size_t at = s % sp.row, base = s - at;
   if (at < sp.half) return {base + sp.half + at - 1, base + sp.half + at};
   return {base + at - sp.half, base + at - sp.half + 1};
 }
 
-// sum_faces beta x_n at cell k of level l (variable coefficients; x's ghosts filled), x the
-// level's p or the coarsest solve's search direction: the flux into the cell is this less diag x.
+// sum_faces beta x_n at cell k of grid g (variable coefficients; x's ghosts filled), x a level's
+// p, the coarsest solve's search direction or the finest grid's double answer: the flux into the
+// cell is this less diag x.
 template <int D>
-double Multigrid<D>::flux(const Level& l, const double* x, std::size_t k) const {
-  const auto [left, right] = x_neighbours(l, k);
-  double sum = 0;
-  sum += l.beta[0][right] * x[right] + l.beta[0][k] * x[left];
+template <class B, class X>
+std::common_type_t<B, X> Multigrid<D>::flux(const Grid<D>& g, const std::array<std::vector<B, FieldAllocator<B>>, D>& beta, const X* x, std::size_t k) {
+  const auto [left, right] = x_neighbours(g, k);
+  std::common_type_t<B, X> sum = 0;
+  sum += beta[0][right] * x[right] + beta[0][k] * x[left];
   for (int d = 1; d < D; ++d) {
-    const std::size_t sd = static_cast<std::size_t>(l.g.stride[d]);
-    sum += l.beta[d][k + sd] * x[k + sd] + l.beta[d][k] * x[k - sd];
+    const std::size_t sd = static_cast<std::size_t>(g.stride[d]);
+    sum += beta[d][k + sd] * x[k + sd] + beta[d][k] * x[k - sd];
   }
   return sum;
 }
 
-template <int D>
-double Multigrid<D>::compute_residual(Level& l, bool want_max, bool fill) const {
-  const Grid<D>& g = l.g;
-  const double inv_h2 = 1 / (g.h * g.h);
-  if (fill) refresh(l, l.p);
-  const double* p = l.p.data();
-  const double* b = l.b.data();
-  double* r = l.r.data();
-  const Split sp(g);
+namespace {
+// r = b - L p (without b: -L p) on every cell of grid g in the split layout, the constant
+// stencil: row by row, each half of a split row as one loop (as in half_sweep).
+template <int D, bool with_b, class T, class Out>
+void residual_rows(const Grid<D>& g, std::size_t half, const T* p, const T* b, Out* r) {
+  const T inv_h2 = static_cast<T>(1 / (g.h * g.h));
   const std::ptrdiff_t s1 = g.stride[1], s2 = g.stride[D - 1];
   const int rows = g.rows();
-  // Row by row, each half of a split row as one loop (as in half_sweep).
 #pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
   for (int row = 0; row < rows; ++row) {
     const std::size_t base = g.row_start(row) - Grid<D>::ghosts;
     for (int x0 = 0; x0 < 2; ++x0) {
-      const std::size_t me = base + (x0 ? sp.half : 0) + 1, side = base + (x0 ? 0 : sp.half) + 1 + static_cast<std::size_t>(x0);
+      const std::size_t me = base + (x0 ? half : 0) + 1, side = base + (x0 ? 0 : half) + 1 + static_cast<std::size_t>(x0);
       const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
-      residual_row<D>(r + me, p + me, p + side, p + me + s1, p + me - s1, p + me + s2, p + me - s2, b + me, n, inv_h2);
+      residual_row<D, with_b, T, Out>(r + me, p + me, p + side, p + me + s1, p + me - s1, p + me + s2, p + me - s2, with_b ? b + me : nullptr, n, inv_h2);
     }
   }
+}
+}  // namespace
+
+template <int D>
+void Multigrid<D>::compute_residual(Level& l) const {
+  const Grid<D>& g = l.g;
+  const Real* p = l.p.data();
+  const Real* b = l.b.data();
+  Real* r = l.r.data();
+  residual_rows<D, true>(g, Split(g).half, p, b, r);
   // Variable coefficients: the cells next to a solid again, with their own stencil.
-  if (variable_)
+  if (variable_) {
+    const Real inv_h2 = static_cast<Real>(1 / (g.h * g.h));
     for (const std::vector<std::size_t>& irregular : l.irregular) {
       const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(irregular.size());
 #pragma omp parallel for schedule(static) if (count >= 4096)
       for (std::ptrdiff_t i = 0; i < count; ++i) {
         const std::size_t k = irregular[static_cast<std::size_t>(i)];
-        r[k] = l.diag[k] > 0 ? b[k] - (flux(l, p, k) - l.diag[k] * p[k]) * inv_h2 : 0.0;
+        r[k] = l.diag[k] > 0 ? b[k] - (flux(g, l.beta, p, k) - l.diag[k] * p[k]) * inv_h2 : Real(0);
       }
     }
-  if (!want_max) return 0;
+  }
+}
+
+template <int D>
+template <class Out>
+double Multigrid<D>::residual(Field& x, const Field* b, std::vector<Out, FieldAllocator<Out>>& r) const {
+  const Level& top = levels_.front();
+  const Grid<D>& g = top.g;
+  refresh(top, x);
+  const Split sp(g);
+  if (b) residual_rows<D, true>(g, sp.half, x.data(), b->data(), r.data());
+  else residual_rows<D, false>(g, sp.half, x.data(), static_cast<const double*>(nullptr), r.data());
+  if (variable_) {
+    const double inv_h2 = 1 / (g.h * g.h);
+    for (const std::vector<std::size_t>& irregular : top.irregular) {
+      const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(irregular.size());
+#pragma omp parallel for schedule(static) if (count >= 4096)
+      for (std::ptrdiff_t i = 0; i < count; ++i) {
+        const std::size_t k = irregular[static_cast<std::size_t>(i)];
+        const double rhs = b ? (*b)[k] : 0.0;
+        r[k] = static_cast<Out>(diag_[k] > 0 ? rhs - (flux(g, beta_, x.data(), k) - diag_[k] * x[k]) * inv_h2 : 0.0);
+      }
+    }
+  }
   // The max apart from the stencils (which then vectorise), per row in four independent lanes;
   // exact in any order.
+  const int rows = g.rows();
   double largest = 0;
 #pragma omp parallel for schedule(static) reduction(max : largest) if (g.cells() >= parallel_min_cells)
   for (int row = 0; row < rows; ++row) {
     const std::size_t base = g.row_start(row) - Grid<D>::ghosts;
-    double m[4] = {0, 0, 0, 0};
+    Out m[4] = {0, 0, 0, 0};
     for (int x0 = 0; x0 < 2; ++x0) {
-      const double* half = r + base + (x0 ? sp.half : 0) + 1;
+      const Out* half = r.data() + base + (x0 ? sp.half : 0) + 1;
       const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
       int i = 0;
       for (; i + 4 <= n; i += 4)
         for (int lane = 0; lane < 4; ++lane) m[lane] = std::max(m[lane], std::abs(half[i + lane]));
       for (; i < n; ++i) m[0] = std::max(m[0], std::abs(half[i]));
     }
-    largest = std::max({largest, m[0], m[1], m[2], m[3]});
+    largest = std::max({largest, static_cast<double>(m[0]), static_cast<double>(m[1]), static_cast<double>(m[2]), static_cast<double>(m[3])});
   }
   return largest;
+}
+
+template <int D>
+void Multigrid<D>::correct(Field& x, bool add) {
+  Level& top = levels_.front();
+  Real* e = top.p.data();
+  double* to = x.data();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size());
+#pragma omp parallel for schedule(static) if (top.g.cells() >= parallel_min_cells)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    to[k] = (add ? to[k] : 0.0) + static_cast<double>(e[k]);
+    e[k] = 0;
+  }
 }
 
 // Whether cell k of level l has an open face (variable coefficients).
@@ -455,8 +512,8 @@ template <int D>
 void Multigrid<D>::coarsest(Level& l) const {
   const Grid<D>& g = l.g;
   const double inv_h2 = 1 / (g.h * g.h);
-  std::fill(l.p.begin(), l.p.end(), 0.0);
-  Field r(g.size, 0.0), d(g.size, 0.0), q(g.size, 0.0);
+  std::fill(l.p.begin(), l.p.end(), Real(0));
+  Fine r(g.size, 0), d(g.size, 0), q(g.size, 0);
   // The interior cells' split indices in the usual order (every sum below is taken in it).
   std::vector<std::size_t> cells;
   cells.reserve(g.cells());
@@ -469,7 +526,7 @@ void Multigrid<D>::coarsest(Level& l) const {
   if (count > 0) mean /= count;
   double rr = 0;
   for (const std::size_t k : cells) {
-    r[k] = open(k) ? -(l.b[k] - mean) : 0.0, d[k] = r[k];
+    r[k] = open(k) ? static_cast<Real>(-(l.b[k] - mean)) : Real(0), d[k] = r[k];
     rr += r[k] * r[k];
   }
   const double stop = 1e-6 * rr;  // (1e-3)^2
@@ -477,29 +534,29 @@ void Multigrid<D>::coarsest(Level& l) const {
     refresh(l, d);
     double dq = 0;
     for (const std::size_t k : cells) {
-      double lap = 0;
+      Real lap = 0;
       if (variable_) {
-        lap = flux(l, d.data(), k) - l.diag[k] * d[k];
+        lap = flux(g, l.beta, d.data(), k) - l.diag[k] * d[k];
       } else {
-        const auto [left, right] = x_neighbours(l, k);
+        const auto [left, right] = x_neighbours(g, k);
         lap = -2 * D * d[k];
         lap += d[right] + d[left];
         for (int e = 1; e < D; ++e) lap += d[k + g.stride[e]] + d[k - g.stride[e]];
       }
-      q[k] = -lap * inv_h2;
+      q[k] = static_cast<Real>(-lap * inv_h2);
       dq += d[k] * q[k];
     }
     if (!(dq > 0)) break;
     const double alpha = rr / dq;
     double next = 0;
     for (const std::size_t k : cells) {
-      l.p[k] += alpha * d[k];
-      r[k] -= alpha * q[k];
+      l.p[k] += static_cast<Real>(alpha * d[k]);
+      r[k] -= static_cast<Real>(alpha * q[k]);
       next += r[k] * r[k];
     }
     const double beta = next / rr;
     rr = next;
-    for (const std::size_t k : cells) d[k] = r[k] + beta * d[k];
+    for (const std::size_t k : cells) d[k] = static_cast<Real>(r[k] + beta * d[k]);
   }
   refresh(l, l.p);
 }
@@ -512,10 +569,10 @@ void Multigrid<D>::vcycle(std::size_t k) {
     return;
   }
   smooth(fine, 2);
-  compute_residual(fine, false, false);
+  compute_residual(fine);
   Level& coarse = levels_[k + 1];
-  std::fill(coarse.p.begin(), coarse.p.end(), 0.0);
-  const double share = 1.0 / (1 << D);
+  std::fill(coarse.p.begin(), coarse.p.end(), Real(0));
+  constexpr Real share = Real(1) / (1 << D);
   const Split fine_split(fine.g), coarse_split(coarse.g);
   // Restriction, coarse row by coarse row. The children of coarse cell x: fine cells 2 x + (child
   // & 1) of the fine rows (child >> 1) & 1 and (child >> 2) & 1 above the coarse row's doubled
@@ -527,7 +584,7 @@ void Multigrid<D>::vcycle(std::size_t k) {
     Cell<D> c{};
     c[0] = -Grid<D>::ghosts, c[1] = row % coarse.g.n[1];
     if constexpr (D == 3) c[2] = row / coarse.g.n[1];
-    std::array<const double*, 1 << D> child;
+    std::array<const Real*, 1 << D> child;
     for (int ch = 0; ch < (1 << D); ++ch) {
       Cell<D> f = c;
       for (int d = 1; d < D; ++d) f[d] = 2 * c[d] + ((ch >> d) & 1);
@@ -535,7 +592,7 @@ void Multigrid<D>::vcycle(std::size_t k) {
     }
     const std::size_t base = coarse.g.at(c);
     for (int x = 0; x < coarse.g.n[0]; ++x) {
-      double sum = 0;
+      Real sum = 0;
       for (int ch = 0; ch < (1 << D); ++ch) sum += child[static_cast<std::size_t>(ch)][x];
       coarse.b[coarse_split.at(static_cast<std::size_t>(x + Grid<D>::ghosts), base)] = sum * share;
     }
@@ -546,48 +603,49 @@ void Multigrid<D>::vcycle(std::size_t k) {
   // axis. Per fine row, the coarse rows around it are first combined across the other axes
   // (3/4 and 1/4 per axis) into one row, then spread along x, two fine cells per coarse cell:
   // loops with fixed offsets, so they vectorise.
-  const double* cp = coarse.p.data();
-  double* fp = fine.p.data();
+  const Real* cp = coarse.p.data();
+  Real* fp = fine.p.data();
+  constexpr Real near = 0.75, far = 0.25;
   const int nc = coarse.g.n[0];
-  const auto row = [&](int j, int k, std::vector<double>& line) {
+  const auto row = [&](int j, int k, std::vector<Real>& line) {
     Cell<D> f{}, parent{};
     f[0] = parent[0] = -Grid<D>::ghosts;
     f[1] = j, parent[1] = j >> 1;
     if constexpr (D == 3) f[2] = k, parent[2] = k >> 1;
-    const double* c0 = cp + coarse.g.at(parent);  // the parent's split row
+    const Real* c0 = cp + coarse.g.at(parent);  // the parent's split row
     const std::ptrdiff_t sy = ((j & 1) ? 1 : -1) * coarse.g.stride[1];
-    const auto across = [&](const double* c) {
+    const auto across = [&](const Real* c) {
       if constexpr (D == 2) {
-        return 0.75 * c[0] + 0.25 * c[sy];
+        return near * c[0] + far * c[sy];
       } else {
         const std::ptrdiff_t sz = ((k & 1) ? 1 : -1) * coarse.g.stride[2];
-        return 0.75 * (0.75 * c[0] + 0.25 * c[sy]) + 0.25 * (0.75 * c[sz] + 0.25 * c[sy + sz]);
+        return near * (near * c[0] + far * c[sy]) + far * (near * c[sz] + far * c[sy + sz]);
       }
     };
     // t[i] for coarse x = i - 1 (from the ghost at x = -1; X = i + 1): even i from the odd half
     // (at i / 2), odd i from the even one (at (i + 1) / 2).
-    double* t = line.data();
+    Real* t = line.data();
     for (int i = 0; i < nc + 2; i += 2) t[i] = across(c0 + coarse_split.half + i / 2);
     for (int i = 1; i < nc + 2; i += 2) t[i] = across(c0 + (i + 1) / 2);
     // Fine x = 2 i (X = 2 i + 2) is even sample i + 1, x = 2 i + 1 odd sample i + 1.
-    double* even = fp + fine.g.at(f) + 1;
-    double* odd = even + fine_split.half;
+    Real* even = fp + fine.g.at(f) + 1;
+    Real* odd = even + fine_split.half;
     for (int i = 0; i < nc; ++i) {
-      even[i] += 0.75 * t[i + 1] + 0.25 * t[i];
-      odd[i] += 0.75 * t[i + 1] + 0.25 * t[i + 2];
+      even[i] += near * t[i + 1] + far * t[i];
+      odd[i] += near * t[i + 1] + far * t[i + 2];
     }
   };
   if constexpr (D == 2) {
 #pragma omp parallel if (fine.g.cells() >= parallel_min_cells)
     {
-      std::vector<double> line(static_cast<std::size_t>(nc) + 2);
+      std::vector<Real> line(static_cast<std::size_t>(nc) + 2);
 #pragma omp for schedule(static)
       for (int j = 0; j < fine.g.n[1]; ++j) row(j, 0, line);
     }
   } else {
 #pragma omp parallel if (fine.g.cells() >= parallel_min_cells)
     {
-      std::vector<double> line(static_cast<std::size_t>(nc) + 2);
+      std::vector<Real> line(static_cast<std::size_t>(nc) + 2);
 #pragma omp for schedule(static)
       for (int k = 0; k < fine.g.n[2]; ++k)
         for (int j = 0; j < fine.g.n[1]; ++j) row(j, k, line);
@@ -604,33 +662,24 @@ void Multigrid<D>::vcycle(std::size_t k) {
 // operator, three dot products and copies: 30-45 % more time at 8 cycles a step), so solve tries
 // them first. The operator L is negative definite on the open cells, so CG runs on A = -L: with
 // r = b - L x and z = V(r) (z ~ L^-1 r), alpha = (r.z) / (d.Ld), beta = -alpha (Ld.z_new) /
-// (r.z)_old, with -Ld kept (the residual of L x = 0 at d, so it is swapped out, not copied).
-// Starts from top.p, leaves the answer there and the final residual's max in last_; returns the
+// (r.z)_old, with -Ld kept. The vectors and the operator are double; the preconditioner is a
+// single-precision V-cycle (flexible CG allows a preconditioner that is not exactly linear).
+// Starts from x_, leaves the answer there and the final residual's max in last_; returns the
 // V-cycles taken.
 template <int D>
 int Multigrid<D>::krylov(double stop, int max_cycles) {
   Level& top = levels_.front();
   const Grid<D>& g = top.g;
-  for (auto* v : {&z_, &d_, &nld_}) v->resize(g.size);
-  x_ = top.p;
-  b_ = top.b;
-  last_ = compute_residual(top);
-  r_ = top.r;
-  // z = V(r): one V-cycle on L z = r from zero (the level's b and p swapped in and out).
+  for (auto* v : {&r_, &z_, &d_, &nld_}) v->resize(g.size);
+  last_ = residual(x_, &b_, r_);
+  // z = V(r): one V-cycle on L z = r from zero (the finest level's correction is 0 between
+  // cycles, and is set back to 0 after).
   const auto precondition = [&] {
-    std::swap(top.b, r_);
-    std::fill(top.p.begin(), top.p.end(), 0.0);
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(g.size);
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
+    for (std::ptrdiff_t k = 0; k < n; ++k) top.b[static_cast<std::size_t>(k)] = static_cast<Real>(r_[static_cast<std::size_t>(k)]);
     vcycle(0);
-    std::swap(top.b, r_);
-    std::swap(top.p, z_);
-  };
-  // nld = -L d (the residual of L x = 0 at x = d).
-  const auto apply = [&] {
-    std::swap(top.p, d_);
-    std::fill(top.b.begin(), top.b.end(), 0.0);
-    compute_residual(top, false);
-    std::swap(top.p, d_);
-    std::swap(top.r, nld_);
+    correct(z_, false);
   };
   const auto dot = [&](const Field& a, const Field& b) {
     return split_sum(g, [&](std::size_t, std::size_t s) { return a[s] * b[s]; });
@@ -643,7 +692,7 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
   }
   double rz = dot(r_, z_);
   while (last_ > stop && cycles < max_cycles) {
-    apply();
+    residual(d_, nullptr, nld_);  // nld = -L d
     const double alpha = rz / -dot(d_, nld_);
     if (!(std::isfinite(alpha) && alpha > 0)) break;  // not a descent direction: stop where it is
     split_cells(g, [&](std::size_t, std::size_t s) {
@@ -658,10 +707,8 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
     rz = dot(r_, z_);
     split_cells(g, [&](std::size_t, std::size_t s) { d_[s] = z_[s] + beta * d_[s]; });
   }
-  std::swap(top.p, x_);
   // The recurrence's residual drifts from b - L x by rounding only; the true one is reported.
-  std::swap(top.b, b_);
-  last_ = compute_residual(top);
+  last_ = residual(x_, &b_, r_);
   return cycles;
 }
 
@@ -679,8 +726,8 @@ int Multigrid<D>::solve(Field& p, const Field& b, double tolerance, int max_cycl
   // (links overlapping at a joint) must not enter the open cells' compatibility condition.
   const double count = variable_ ? open_count_ : cells;
   const double mean = count > 0 ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return !variable_ || open_[k] ? b[k] : 0.0; }) / count : 0.0;
-  // b less its mean into the level (split), and its largest magnitude: row by row, each half of
-  // the split row from every other sample of b's.
+  // b less its mean into b_ (split), and its largest magnitude: row by row, each half of the
+  // split row from every other sample of b's.
   const Split sp(g);
   const int rows = g.rows();
   double scale = 0;
@@ -693,26 +740,28 @@ int Multigrid<D>::solve(Field& p, const Field& b, double tolerance, int max_cycl
       const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
       for (int i = 0; i < n; ++i) {
         const std::size_t s = to + static_cast<std::size_t>(i);
-        top.b[s] = !variable_ || open_cell(top, s) ? from[2 * i] - mean : 0.0;
-        scale = std::max(scale, std::abs(top.b[s]));
+        b_[s] = !variable_ || diag_[s] > 0 ? from[2 * i] - mean : 0.0;
+        scale = std::max(scale, std::abs(b_[s]));
       }
     }
   }
-  reorder<true>(g, p.data(), top.p.data());  // every sample of the first guess
+  reorder<true>(g, p.data(), x_.data());  // every sample of the first guess
+  std::fill(top.p.begin(), top.p.end(), Real(0));  // the correction, 0 before each V-cycle
   int cycles = 0;
-  last_ = compute_residual(top);
+  last_ = residual(x_, &b_, top.b);  // into the first V-cycle's right-hand side
   while (last_ > tolerance * scale && cycles < max_cycles) {
     const double before = last_;
     vcycle(0);
+    correct(x_, true);
     ++cycles;
-    last_ = compute_residual(top, true, false);  // a V-cycle leaves the ghosts filled
+    last_ = residual(x_, &b_, top.b);
     // Variable coefficients: a V-cycle that did not halve the residual hands over to krylov.
     if (variable_ && last_ > tolerance * scale && last_ > 0.5 * before) {
       cycles += krylov(tolerance * scale, max_cycles - cycles);
       break;
     }
   }
-  reorder<false>(g, top.p.data(), p.data());
+  reorder<false>(g, x_.data(), p.data());
   const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= pmean; });
   fill_ghosts(g, p);

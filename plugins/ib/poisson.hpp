@@ -7,6 +7,17 @@
 // be halved; the coarsest grid is solved by conjugate gradients. With variable coefficients the
 // V-cycles precondition conjugate gradients (krylov).
 //
+// Mixed precision (iterative refinement: the mixed-precision defect correction of Goeddeke,
+// Strzodka & Turek, Int. J. Parallel Emergent Distrib. Syst. 22 (2007) 221): the answer, the
+// right-hand side and the residual r = b - L p that the stop is judged on are doubles; each
+// V-cycle solves for a correction e, L e = r, in single precision (every level's fields, the
+// smoother, the transfers, the coarsest solve), and p += e in double. A float V-cycle reduces the
+// error by the same factor as a double one while the error is far above float's rounding of it,
+// and each cycle starts from the double residual of the double answer, so the answer converges
+// to the same tolerance as an all-double solver (1e-10 relative in the tests, in the same number
+// of V-cycles), each cycle moving half the bytes: a float sweep of the 3D bench's grid takes half
+// the time of a double one (0.38 against 0.77 ns a cell, measured on its own).
+//
 // Inside, every level's fields are stored with each padded row along x split by the parity of
 // its index X = x + ghosts: the even samples first, then the odd ones (Split). A colour's cells
 // of a row are then contiguous, and so are their x neighbours (the other half), so the smoother's
@@ -16,6 +27,7 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -50,25 +62,28 @@ class Multigrid {
     std::size_t at(std::size_t x_index, std::size_t row_start) const { return row_start + ((x_index & 1) ? half + (x_index >> 1) : (x_index >> 1)); }
     std::size_t operator()(std::size_t k) const { return at(k % row, k - k % row); }
   };
+  // The V-cycles' precision.
+  using Real = float;
+  using Fine = FieldOf<Real>;
   struct Level {
     Grid<D> g;
-    Field p, b, r;
+    Fine p, b, r;  // the level's correction, its right-hand side, its residual
     // (ghost, its source), grouped by the source's plane (the last axis's coordinate) and colour
     // (the red-black ordering's): group 2 m + c is shell[shell_group[2 m + c] .. [2 m + c + 1]).
     std::vector<std::pair<std::size_t, std::size_t>> shell;
     std::vector<std::size_t> shell_group;
-    std::array<Field, D> beta;                 // variable coefficients (or empty)
+    std::array<Fine, D> beta;                 // variable coefficients (or empty)
     // Variable coefficients: per cell the sum of its faces' beta (0: a closed cell); per colour
     // of the red-black ordering the cells with a face whose beta is not 1 (the rest take the
     // constant-coefficient stencil), and room for their new values.
-    Field diag;
+    Fine diag;
     std::array<std::vector<std::size_t>, 2> irregular;
     std::array<std::vector<std::size_t>, 2> irregular_plane;  // plane m: [m] .. [m + 1] of irregular
-    std::vector<double> update;
+    std::vector<Real> update;
   };
   // A field of grid g from the usual layout into the split one (split), or back.
-  template <bool split>
-  static void reorder(const Grid<D>& g, const double* in, double* out);
+  template <bool split, class In, class Out>
+  static void reorder(const Grid<D>& g, const In* in, Out* out);
   // f(k, s) for every interior cell, k its index in the usual layout and s in the split one; and
   // a reduction in parallel_reduce's order (so the same bits).
   template <class F>
@@ -79,20 +94,30 @@ class Multigrid {
   static double split_sum(const Grid<D>& g, F&& f);
   template <class F>
   static double split_max(const Grid<D>& g, F&& f);
-  // The first ghost layer of a level's field (split layout).
-  void refresh(const Level& l, Field& f) const;
-  // The x neighbours (left, right) of the cell at split index s of level l.
-  static std::pair<std::size_t, std::size_t> x_neighbours(const Level& l, std::size_t s);
+  // The first ghost layer of a field of level l's grid (split layout).
+  template <class T>
+  void refresh(const Level& l, std::vector<T, FieldAllocator<T>>& f) const;
+  // The x neighbours (left, right) of the cell at split index s of grid g.
+  static std::pair<std::size_t, std::size_t> x_neighbours(const Grid<D>& g, std::size_t s);
   // The shell of grid g grouped as Level::shell is (split indices), and the groups' offsets.
   std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::size_t>> grouped_shell(const Grid<D>& g) const;
   // One colour's half-sweep on one plane of level l, then the ghosts its cells are sources of.
   void half_sweep(Level& l, int plane, int colour) const;
   std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
-  double flux(const Level& l, const double* x, std::size_t k) const;
-  // r = b - L p on every cell; returns max |r| (0 unless want_max).
-  // fill: the ghosts of l.p first (not needed right after smooth, which leaves them filled).
-  double compute_residual(Level& l, bool want_max = true, bool fill = true) const;
+  // sum_faces beta x_n at cell k (split index) of grid g, in B's or X's precision, whichever is wider.
+  template <class B, class X>
+  static std::common_type_t<B, X> flux(const Grid<D>& g, const std::array<std::vector<B, FieldAllocator<B>>, D>& beta, const X* x, std::size_t k);
+  // A level's r = b - L p on every cell, right after smooth (which leaves p's ghosts filled).
+  void compute_residual(Level& l) const;
+  // The finest grid's residual in double, b - L x (b == nullptr: -L x) on every cell into r (the
+  // finest level's right-hand side for the next V-cycle, or a double field), x's ghosts filled
+  // first; returns max |r| as stored.
+  template <class Out>
+  double residual(Field& x, const Field* b, std::vector<Out, FieldAllocator<Out>>& r) const;
+  // x += the finest level's correction (add; else x = it), which is set back to 0 for the next
+  // V-cycle.
+  void correct(Field& x, bool add);
   void vcycle(std::size_t k);
   void coarsest(Level& l) const;
   bool open_cell(const Level& l, std::size_t k) const;
@@ -105,7 +130,16 @@ class Multigrid {
   std::vector<Level> levels_;
   double last_ = 0;
   bool variable_ = false;
-  Field x_, r_, z_, d_, nld_, b_;  // krylov's vectors (the finest grid's layout)
+  // The finest grid in double (split layout): the answer, the right-hand side, with variable
+  // coefficients beta and the sum of a cell's beta; krylov's vectors.
+  Field x_, b_;
+  std::array<Field, D> beta_;
+  Field diag_;
+  // set_solid's workspace, kept between calls: the coarse levels' beta and a level's diag in
+  // double and the usual layout.
+  std::vector<std::array<Field, D>> usual_beta_;
+  Field usual_diag_;
+  Field r_, z_, d_, nld_;
 };
 
 }  // namespace fish::ib
