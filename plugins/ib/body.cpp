@@ -95,7 +95,7 @@ template <int D>
 Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order)
     : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), boxes_(shapes_.size()), at_(shapes_.size()),
       surfaces_(shapes_.size()), rest_tree_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order) {
-  for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), us_[d].assign(g.size, 0.0), owner_[d].assign(g.size, -1), slot_[d].assign(g.size, -1);
+  for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), slot_[d].assign(g.size, -1);
   for (const Shape& s : shapes_)
     if (s.dimension != D) throw std::invalid_argument("a body's surface is " + std::to_string(s.dimension) + "D on a " + std::to_string(D) + "D grid");
 }
@@ -331,8 +331,10 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
   const Grid<D>& g = grid_;
   const double h = g.h, eps = h;
   for (int d = 0; d < D; ++d) {
-    for (std::size_t k : touched_[d]) chi_[d][k] = 0, us_[d][k] = 0, owner_[d][k] = -1, slot_[d][k] = -1;
+    for (std::size_t k : touched_[d]) chi_[d][k] = 0, slot_[d][k] = -1;
     touched_[d].clear();
+    us_[d].clear();
+    owner_[d].clear();
     mu1n_[d].clear();
   }
   const std::vector<Placement> previous = at_;
@@ -382,12 +384,15 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
             } else {
               us = add(p.velocity, cross(p.angular_velocity, sub(xf, p.position)))[d];
             }
-            if (owner_[d][k] < 0) {
+            if (slot_[d][k] < 0) {
               slot_[d][k] = static_cast<std::int32_t>(touched_[d].size());
               touched_[d].push_back(k);
+              us_[d].push_back(0);
+              owner_[d].push_back(-1);
               mu1n_[d].push_back(Vec{0, 0, 0});
             }
-            chi_[d][k] = chi, us_[d][k] = us, owner_[d][k] = static_cast<std::int32_t>(b);
+            const std::size_t t = static_cast<std::size_t>(slot_[d][k]);
+            chi_[d][k] = chi, us_[d][t] = us, owner_[d][t] = static_cast<std::int32_t>(b);
             if (order_ == 1 && std::isfinite(phi) && std::abs(phi) < eps) {
               // mu_1 = eps kern_1(phi / eps) (WaterLily's kern1), n = grad phi at the face.
               const double x = phi / eps;
@@ -408,7 +413,7 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
                 if (std::isfinite(g1) && std::isfinite(g2)) n[e] = 0.25 * (g1 + g2) / h;
               }
               const double norm = std::sqrt(dot(n, n));
-              mu1n_[d][static_cast<std::size_t>(slot_[d][k])] = norm > 0 && std::isfinite(norm) ? scale(n, mu1 / norm) : Vec{0, 0, 0};
+              mu1n_[d][t] = norm > 0 && std::isfinite(norm) ? scale(n, mu1 / norm) : Vec{0, 0, 0};
             }
           }
         }
@@ -416,18 +421,25 @@ void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
     }
   }
   for (auto& x : exchange_) x = Exchange{};
-  occupied_ = momenta(us_);
+  occupied_ = momenta([&](int d, std::size_t t, std::size_t) { return us_[d][t]; });
 }
 
 template <int D>
-std::vector<Occupied> Bodies<D>::momenta(const std::array<Field, D>& velocity) const {
+std::vector<Occupied> Bodies<D>::held(const Staggered<D>& u) const {
+  return momenta([&](int d, std::size_t, std::size_t k) { return u.u[d][k]; });
+}
+
+template <int D>
+template <class V>
+std::vector<Occupied> Bodies<D>::momenta(V&& velocity) const {
   const double cell = std::pow(grid_.h, D);
   std::vector<Occupied> out(shapes_.size());
   for (int d = 0; d < D; ++d)
-    for (std::size_t k : touched_[d]) {
-      Occupied& o = out[static_cast<std::size_t>(owner_[d][k])];
+    for (std::size_t t = 0; t < touched_[d].size(); ++t) {
+      const std::size_t k = touched_[d][t];
+      Occupied& o = out[static_cast<std::size_t>(owner_[d][t])];
       Vec m{0, 0, 0};
-      m[d] = chi_[d][k] * velocity[d][k] * cell;
+      m[d] = chi_[d][k] * velocity(d, t, k) * cell;
       o.momentum[d] += m[d];
       o.moment = add(o.moment, cross(face_position(k, d), m));
     }
@@ -458,14 +470,14 @@ void Bodies<D>::apply(Staggered<D>& u, double weight) {
     change.assign(touched_[d].size(), 0.0);
     for (std::size_t t = 0; t < touched_[d].size(); ++t) {
       const std::size_t k = touched_[d][t];
-      double du = chi_[d][k] * (us_[d][k] - f[k]);
+      double du = chi_[d][k] * (us_[d][t] - f[k]);
       const Vec& m = mu1n_[d][t];
       if (order_ == 1 && (m[0] != 0 || m[1] != 0 || m[2] != 0)) {
         // + mu_1 n . grad (u - u_s), central differences; u_s beyond the touched faces from the
         // owner's rigid motion.
-        const Placement& p = at_[static_cast<std::size_t>(owner_[d][k])];
+        const Placement& p = at_[static_cast<std::size_t>(owner_[d][t])];
         const auto relative = [&](std::size_t j) {
-          if (slot_[d][j] >= 0) return f[j] - us_[d][j];
+          if (slot_[d][j] >= 0) return f[j] - us_[d][static_cast<std::size_t>(slot_[d][j])];
           return f[j] - add(p.velocity, cross(p.angular_velocity, sub(face_position(j, d), p.position)))[d];
         };
         double ddn = 0;
@@ -481,7 +493,7 @@ void Bodies<D>::apply(Staggered<D>& u, double weight) {
       const std::size_t k = touched_[d][t];
       const double du = change[t];
       f[k] += du;
-      const std::size_t b = static_cast<std::size_t>(owner_[d][k]);
+      const std::size_t b = static_cast<std::size_t>(owner_[d][t]);
       Vec e{0, 0, 0};
       e[d] = weight * du * cell;
       exchange_[b].linear[d] += e[d];
@@ -502,7 +514,7 @@ void Bodies<D>::absorb(const Field& phi, double weight) {
   for (int d = 0; d < D; ++d)
     for (std::size_t t = 0; t < touched_[d].size(); ++t) {
       const std::size_t k = touched_[d][t];
-      const std::size_t b = static_cast<std::size_t>(owner_[d][k]);
+      const std::size_t b = static_cast<std::size_t>(owner_[d][t]);
       Vec e{0, 0, 0};
       e[d] = weight * chi_[d][k] * (phi[k] - phi[k - static_cast<std::size_t>(g.stride[d])]) / g.h * cell;
       exchange_[b].linear[d] += e[d];

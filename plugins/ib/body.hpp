@@ -99,7 +99,7 @@ class Bodies {
   const std::vector<Occupied>& occupied() const { return occupied_; }
   // The momentum the fluid field u itself holds where the bodies are, sum chi u h^D (per body):
   // at the start, when the fluid need not move with the bodies yet.
-  std::vector<Occupied> held(const Staggered<D>& u) const { return momenta(u.u); }
+  std::vector<Occupied> held(const Staggered<D>& u) const;
 
   // chi per component at every face of the grid.
   const std::array<Field, D>& fractions() const { return chi_; }
@@ -128,8 +128,10 @@ class Bodies {
   };
   void rasterise(std::size_t b, double offset, const Placement& p);
   Vec face_position(std::size_t k, int d) const;
-  // sum chi v h^D per body (and its moment about the earth origin) of a face velocity field v.
-  std::vector<Occupied> momenta(const std::array<Field, D>& velocity) const;
+  // sum chi v h^D per body (and its moment about the earth origin) of a velocity v(d, t, k) on
+  // the touched faces (component d, slot t, flat index k).
+  template <class V>
+  std::vector<Occupied> momenta(V&& velocity) const;
 
   Grid<D> grid_;
   std::vector<Shape> shapes_;
@@ -137,12 +139,14 @@ class Bodies {
   std::vector<Box> boxes_;
   std::vector<Placement> at_;
   double offset_ = 0;
-  // Per component: chi, u_s, the owning body per face, and the faces touched (to clear them).
-  std::array<Field, D> chi_, us_;
-  std::array<FieldOf<std::int32_t>, D> owner_;
+  // Per component: chi per face; the faces touched (to clear them), and per touched face (its
+  // slot) u_s, the owning body and mu_1 n (order 1); per face its slot, or -1.
+  std::array<Field, D> chi_;
   std::array<std::vector<std::size_t>, D> touched_;
-  std::array<std::vector<Vec>, D> mu1n_;          // per touched face: mu_1 n (order 1)
-  std::array<FieldOf<std::int32_t>, D> slot_;  // per face: its index in touched_, or -1
+  std::array<std::vector<double>, D> us_;
+  std::array<std::vector<std::int32_t>, D> owner_;
+  std::array<std::vector<Vec>, D> mu1n_;
+  std::array<FieldOf<std::int32_t>, D> slot_;
   std::vector<Surface> surfaces_;
   // A rigid body's element boxes in its body frame, built at its first placement: its rest
   // surface never changes, so the search tree need not be rebuilt as it moves.

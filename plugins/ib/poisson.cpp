@@ -430,16 +430,23 @@ void Multigrid<D>::compute_residual(Level& l) const {
   const Real* b = l.b.data();
   Real* r = l.r.data();
   residual_rows<D, true>(g, Split(g).half, p, b, r);
-  // Variable coefficients: the cells next to a solid again, with their own stencil.
-  if (variable_) {
-    const Real inv_h2 = static_cast<Real>(1 / (g.h * g.h));
-    for (const std::vector<std::size_t>& irregular : l.irregular) {
-      const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(irregular.size());
+  if (variable_) irregular_residual(l, l.beta, l.diag, p, b, r);
+}
+
+// Variable coefficients: the cells next to a solid again, with their own stencil (b == nullptr:
+// b = 0), in beta's precision.
+template <int D>
+template <class B, class Out>
+void Multigrid<D>::irregular_residual(const Level& l, const std::array<std::vector<B, FieldAllocator<B>>, D>& beta,
+                                      const std::vector<B, FieldAllocator<B>>& diag, const B* x, const B* b, Out* r) {
+  const B inv_h2 = static_cast<B>(1 / (l.g.h * l.g.h));
+  for (const std::vector<std::size_t>& irregular : l.irregular) {
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(irregular.size());
 #pragma omp parallel for schedule(static) if (count >= 4096)
-      for (std::ptrdiff_t i = 0; i < count; ++i) {
-        const std::size_t k = irregular[static_cast<std::size_t>(i)];
-        r[k] = l.diag[k] > 0 ? b[k] - (flux(g, l.beta, p, k) - l.diag[k] * p[k]) * inv_h2 : Real(0);
-      }
+    for (std::ptrdiff_t i = 0; i < count; ++i) {
+      const std::size_t k = irregular[static_cast<std::size_t>(i)];
+      const B rhs = b ? b[k] : B(0);
+      r[k] = static_cast<Out>(diag[k] > 0 ? rhs - (flux(l.g, beta, x, k) - diag[k] * x[k]) * inv_h2 : B(0));
     }
   }
 }
@@ -453,18 +460,7 @@ double Multigrid<D>::residual(Field& x, const Field* b, std::vector<Out, FieldAl
   const Split sp(g);
   if (b) residual_rows<D, true>(g, sp.half, x.data(), b->data(), r.data());
   else residual_rows<D, false>(g, sp.half, x.data(), static_cast<const double*>(nullptr), r.data());
-  if (variable_) {
-    const double inv_h2 = 1 / (g.h * g.h);
-    for (const std::vector<std::size_t>& irregular : top.irregular) {
-      const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(irregular.size());
-#pragma omp parallel for schedule(static) if (count >= 4096)
-      for (std::ptrdiff_t i = 0; i < count; ++i) {
-        const std::size_t k = irregular[static_cast<std::size_t>(i)];
-        const double rhs = b ? (*b)[k] : 0.0;
-        r[k] = static_cast<Out>(diag_[k] > 0 ? rhs - (flux(g, beta_, x.data(), k) - diag_[k] * x[k]) * inv_h2 : 0.0);
-      }
-    }
-  }
+  if (variable_) irregular_residual(top, beta_, diag_, x.data(), b ? b->data() : nullptr, r.data());
   // The max apart from the stencils (which then vectorise), per row in four independent lanes;
   // exact in any order.
   const int rows = g.rows();

@@ -110,6 +110,11 @@ class Multigrid {
   static std::common_type_t<B, X> flux(const Grid<D>& g, const std::array<std::vector<B, FieldAllocator<B>>, D>& beta, const X* x, std::size_t k);
   // A level's r = b - L p on every cell, right after smooth (which leaves p's ghosts filled).
   void compute_residual(Level& l) const;
+  // The residual again at level l's cells next to a solid, with coefficients beta and diag (the
+  // level's own, or the finest grid's in double).
+  template <class B, class Out>
+  static void irregular_residual(const Level& l, const std::array<std::vector<B, FieldAllocator<B>>, D>& beta,
+                                 const std::vector<B, FieldAllocator<B>>& diag, const B* x, const B* b, Out* r);
   // The finest grid's residual in double, b - L x (b == nullptr: -L x) on every cell into r (the
   // finest level's right-hand side for the next V-cycle, or a double field), x's ghosts filled
   // first; returns max |r| as stored.
