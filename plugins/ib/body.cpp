@@ -166,13 +166,15 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   };
   const int per = D == 2 ? 2 : 3;
   // Unsigned distances: each cell's nearest element (ties to the lower index) of those within
-  // the band, found in a bounding-box tree of the elements; +inf beyond the band. Only a centre
-  // within eps + h of the surface can give a face a fraction other than 0 or 1 (a face's phi is
-  // the mean of two centres' phi, which differ by at most h), so the band is the margin, and a
-  // cell wider where more is read: the first-moment normals (order 1) and a deforming body's
-  // surface velocity on its inner faces.
+  // the band, found in a bounding-box tree of the elements; +inf beyond the band. A face's phi is
+  // the mean of its two centres' phi, which differ by at most h, so only a centre with |phi| <
+  // eps + h / 2 can give a face |phi| < eps, a fraction other than exactly 0 or 1: a rigid body's
+  // band is that (in distance, plus the half thickness of an open surface) and 1e-6 h, more than
+  // any rounding of the distances, so a face the band leaves out has |phi| > eps by a margin and
+  // the same fraction as with its distances. A cell wider where more is read: the first-moment
+  // normals (order 1) and a deforming body's surface velocity on its inner faces.
   const bool rigid = p.vertices == nullptr;
-  const double band = rigid && order_ == 0 ? margin : margin + h;
+  const double band = rigid && order_ == 0 ? eps + half + 0.5 * h + 1e-6 * h : margin + h;
   // The tree: a rigid body's over its rest elements in the body frame (built once), the query
   // points taken there; a deforming body's over this placement's elements. It only prunes: every
   // distance compared is the exact one to the placed element (so the answer is the same either

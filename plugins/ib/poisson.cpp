@@ -209,21 +209,29 @@ void Multigrid<D>::set_solid(const std::array<Field, D>* chi) {
       open_count_ = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return open_[k] ? 1.0 : 0.0; });
       diag_.resize(g.size);
       reorder<true>(g, usual_diag_.data(), diag_.data());
+      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(g.size);
       for (int d = 0; d < D; ++d) {
         beta_[d].resize(g.size);
         reorder<true>(g, (*chi)[d].data(), beta_[d].data());
         l.beta[d].resize(g.size);
-        for (std::size_t s = 0; s < g.size; ++s) beta_[d][s] = 1.0 - beta_[d][s], l.beta[d][s] = static_cast<Real>(beta_[d][s]);
+        double* exact = beta_[d].data();
+        Real* single = l.beta[d].data();
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
+        for (std::ptrdiff_t s = 0; s < n; ++s) exact[s] = 1.0 - exact[s], single[s] = static_cast<Real>(exact[s]);
       }
+      Real* single = l.diag.data();
+#pragma omp parallel for schedule(static) if (g.cells() >= parallel_min_cells)
+      for (std::ptrdiff_t s = 0; s < n; ++s)
+        if (diag_[static_cast<std::size_t>(s)] > 0 && !(single[s] > 0)) single[s] = std::numeric_limits<Real>::min();
     } else {
       for (int d = 0; d < D; ++d) {
         l.beta[d].resize(g.size);
         reorder<true>(g, usual_beta_[i][d].data(), l.beta[d].data());
       }
+      for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
+        if (usual_diag_[k] > 0 && !(l.diag[sp(k)] > 0)) l.diag[sp(k)] = std::numeric_limits<Real>::min();
+      });
     }
-    for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
-      if (usual_diag_[k] > 0 && !(l.diag[sp(k)] > 0)) l.diag[sp(k)] = std::numeric_limits<Real>::min();
-    });
   }
 }
 
