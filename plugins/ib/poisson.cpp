@@ -24,12 +24,12 @@ constexpr double omega = D == 2 ? 1.15 : 1.25;
 template <int D, class T>
 [[gnu::noinline]] void sweep_row(T* __restrict me, const T* __restrict side, const T* __restrict up1, const T* __restrict down1,
                                  const T* __restrict up2, const T* __restrict down2, const T* __restrict b, int n, T h2) {
-  constexpr T w = static_cast<T>(omega<D>), sixth = static_cast<T>(1.0 / (2 * D));
+  constexpr T w = static_cast<T>(omega<D>), per_neighbour = static_cast<T>(1.0 / (2 * D));
   for (int i = 0; i < n; ++i) {
     T sum = side[i] + side[i - 1];
     sum += up1[i] + down1[i];
     if constexpr (D == 3) sum += up2[i] + down2[i];
-    me[i] += w * ((sum - h2 * b[i]) * sixth - me[i]);
+    me[i] += w * ((sum - h2 * b[i]) * per_neighbour - me[i]);
   }
 }
 
