@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +29,27 @@
 using namespace fish::ib;
 
 namespace {
+
+// The memory a grid needs, at least: the largest resident size of 3 steps, two grids each, less
+// the smaller grid's, per added cell (ghosts included): 268 bytes in 2D (the DFG channel,
+// 704 x 128 and 1408 x 256) and 296 in 3D (the sphere, 72 x 56 x 56 and 144 x 112 x 112),
+// measured 2026-12-18. 250 is a floor under both, so a grid that fits is never refused.
+constexpr double bytes_per_cell = 250;
+
+// The memory this process may use: the machine's, or its control group's limit if lower.
+double usable_memory() {
+  double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  std::ifstream limit("/sys/fs/cgroup/memory.max");
+  if (std::string s; limit >> s && !s.empty() && s.find_first_not_of("0123456789") == std::string::npos) bytes = std::min(bytes, std::stod(s));
+  return bytes;
+}
+
+std::string gib(double bytes) {
+  char s[32];
+  const double g = bytes / 1073741824.0;
+  std::snprintf(s, sizeof s, g < 1024 ? "%.1f GiB" : "%.1f TiB", g < 1024 ? g : g / 1024);
+  return s;
+}
 
 // A blow-up the backend detects (FISH_UNSTABLE).
 struct Unstable : std::runtime_error {
@@ -132,6 +155,17 @@ class Instance final : public Solver {
       }
       if ((bounds[d].low.type == Side::periodic) != (bounds[d].high.type == Side::periodic))
         throw std::invalid_argument(std::string("boundaries.") + axes[d] + ": periodic at one end only (both ends or neither)");
+    }
+    // A grid that cannot fit is refused before it is allocated (the kernel would otherwise let
+    // the allocations through and stop the run once it touched more memory than there is).
+    double samples = 1;
+    for (int d = 0; d < D; ++d) samples *= n[d] + 2.0 * Grid<D>::ghosts;
+    if (const double need = samples * bytes_per_cell, have = usable_memory(); need > have) {
+      std::string counts;
+      for (int d = 0; d < D; ++d) counts += (d ? " x " : "") + std::to_string(n[d]);
+      throw std::invalid_argument("cells: " + counts + " cells need at least " + gib(need) + " of memory (about " +
+                                  std::to_string(static_cast<int>(bytes_per_cell)) + " bytes a cell), more than the " + gib(have) +
+                                  " this machine allows; use fewer or larger cells");
     }
     const Grid<D> g(n, h, origin);
     flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-6));

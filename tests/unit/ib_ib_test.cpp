@@ -236,6 +236,18 @@ TEST(IbBackend, ABadGridIsRefusedWithItsReason) {
                fish::backend::BackendError);
 }
 
+// A grid too large for the machine is refused before it is allocated, with the memory it needs:
+// 10^5 x 10^5 cells at 250 bytes a cell (at least) are 2.3 TiB (not std::bad_alloc, nor a run the
+// kernel stops once its pages are touched).
+TEST(IbBackend, AGridTooLargeForTheMachineIsRefused) {
+  try {
+    fish::backend::Instance ib(ib_plugin(), {{"cells", {100000, 100000}}, {"cell_size", 1e-3}}, ball(2, 0.2));
+    FAIL() << "accepted 1e10 cells";
+  } catch (const fish::backend::BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("cells: 100000 x 100000 cells need at least 2.3 TiB of memory"), std::string::npos) << e.what();
+  }
+}
+
 // A checkpoint of the earlier format (1: no potentials two steps back) is refused as such, not
 // read as this one's state; a torn one as not a checkpoint.
 TEST(IbBackend, ACheckpointOfAnotherFormatIsRefused) {
