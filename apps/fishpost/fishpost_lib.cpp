@@ -1,9 +1,11 @@
 #include "fishpost_lib.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "cli.hpp"
 #include "fish/fsi/files.hpp"
+#include "fish/post/convergence.hpp"
 #include "fish/post/plot.hpp"
 #include "fish/post/summary.hpp"
 #include "fish/post/vorticity.hpp"
@@ -20,7 +22,9 @@ const char* const description =
     "                                         stdout; RUN/post/summary.json, summary.csv, cycles.csv)\n"
     "  fishpost RUN [RUN...] plot WHAT...     PNG plots of the series (RUN/post/plot-WHAT.png)\n"
     "  fishpost RUN vorticity                 images of the vorticity (or Q) from the field files\n"
-    "                                         (RUN/post/vorticity/)\n\n"
+    "                                         (RUN/post/vorticity/)\n"
+    "  fishpost RUN RUN... convergence        the summary's figures under refinement: the order,\n"
+    "                                         the value at h -> 0 and the GCI (Markdown on stdout)\n\n"
     "Several runs (or --compare RUN...) are put side by side (summary) or overlaid (plot).\n"
     "Definitions: fishpost(1) and cases.md (thesis Sec. 3.5.3).\n"
     "Exit status: 0 ok, 1 failure while running, 2 bad input or usage.";
@@ -54,6 +58,20 @@ post::SummaryOptions summary_options_from(const std::vector<std::string>& propul
   if (!propulsors.empty()) o.propulsors = propulsors;
   o.axis = axis == "heading" ? post::Axis::heading : post::Axis::earth_x;
   return o;
+}
+
+// The number at a dotted key path of a run's resolved case (what the runs were refined in).
+double refined_value(const cases::Case& c, const std::string& key, const fs::path& run) {
+  std::string pointer;
+  for (std::size_t start = 0; start <= key.size();) {
+    const std::size_t dot = std::min(key.find('.', start), key.size());
+    pointer += "/" + cases::pointer_token(key.substr(start, dot - start));
+    start = dot + 1;
+  }
+  const cases::Json::json_pointer at(pointer);
+  if (!c.document.root.contains(at) || !c.document.root.at(at).is_number())
+    throw cases::InputError({(run / "case.resolved.yaml").string(), 0, 0}, key, "a number (--by: the case value the runs were refined in)");
+  return c.document.root.at(at).get<double>();
 }
 
 }  // namespace
@@ -116,6 +134,17 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
   std::string plot_output;
   plot->add_option("-o,--output", plot_output, "The PNG file (default RUN/post/plot-WHAT.png)")->type_name("FILE");
 
+  CLI::App* convergence = app->add_subcommand("convergence", "The summary's figures under refinement (grid or time step)");
+  add_metric_options(*convergence);
+  std::string by;
+  double assumed_order = 1;
+  convergence->add_option("--by", by, "The case value the runs differ in, a key path (default: backends.<backend>.cell_size)")
+      ->type_name("KEY");
+  convergence->add_option("--order", assumed_order, "The order assumed with two runs (three or more: observed)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  convergence->add_flag("--csv", csv, "CSV on stdout instead of the Markdown table");
+
   CLI::App* vorticity = app->add_subcommand("vorticity", "Vorticity or Q-criterion images from the field files");
   post::VorticityOptions vo;
   std::string range, plane;
@@ -172,6 +201,45 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
         log.info("wrote " + (dir / "summary.json").string() + ", summary.csv, cycles.csv");
       }
       out << (csv ? post::summary_csv(summaries) : post::markdown(summaries));
+      return cli::exit_ok;
+    }
+    if (*convergence) {
+      if (runs.all().size() < 2) throw cases::InputError({"RUN", 0, 0}, "", "two runs or more of one case, at different resolutions");
+      summarise_all();
+      std::vector<double> h;
+      std::vector<std::string> labels;
+      std::string key = by;
+      for (const auto& r : runs.all()) {
+        const cases::Case c = load_run_case(r, common, registry);
+        if (key.empty()) {
+          if (!c.backend_config.contains("cell_size"))
+            throw cases::InputError({"--by", 0, 0}, "", "a key path: backend '" + c.backend + "' has no cell_size (e.g. --by time.dt)");
+          key = "backends." + c.backend + ".cell_size";
+        }
+        if (c.name != summaries.front().setup.name)
+          throw cases::InputError({(fs::path(r) / "case.resolved.yaml").string(), 0, 0}, "name",
+                                  "the case of the first run, '" + summaries.front().setup.name + "' (got '" + c.name + "')");
+        h.push_back(refined_value(c, key, r));
+        labels.push_back(run_label(r));
+      }
+      for (std::size_t i = 0; i < h.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+          if (h[i] == h[j]) throw cases::InputError({"RUN", 0, 0}, key, "a different value in each run (" + labels[j] + " and " + labels[i] + " share it)");
+      // Figures are comparable only over the same cycles.
+      const auto window = [](const post::Summary& s) {
+        return s.partial ? std::string("the whole run (shorter than a period)") : "cycles " + std::to_string(s.window_first + 1) + "-" + std::to_string(s.window_last + 1);
+      };
+      for (const auto& s : summaries)
+        if (window(s) != window(summaries.front()))
+          throw cases::InputError({"RUN", 0, 0}, "", "the same cycles averaged in every run (" + labels.front() + ": " + window(summaries.front()) + ", " +
+                                                         s.run + ": " + window(s) + "): run each to the same number of complete cycles");
+      const auto figures = post::summary_convergence(summaries, h, assumed_order);
+      std::vector<std::size_t> finest(h.size());
+      for (std::size_t i = 0; i < finest.size(); ++i) finest[i] = i;
+      std::sort(finest.begin(), finest.end(), [&](std::size_t a, std::size_t b) { return h[a] < h[b]; });
+      std::vector<std::string> sorted;
+      for (std::size_t i : finest) sorted.push_back(labels[i]);
+      out << (csv ? post::convergence_csv(figures) : post::convergence_markdown(figures, sorted, key));
       return cli::exit_ok;
     }
     if (*plot) {

@@ -9,7 +9,7 @@ find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(m core imgproc imgcodecs)
   find_library(OPENCV_${m}_LIBRARY opencv_${m} REQUIRED)
 endforeach()
-add_library(fishkit_post src/series.cpp src/run_folder.cpp src/summary.cpp src/length.cpp src/plot.cpp
+add_library(fishkit_post src/series.cpp src/run_folder.cpp src/summary.cpp src/length.cpp src/plot.cpp src/convergence.cpp
   src/image_data.cpp src/field_ops.cpp src/vorticity.cpp)
 add_library(fishkit::post ALIAS fishkit_post)
 target_include_directories(fishkit_post PUBLIC include)

@@ -174,6 +174,22 @@ TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   EXPECT_NE(summarise(none, s).warnings[0].find("no period"), std::string::npos);
 }
 
+// fishrun ends a run at the step nearest time.end, so a run of 3 periods at dt = 1.1 ms ends
+// 0.3 ms (less than half a step) short of t = 3: three complete cycles, the last to the last row.
+// 10 ms short (ten steps) the third cycle is not complete.
+TEST(Summary, ACycleEndingWithinHalfAStepOfTheLastRowIsComplete) {
+  const Series s = test::make_series(3, 1.1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", [](double) { return 0.1; }}});
+  ASSERT_LT(s.time().back(), 3 - 2e-4);
+  const Summary r = summarise(two_bodies(), s);
+  EXPECT_FALSE(r.partial);
+  ASSERT_EQ(r.cycles.size(), 3u);
+  EXPECT_EQ(r.cycles.back().end, s.time().back());
+  EXPECT_NEAR(r.cycles.back().speed, 0.1, 1e-12);
+  EXPECT_EQ(summarise(two_bodies(), test::make_series(2.99, 1e-3, {"body", "fin"}, {"J"}, {})).cycles.size(), 2u);
+  // Nor does it make a run of less than a period a whole one.
+  EXPECT_TRUE(summarise(two_bodies(), test::make_series(0.99, 1e-3, {"body", "fin"}, {"J"}, {})).partial);
+}
+
 TEST(Summary, MarkdownAndCsvCarryEveryRun) {
   const Series s = test::make_series(3, 1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", [](double) { return 0.1; }}});
   Summary a = summarise(two_bodies(), s), b = a;

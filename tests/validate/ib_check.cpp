@@ -46,6 +46,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fish/post/convergence.hpp"
 #include "fish/post/image_data.hpp"
 #include "fish/post/series.hpp"
 
@@ -111,21 +112,6 @@ std::vector<std::string> split(const std::string& s) {
   for (std::size_t bar; (bar = s.find('|', start)) != std::string::npos; start = bar + 1) parts.push_back(s.substr(start, bar - start));
   parts.push_back(s.substr(start));
   return parts;
-}
-
-// The order p with (f3 - f2) / (f2 - f1) = (h3^p - h2^p) / (h2^p - h1^p), by bisection on
-// 0.1 <= p <= 8; NaN when the three values do not converge monotonically.
-double observed_order(double f1, double f2, double f3, double h1, double h2, double h3) {
-  const double ratio = (f3 - f2) / (f2 - f1);
-  if (!std::isfinite(ratio) || ratio <= 0) return NAN;
-  const auto g = [&](double p) { return (std::pow(h3, p) - std::pow(h2, p)) / (std::pow(h2, p) - std::pow(h1, p)) - ratio; };
-  double lo = 0.1, hi = 8;
-  if (g(lo) * g(hi) > 0) return NAN;
-  for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (g(lo) * g(mid) <= 0 ? hi : lo) = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 // mean, max, min, amplitude, strouhal, final of SCALE x COLUMN over FROM <= t (<= TO, window
@@ -204,7 +190,7 @@ int main(int argc, char** argv) {
         coarse = statistic(inner, coarse_series, parts[0], scale, from, window);
         const double r = std::atof(parts[2].c_str()), order = std::atof(parts[3].c_str());
         if (!(r > 1) || !(order > 0)) throw std::invalid_argument("richardson: r > 1 and p > 0, got " + parts[2] + ", " + parts[3]);
-        value = fine + (fine - coarse) / (std::pow(r, order) - 1);
+        value = fish::post::convergence({1, r}, {fine, coarse}, order).extrapolated;
         std::printf("%s: %s on the two grids: %.5g (fine), %.5g (coarse, %g x the cell size); order %g assumed\n", name.c_str(),
                     quantity.c_str(), fine, coarse, r, order);
       } else if (kind.rfind("richardson3:", 0) == 0) {
@@ -216,9 +202,9 @@ int main(int argc, char** argv) {
         const double f3 = statistic(inner, fish::post::read_series(fs::path(parts[2]) / "series.csv"), parts[0], scale, from, window);
         const double h1 = std::atof(parts[3].c_str()), h2 = std::atof(parts[4].c_str()), h3 = std::atof(parts[5].c_str());
         if (!(0 < h1 && h1 < h2 && h2 < h3)) throw std::invalid_argument("richardson3: 0 < h < h_medium < h_coarse");
-        const double order = observed_order(f1, f2, f3, h1, h2, h3);
-        const double a = (f3 - f1) / (std::pow(h3, order) - std::pow(h1, order));
-        value = f1 - a * std::pow(h1, order);
+        const fish::post::Convergence c = fish::post::convergence({h1, h2, h3}, {f1, f2, f3}, 1);
+        const double order = c.order;
+        value = c.extrapolated;
         fine = f1, coarse = f3, medium = f2, observed = order;
         std::printf("%s: %s on the three grids: %.5g, %.5g, %.5g (h %g, %g, %g); observed order %.3g\n", name.c_str(), quantity.c_str(), f1,
                     f2, f3, h1, h2, h3, order);

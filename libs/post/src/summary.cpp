@@ -41,10 +41,10 @@ double rms(const Column& t, const Column& y, double t0, double t1) {
   return std::sqrt(std::max(0.0, time_mean(t, square, t0, t1)));
 }
 
+}  // namespace
+
 const char* force_unit(int dimension) { return dimension == 2 ? "N/m" : "N"; }
 const char* power_unit(int dimension) { return dimension == 2 ? "W/m" : "W"; }
-
-}  // namespace
 
 SummarySetup summary_setup(const cases::Case& c, const SummaryOptions& o) {
   SummarySetup s;
@@ -120,7 +120,11 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   const auto& axis = g.axis;
   const std::size_t rows = series.rows();
   const double covered = t.back() - t.front();
-  const bool whole_run = !(setup.period > 0) || covered < setup.period * (1 - 1e-12);
+  // fishrun ends a run at the step nearest time.end, up to half a step short of it (a step the
+  // backend shortened below time.dt does not land on it): a cycle that ends within half the
+  // series' last interval after its last row counts as complete, its mean taken to that row.
+  const double slack = rows >= 2 ? 0.5 * (t[rows - 1] - t[rows - 2]) : 0.0;
+  const bool whole_run = !(setup.period > 0) || covered + slack < setup.period * (1 - 1e-12);
   const double T = whole_run ? covered : setup.period;
   if (!(setup.period > 0))
     out.warnings.push_back("the case gives no period (time.period, or --period): the whole run is one cycle");
@@ -133,7 +137,7 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
 
   // Complete cycles.
   const double t0 = t.front();
-  const int n = std::max(1, static_cast<int>(std::floor(covered / T * (1 + 1e-12))));
+  const int n = std::max(1, static_cast<int>(std::floor((covered + (whole_run ? 0.0 : slack)) / T * (1 + 1e-12))));
   for (int k = 0; k < n; ++k) {
     CycleMeans m;
     m.index = k;

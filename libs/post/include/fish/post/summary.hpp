@@ -90,6 +90,10 @@ struct Summary {
   std::vector<std::string> warnings;
 };
 
+// The units of a force and a power in a case of this dimension (2D: per metre of span).
+const char* force_unit(int dimension);
+const char* power_unit(int dimension);
+
 // Throws cases::InputError when the series lacks a column it needs.
 Summary summarise(const SummarySetup& setup, const Series& series, const std::vector<PowerFrame>& power = {});
 
