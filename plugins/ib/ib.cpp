@@ -30,10 +30,11 @@ using namespace fish::ib;
 
 namespace {
 
-// The memory a grid needs, at least: the largest resident size of 3 steps, two grids each, less
-// the smaller grid's, per added cell (ghosts included): 268 bytes in 2D (the DFG channel,
-// 704 x 128 and 1408 x 256) and 296 in 3D (the sphere, 72 x 56 x 56 and 144 x 112 x 112),
-// measured 2026-12-18. 250 is a floor under both, so a grid that fits is never refused.
+// The memory a grid needs, at least, per sample (a cell with the ghosts counted): the largest
+// resident size of 3 steps on two grids each, less the smaller grid's, per added sample: 264
+// bytes in 2D (the DFG channel, 704 x 128 and 1408 x 256) and 272 in 3D (the sphere, 72 x 56 x
+// 56 and 144 x 112 x 112), measured 2026-12-18. 250 is a floor under both, so a grid that fits
+// is never refused.
 constexpr double bytes_per_cell = 250;
 
 // The memory this process may use: the machine's, or its control group's limit if lower.
