@@ -92,9 +92,10 @@ Shape Shape::of(int dimension, std::vector<Vec> vertices, std::vector<std::array
 }
 
 template <int D>
-Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order)
+Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order, double smoothing)
     : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), boxes_(shapes_.size()), at_(shapes_.size()),
-      surfaces_(shapes_.size()), rest_tree_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order) {
+      surfaces_(shapes_.size()), rest_tree_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order), eps_(smoothing * g.h) {
+  if (!(smoothing > 0)) throw std::invalid_argument("smoothing: the half width in cells must be > 0");
   for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), slot_[d].assign(g.size, -1);
   for (const Shape& s : shapes_)
     if (s.dimension != D) throw std::invalid_argument("a body's surface is " + std::to_string(s.dimension) + "D on a " + std::to_string(D) + "D grid");
@@ -104,7 +105,7 @@ template <int D>
 void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   const Shape& shape = shapes_[b];
   const Grid<D>& g = grid_;
-  const double h = g.h, eps = h;
+  const double h = g.h, eps = eps_;
   const bool open = !shape.closed;
   const double half = open ? 0.5 * std::max(thickness_, 2 * h) : 0.0;
   const std::size_t nv = shape.vertices.size();
@@ -331,7 +332,7 @@ template <int D>
 void Bodies<D>::place(double offset, const std::vector<Placement>& at) {
   if (at.size() != shapes_.size()) throw std::invalid_argument("a placement per body is needed");
   const Grid<D>& g = grid_;
-  const double h = g.h, eps = h;
+  const double h = g.h, eps = eps_;
   for (int d = 0; d < D; ++d) {
     for (std::size_t k : touched_[d]) chi_[d][k] = 0, slot_[d][k] = -1;
     touched_[d].clear();
@@ -537,7 +538,7 @@ Field Bodies<D>::mask() const {
       for (int e = 0; e < D; ++e) in_grid = in_grid && c[e] >= 0 && c[e] < g.n[e];
       if (in_grid) {
         const double phi = box.phi[box.at(c)];
-        const double chi = std::isfinite(phi) ? smoothed_fraction(phi, g.h) : (phi < 0 ? 1.0 : 0.0);
+        const double chi = std::isfinite(phi) ? smoothed_fraction(phi, eps_) : (phi < 0 ? 1.0 : 0.0);
         double& slot = m[g.at(c)];
         slot = std::max(slot, chi);
       }

@@ -8,7 +8,7 @@
 // has no stiff penalty parameter.
 //
 // chi = H_eps(-phi), phi the signed distance to the surface (negative inside), smoothed over
-// eps = one cell each side: H(x) = (1 + x/eps + sin(pi x/eps)/pi)/2 (Weymouth & Yue's kernel
+// eps each side (one cell unless the case's smoothing says otherwise): H(x) = (1 + x/eps + sin(pi x/eps)/pi)/2 (Weymouth & Yue's kernel
 // integral). Closed surfaces (every edge shared by two elements) have an inside, found by ray
 // parity along x; open ones (a fin as a sheet) are given a thickness: phi = |d| - t/2 with
 // t = max(thickness, 2 h), so a fin is always at least two cells thick.
@@ -80,7 +80,8 @@ class Bodies {
  public:
   // order 1 adds the first-moment correction of Weymouth & Yue (2011, eq. 21; WaterLily's
   // mu_1 term): u = u_s + (1 - chi) f + mu_1 n . grad f, f = u* - u_s.
-  Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order = 0);
+  // smoothing: eps, the kernel's half width, in cells (1: Weymouth and Yue's and WaterLily's).
+  Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order = 0, double smoothing = 1);
 
   std::size_t size() const { return shapes_.size(); }
   // Rasterises every body at its placement; the grid's x is earth x - offset.
@@ -158,6 +159,7 @@ class Bodies {
   bool moved_ = true;
   double max_speed_ = 0;
   int order_ = 0;
+  double eps_;  // the smoothing half width, m
 };
 
 // chi from the signed distance, smoothed over eps each side.

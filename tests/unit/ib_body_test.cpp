@@ -101,6 +101,39 @@ TEST(IbBody, ACircleOccupiesItsArea) {
   EXPECT_NEAR(integral(b, g, 0), exact, 5e-3 * exact);
 }
 
+// smoothing (the kernel's half width in cells): the fraction goes from 1 to 0 within eps = s h
+// of the surface, so the faces with a fraction strictly between hold |r - R| < s h (+ 0.05 h for
+// the curvature, a face's phi being the mean of its two centres'), their number scales with s
+// (to 15 %: the circle's faces are not evenly spaced in phi), and the area stays the circle's
+// (the kernel is odd about the surface; 0.5 % as above).
+TEST(IbBody, TheSmoothingWidthIsWhereTheFractionChanges) {
+  const Grid<2> g({64, 64}, 1.0 / 64);
+  const double R = 0.15;
+  std::vector<double> counts;
+  for (const double s : {0.5, 1.0, 2.0}) {
+    Bodies<2> b(g, {circle(R, 256)}, 0, 0, s);
+    Placement p;
+    p.position = {0.5, 0.5, 0};
+    b.place(0, {p});
+    double count = 0, worst = 0;
+    for (int d = 0; d < 2; ++d)
+      for_each_cell(g, [&](const Cell<2>& c, std::size_t k) {
+        const double chi = b.fractions()[d][k];
+        if (!(chi > 0 && chi < 1)) return;
+        ++count;
+        const double x = (c[0] + (d == 0 ? 0.0 : 0.5)) * g.h - 0.5, y = (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h - 0.5;
+        worst = std::max(worst, std::abs(std::hypot(x, y) - R));
+      });
+    EXPECT_LT(worst, (s + 0.05) * g.h) << "smoothing " << s;
+    EXPECT_GT(worst, (s - 0.5) * g.h) << "smoothing " << s;  // and the band is as wide as asked
+    for (int d = 0; d < 2; ++d) EXPECT_NEAR(integral(b, g, d), M_PI * R * R, 5e-3 * M_PI * R * R) << "smoothing " << s;
+    counts.push_back(count);
+  }
+  EXPECT_NEAR(counts[0] / counts[1], 0.5, 0.075);
+  EXPECT_NEAR(counts[2] / counts[1], 2.0, 0.3);
+  EXPECT_THROW(Bodies<2>(g, {circle(R, 256)}, 0, 0, 0.0), std::invalid_argument);
+}
+
 // moved(): false only when every body kept its pose and the grid its offset (the weighted
 // projection then keeps its multigrid coefficients), and the fractions are then the same bits.
 TEST(IbBody, ABodyThatKeepsItsPoseHasNotMoved) {
