@@ -179,9 +179,10 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
     // Every run's summary (plot needs it too, for cycles and the propulsive force).
     std::vector<post::Summary> summaries;
     std::vector<post::Series> series;
+    std::vector<cases::Case> run_cases;
     const auto summarise_all = [&] {
       for (const auto& r : runs.all()) {
-        const cases::Case c = load_run_case(r, common, registry);
+        const cases::Case& c = run_cases.emplace_back(load_run_case(r, common, registry));
         series.push_back(post::read_series(fs::path(r) / "series.csv"));
         if (series.back().incomplete_last_row) log.warning(r + ": series.csv ends in an incomplete row (a run in progress?): left out");
         summaries.push_back(post::summarise(post::summary_setup(c, so), series.back(), post::read_power_frames(r)));
@@ -209,8 +210,9 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
       std::vector<double> h;
       std::vector<std::string> labels;
       std::string key = by;
-      for (const auto& r : runs.all()) {
-        const cases::Case c = load_run_case(r, common, registry);
+      for (std::size_t i = 0; i < runs.all().size(); ++i) {
+        const std::string r = runs.all()[i];
+        const cases::Case& c = run_cases[i];
         if (key.empty()) {
           if (!c.backend_config.contains("cell_size"))
             throw cases::InputError({"--by", 0, 0}, "", "a key path: backend '" + c.backend + "' has no cell_size (e.g. --by time.dt)");
@@ -234,12 +236,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
           throw cases::InputError({"RUN", 0, 0}, "", "the same cycles averaged in every run (" + labels.front() + ": " + window(summaries.front()) + ", " +
                                                          s.run + ": " + window(s) + "): run each to the same number of complete cycles");
       const auto figures = post::summary_convergence(summaries, h, assumed_order);
-      std::vector<std::size_t> finest(h.size());
-      for (std::size_t i = 0; i < finest.size(); ++i) finest[i] = i;
-      std::sort(finest.begin(), finest.end(), [&](std::size_t a, std::size_t b) { return h[a] < h[b]; });
-      std::vector<std::string> sorted;
-      for (std::size_t i : finest) sorted.push_back(labels[i]);
-      out << (csv ? post::convergence_csv(figures) : post::convergence_markdown(figures, sorted, key));
+      out << (csv ? post::convergence_csv(figures) : post::convergence_markdown(figures, labels, key));
       return cli::exit_ok;
     }
     if (*plot) {

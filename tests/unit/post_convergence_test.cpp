@@ -19,6 +19,7 @@ TEST(PostConvergence, ThreeGridsGiveTheOrderAndTheLimit) {
   ASSERT_EQ(c.h.size(), 3u);
   EXPECT_EQ(c.h[0], 0.1);
   EXPECT_EQ(c.value[0], f(0.1));
+  EXPECT_EQ(c.given, (std::vector<std::size_t>{1, 2, 0}));
   EXPECT_TRUE(c.observed);
   EXPECT_TRUE(c.note.empty());
   EXPECT_NEAR(c.order, 1.5, 1e-9);

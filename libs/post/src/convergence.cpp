@@ -33,6 +33,7 @@ Convergence convergence(std::vector<double> h, std::vector<double> value, double
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return h[a] < h[b]; });
   Convergence c;
+  c.given = order;
   for (std::size_t i : order) c.h.push_back(h[i]), c.value.push_back(value[i]);
   for (std::size_t i = 0; i < c.h.size(); ++i)
     if (!(c.h[i] > 0) || (i > 0 && !(c.h[i] > c.h[i - 1]))) throw std::invalid_argument("convergence: the spacings must be distinct and > 0");
@@ -109,9 +110,10 @@ std::string order_text(const Convergence& c) {
 std::string convergence_markdown(const std::vector<FigureConvergence>& figures, const std::vector<std::string>& runs, const std::string& by) {
   std::ostringstream out;
   if (figures.empty()) return out.str();
-  const std::vector<double>& h = figures.front().convergence.h;
+  const Convergence& first = figures.front().convergence;
+  const std::vector<double>& h = first.h;
   out << "Refined in " << by << ":";
-  for (std::size_t i = 0; i < runs.size(); ++i) out << (i ? ", " : " ") << runs[i] << " (" << g(h[i]) << ")";
+  for (std::size_t i = 0; i < h.size(); ++i) out << (i ? ", " : " ") << runs.at(first.given[i]) << " (" << g(h[i]) << ")";
   out << "\n\n| figure |";
   for (double x : h) out << " h = " << g(x) << " |";
   out << " order | h -> 0 | GCI (%) |\n|---|";

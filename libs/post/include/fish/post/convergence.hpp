@@ -16,6 +16,7 @@ double observed_order(double f1, double f2, double f3, double h1, double h2, dou
 
 struct Convergence {
   std::vector<double> h, value;  // finest first
+  std::vector<std::size_t> given;  // each one's position in the input
   double order = 0;              // observed (three values or more: the three finest), else assumed
   bool observed = false;
   double extrapolated = 0;       // f(h -> 0); NaN without an order
@@ -42,8 +43,8 @@ struct FigureConvergence {
 std::vector<FigureConvergence> summary_convergence(const std::vector<Summary>& runs, const std::vector<double>& h, double assumed_order);
 
 // A Markdown table (one row per figure: its value at each h, finest first, the order, the value
-// at h -> 0 and the GCI in per cent) under a line naming what h is and the runs (finest first,
-// one per h); the same as CSV.
+// at h -> 0 and the GCI in per cent) under a line naming what h is and the runs (their names in
+// the order the figures were given, one per h); the same as CSV.
 std::string convergence_markdown(const std::vector<FigureConvergence>& figures, const std::vector<std::string>& runs, const std::string& by);
 std::string convergence_csv(const std::vector<FigureConvergence>& figures);
 
