@@ -174,8 +174,10 @@ TEST(FsiRun, BodyOrderInTheCaseDoesNotMatter) {
 // (r: the cylinder's radius). The light cylinder starts at 0.1 m/s, so with cfl = 0.004 the first
 // steps are 2e-3 s, shorter than time.dt = 2.5e-3 s, and they lengthen as it slows until time.dt
 // takes over (|v| < 0.08 m/s, t > 1.3 s). Every step is checked against the limit at the row before
-// it; the velocity still follows the exponential within the implicit-Euler bound for the longest
-// step (as in ImplicitCouplingConvergesToTheAnalyticSolution).
+// it, except the last steps, which land the run on time.end (the last two share what remains when
+// it is less than two steps of the limit, one takes it when less than one); the velocity still
+// follows the exponential within the implicit-Euler bound for the longest step (as in
+// ImplicitCouplingConvergesToTheAnalyticSolution).
 TEST(FsiRun, TheBackendsStepLimitIsObeyed) {
   const double dt = 2.5e-3, cfl = 0.004;
   std::ostringstream text;
@@ -196,15 +198,75 @@ TEST(FsiRun, TheBackendsStepLimitIsObeyed) {
   for (std::size_t i = 1; i < r.rows.size(); ++i) {
     const double h = r.column(i, "t") - r.column(i - 1, "t");
     const double limit = std::min(dt, cfl * radius / std::abs(r.column(i - 1, "ref.vx")));
-    EXPECT_NEAR(h, limit, 1e-12) << "row " << i;
+    const double left = 2.0 - r.column(i - 1, "t");
+    const double landing = left >= 2 * limit ? limit : left > limit ? left / 2 : left;
+    EXPECT_NEAR(h, landing, 1e-12) << "row " << i;
     (limit < dt ? limited : full)++;
     worst = std::max(worst, std::abs(r.column(i, "ref.vx") / (0.1 * std::exp(-lambda * r.column(i, "t"))) - 1));
   }
   EXPECT_GT(limited, 100);
   EXPECT_GT(full, 100);
-  EXPECT_NEAR(r.column(r.rows.size() - 1, "t"), 2.0, 0.5 * dt);
+  EXPECT_EQ(r.column(r.rows.size() - 1, "t"), 2.0);
   EXPECT_LE(worst, 1.5 * lambda * lambda * dt * 2 / 2);
   std::printf("adaptive: %ld limited steps, %ld of time.dt, worst relative error %.3e\n", limited, full, worst);
+}
+
+// A time.end that is not a whole number of steps: the last two steps share what remains (2.5 dt:
+// dt, then 0.75 dt twice), so the last row is at time.end and no step is shorter than dt / 2 (the
+// case language refuses a dt longer than the run).
+TEST(FsiRun, TheLastStepsLandOnTimeEnd) {
+  auto text = [](const std::string& end) {
+    return "name: landing\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: " + end +
+           "}\nbodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+           "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+           "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: implicit}\n";
+  };
+  const RunResult r = run_text(text("0.025"), "landing");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.rows.size(), 4u);
+  EXPECT_EQ(r.column(1, "t"), 0.01);
+  EXPECT_NEAR(r.column(2, "t"), 0.0175, 1e-15);
+  EXPECT_EQ(r.column(3, "t"), 0.025);
+  // 3.5 dt: dt twice, then 0.75 dt twice.
+  const RunResult more = run_text(text("0.035"), "landing_more");
+  ASSERT_EQ(more.code, 0) << more.err;
+  ASSERT_EQ(more.rows.size(), 5u);
+  EXPECT_EQ(more.column(2, "t"), 0.02);
+  EXPECT_NEAR(more.column(3, "t"), 0.0275, 1e-15);
+  EXPECT_EQ(more.column(4, "t"), 0.035);
+}
+
+// --until stops at the step nearest its time (a pause, not a landing), so a run stopped there and
+// taken on to time.end (--resume with --until, as a finished run is) lands as an uninterrupted
+// run does: series.csv byte for byte.
+TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
+  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_until");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml")
+      << "name: landing\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.105}\n"
+         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: implicit}\n";
+  auto run = [&](const std::vector<std::string>& args) {
+    std::ostringstream out, err;
+    const int code = fish::apps::fishrun_main(args, out, err);
+    EXPECT_EQ(code, 0) << err.str();
+  };
+  auto slurp = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string c = (dir / "case.yaml").string();
+  run({c, "-q", "-o", (dir / "whole").string()});
+  run({c, "-q", "-o", (dir / "paused").string(), "--until", "0.092"});
+  const std::string paused = slurp(dir / "paused" / "series.csv");
+  run({"-q", "--resume", (dir / "paused").string(), "--until", "0.105"});
+  const std::string whole = slurp(dir / "whole" / "series.csv");
+  EXPECT_NE(paused.find("\n0.09,"), std::string::npos) << paused;  // stopped at the step nearest 0.092
+  EXPECT_NE(whole.find("\n0.105,"), std::string::npos) << whole;   // landed
+  EXPECT_EQ(slurp(dir / "paused" / "series.csv"), whole);
+  fs::remove_all(dir);
 }
 
 TEST(FsiRun, AStepBelowTheSmallestAllowedStopsTheRun) {

@@ -174,8 +174,9 @@ TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   EXPECT_NE(summarise(none, s).warnings[0].find("no period"), std::string::npos);
 }
 
-// fishrun ends a run at the step nearest time.end, so a run of 3 periods at dt = 1.1 ms ends
-// 0.3 ms (less than half a step) short of t = 3: three complete cycles, the last to the last row.
+// fishrun --until stops a run at the step nearest its time (and fishrun before it landed on
+// time.end stopped every run so), so a run of 3 periods at dt = 1.1 ms ends 0.3 ms (less than half a
+// step) short of t = 3: three complete cycles, the last to the last row.
 // 10 ms short (ten steps) the third cycle is not complete.
 TEST(Summary, ACycleEndingWithinHalfAStepOfTheLastRowIsComplete) {
   const Series s = test::make_series(3, 1.1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", [](double) { return 0.1; }}});

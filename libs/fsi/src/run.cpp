@@ -60,6 +60,23 @@ void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_
   }
 }
 
+// The step that lands a run on time.end (t_end - t = r, h the step the backend allows): where
+// fewer than two steps of h remain, the last two share r equally, and where less than one, one
+// step takes it all, so no step is shorter than h / 2 unless the whole run is. A remainder within
+// 1e-9 h of one or two whole steps is round-off in t (t = t0 + n dt, so its error is about 1e-16 t)
+// and is left to the steps of h. `lands`: this step ends on time.end.
+struct Landing {
+  double h;
+  bool lands;
+};
+Landing landing_step(double h, double r) {
+  constexpr double tol = 1e-9;
+  const double k = r / h;
+  if (k <= tol || k >= 2 - tol) return {h, false};
+  if (std::abs(k - 1) <= tol) return {h, true};
+  return k < 1 ? Landing{r, true} : Landing{0.5 * r, false};
+}
+
 std::string where(long step, double t) { return "step " + std::to_string(step) + ", t = " + format_number(t) + " s"; }
 
 void check_finite(const mbd::Model& model, const mbd::State& s, const std::vector<fish_wrench>& loads, long step, double t) {
@@ -371,7 +388,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     write_meta();
     return RunFailure(what);
   };
-  // The step the backend allows at its accepted state: dt, or less (down to time.min_dt).
+  // The step the backend allows at its accepted state: dt, or less (down to time.min_dt), and
+  // shortened to land on time.end (landing_step); lands_next: the step it gives ends there.
+  bool lands_next = false;
   auto step_size = [&]() {
     double h = c.time.dt;
     if (backend.has_max_dt()) {
@@ -384,7 +403,11 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
         h = limit;
       }
     }
-    return h;
+    Landing l = landing_step(h, c.time.end - cp.time);
+    // The second of two equal last steps: the remainder is the first's step up to round-off.
+    if (l.lands && l.h < h && std::abs(l.h - cp.stretch_dt) <= 1e-9 * h) l.h = cp.stretch_dt;
+    lands_next = l.lands;
+    return l.h;
   };
   auto finished = [&](double h) { return (cp.max_steps && cp.step >= *cp.max_steps) || cp.end - cp.time <= 0.5 * h; };
 
@@ -419,7 +442,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       const double h = next_dt;
       if (h != cp.stretch_dt) cp.stretch_time = cp.time, cp.stretch_step = cp.step, cp.stretch_dt = h;
       const double t = cp.time;
-      const double next = cp.stretch_time + static_cast<double>(cp.step + 1 - cp.stretch_step) * cp.stretch_dt;
+      const double next =
+          lands_next ? c.time.end : cp.stretch_time + static_cast<double>(cp.step + 1 - cp.stretch_step) * cp.stretch_dt;
       if (added.on) {
         mbd::forward_kinematics(model, data, cp.state, t);
         added.before = data.twist;

@@ -120,9 +120,9 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   const auto& axis = g.axis;
   const std::size_t rows = series.rows();
   const double covered = t.back() - t.front();
-  // fishrun ends a run at the step nearest time.end, up to half a step short of it (a step the
-  // backend shortened below time.dt does not land on it): a cycle that ends within half the
-  // series' last interval after its last row counts as complete, its mean taken to that row.
+  // fishrun --until (and fishrun before it landed on time.end) stops a run at the step nearest
+  // its time, up to half a step short of it: a cycle that ends within half the series' last
+  // interval after its last row counts as complete, its mean taken to that row.
   const double slack = rows >= 2 ? 0.5 * (t[rows - 1] - t[rows - 2]) : 0.0;
   const bool whole_run = !(setup.period > 0) || covered + slack < setup.period * (1 - 1e-12);
   const double T = whole_run ? covered : setup.period;
