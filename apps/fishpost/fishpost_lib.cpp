@@ -1,7 +1,10 @@
 #include "fishpost_lib.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "cli.hpp"
 #include "fish/fsi/files.hpp"
@@ -72,6 +75,20 @@ double refined_value(const cases::Case& c, const std::string& key, const fs::pat
   if (!c.document.root.contains(at) || !c.document.root.at(at).is_number())
     throw cases::InputError({(run / "case.resolved.yaml").string(), 0, 0}, key, "a number (--by: the case value the runs were refined in)");
   return c.document.root.at(at).get<double>();
+}
+
+// A run whose backend limited its steps (a CFL limit) did not step at time.dt, so refined by
+// time.dt its h is not its step: more steps than time.dt takes to the time reached (meta.json's
+// steps and end_time; the last two may share a remainder, which adds none) say so.
+std::string shorter_steps(const fs::path& run, double dt) {
+  std::ifstream in(run / "meta.json");
+  const cases::Json meta = cases::Json::parse(in, nullptr, false);
+  if (meta.is_discarded() || !meta.contains("steps") || !meta.contains("end_time") || !(dt > 0)) return {};
+  const double steps = meta["steps"].get<double>(), end = meta["end_time"].get<double>();
+  if (!(steps > std::ceil(end / dt - 1e-6))) return {};
+  char text[256];
+  std::snprintf(text, sizeof text, "its %.0f steps to t = %.6g s average %.4g s, less than time.dt = %.6g s (the backend limited them): time.dt is not its step", steps, end, end / steps, dt);
+  return text;
 }
 
 }  // namespace
@@ -223,6 +240,8 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
                                   "the case of the first run, '" + summaries.front().setup.name + "' (got '" + c.name + "')");
         h.push_back(refined_value(c, key, r));
         labels.push_back(run_label(r));
+        if (key == "time.dt")
+          if (const std::string shorter = shorter_steps(r, h.back()); !shorter.empty()) log.warning(r + ": " + shorter);
       }
       for (std::size_t i = 0; i < h.size(); ++i)
         for (std::size_t j = 0; j < i; ++j)
