@@ -424,6 +424,12 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   if (!stored) {
     outputs(finished(next_dt));
     checkpoint();
+  } else if (finished(next_dt) && options.warning) {
+    const bool at_end = c.time.end - cp.time <= 0.5 * next_dt;
+    options.warning("nothing to run: the run already reached " +
+                    (at_end ? "time.end (t = " + format_number(cp.time) + " s)"
+                            : "the end it was given (t = " + format_number(cp.time) + " s, step " + std::to_string(cp.step) +
+                                  "); --until or --steps sets a new one"));
   }
   const long first_step = cp.step;
   // The share of the run done: by time, or by steps where --steps stops it sooner.
