@@ -52,6 +52,25 @@ void Log::warning(const std::string& message) const {
 }
 void Log::error(const std::string& message) const { err_ << command_ << ": error: " << message << '\n'; }
 
+namespace {
+CLI::Validator number_check(const std::string& help, const std::string& bound, bool (*ok)(double)) {
+  return CLI::Validator(
+      [bound, ok](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v)) return "expected a number (got " + text + ")";
+        return ok(v) ? std::string() : "must be " + bound + " (got " + text + ")";
+      },
+      help);
+}
+}  // namespace
+
+CLI::Validator positive(const std::string& help) {
+  return number_check(help, "> 0", [](double v) { return v > 0; });
+}
+CLI::Validator non_negative(const std::string& help) {
+  return number_check(help, ">= 0", [](double v) { return v >= 0; });
+}
+
 int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {

@@ -49,6 +49,12 @@ class Log {
   bool quiet_;
 };
 
+// Number checks for options that say what was wrong in the case language's words ("must be > 0
+// (got -1)"; CLI11's own PositiveNumber prints its range's bound, 1.8e308, in full). `help`: the
+// word after the option's type in --help ("POSITIVE"; empty for none).
+CLI::Validator positive(const std::string& help = "POSITIVE");
+CLI::Validator non_negative(const std::string& help = "NONNEGATIVE");
+
 // Parses args (without the program name); returns -1 to go on, or the exit code to return
 // (0 after --help/--version, 2 after a usage error). Help and version go to out.
 int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

@@ -118,19 +118,19 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
                                    "reference body's x axis)")
         ->check(CLI::IsMember({"x", "heading"}))
         ->capture_default_str();
-    sub.add_option("--period", period, "Cycle length, s (default: the case's time.period)")->check(CLI::PositiveNumber);
+    sub.add_option("--period", period, "Cycle length, s (default: the case's time.period)")->check(cli::positive());
     sub.add_option("--length", length, "Body length, m (default: post.length, else the swimmer's extent at t = 0)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive());
     sub.add_option("--amplitude", amplitude, "Peak-to-peak tail excursion for St, m (default: post.amplitude)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive());
     sub.add_option("--force-tolerance", force_tol, "Quasi-steady: |cycle-mean F_T| <= this x cycle RMS of F_P "
                                                    "(default: post.force_tolerance, else 0.05)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive());
     sub.add_option("--speed-tolerance", speed_tol, "Quasi-steady: cycle-mean speed changes by <= this x itself "
                                                    "(default: post.speed_tolerance, else 0.01)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive());
     sub.add_option("--cycles", last_cycles, "Average over the last N complete cycles instead of the quasi-steady ones")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive());
   };
 
   CLI::App* summary = app->add_subcommand("summary", "Cycle means and the swimming figures of each run");
@@ -158,7 +158,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
   convergence->add_option("--by", by, "The case value the runs differ in, a key path (default: backends.<backend>.cell_size)")
       ->type_name("KEY");
   convergence->add_option("--order", assumed_order, "The order assumed with two runs (three or more: observed)")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::positive())
       ->capture_default_str();
   convergence->add_flag("--csv", csv, "CSV on stdout instead of the Markdown table");
 
@@ -177,7 +177,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
   vorticity->add_option("--range", range, "Colour range LO,HI, symmetric about 0 by default (default: the "
                                           "largest |value| over the frames drawn)")
       ->type_name("LO,HI");
-  vorticity->add_option("--every", vo.every, "Every Nth frame of fields.pvd")->check(CLI::PositiveNumber)->capture_default_str();
+  vorticity->add_option("--every", vo.every, "Every Nth frame of fields.pvd")->check(cli::positive())->capture_default_str();
   vorticity->add_option("--width", vo.width, "Image width of the field, pixels")->check(CLI::Range(64, 8192))->capture_default_str();
   vorticity->add_flag("--gif", vo.gif, "Also an animated GIF of the frames (post/vorticity/vorticity.gif)");
 
