@@ -102,12 +102,17 @@ Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness,
 }
 
 template <int D>
+double Bodies<D>::half_thickness(std::size_t b) const {
+  return shapes_[b].closed ? 0.0 : 0.5 * std::max(thickness_, 2 * grid_.h);
+}
+
+template <int D>
 void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   const Shape& shape = shapes_[b];
   const Grid<D>& g = grid_;
   const double h = g.h, eps = eps_;
   const bool open = !shape.closed;
-  const double half = open ? 0.5 * std::max(thickness_, 2 * h) : 0.0;
+  const double half = half_thickness(b);
   const std::size_t nv = shape.vertices.size();
   radius_[b] = 0;
   // Vertices and their velocities, in grid coordinates (x - offset).

@@ -113,6 +113,9 @@ class Bodies {
   // Whether body b's surface, placed, comes within reach of the grid's cells (false for a body
   // wholly outside, or one without a surface).
   bool touches_grid(std::size_t b) const { return !boxes_[b].phi.empty(); }
+  // How far body b's immersion reaches beyond its placed surface: the smoothing half width, plus
+  // half the thickness a thin (open) surface is given.
+  double band(std::size_t b) const { return eps_ + half_thickness(b); }
   // The largest chi of any body at each cell centre (for the fields' mask), 0 elsewhere.
   Field mask() const;
 
@@ -127,6 +130,7 @@ class Bodies {
       return k;
     }
   };
+  double half_thickness(std::size_t b) const;  // an open surface's: thickness / 2, at least h
   void rasterise(std::size_t b, double offset, const Placement& p);
   Vec face_position(std::size_t k, int d) const;
   // sum chi v h^D per body (and its moment about the earth origin) of a velocity v(d, t, k) on

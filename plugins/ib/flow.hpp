@@ -47,6 +47,7 @@ class Flow {
   Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries = {}, double pressure_tolerance = 1e-10);
 
   const Grid<D>& grid() const { return grid_; }
+  const std::array<Boundary<D>, D>& boundaries() const { return boundaries_; }
   Staggered<D>& velocity() { return u_; }
   const Staggered<D>& velocity() const { return u_; }
   // Kinematic pressure p / rho (m^2/s^2): after step(), the step's whole pressure impulse over dt,

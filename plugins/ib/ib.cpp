@@ -381,16 +381,43 @@ class Instance final : public Solver {
   }
 
  private:
-  // A body wholly off the grid feels no fluid: refused rather than given zero loads.
+  // A body wholly off the grid feels no fluid: refused rather than given zero loads. So is one
+  // whose immersion (its surface and the band beyond it) reaches past an inlet, an outlet or a
+  // periodic end: the inlet's velocity and the outlet's convective flux would be imposed through
+  // the body (measured: a cylinder 0.8 cells past an outlet blows up within 20 steps, one across
+  // an inlet feels 60 times its drag), and the immersion does not wrap round periodic ends (a
+  // cylinder across one blows up). A wall may cut a body (the wall's face condition holds).
   void check_on_grid(const std::vector<Placement>& at, double t) const {
     const auto num = [](double x) {
       char text[32];
       std::snprintf(text, sizeof text, "%g", x);
       return std::string(text);
     };
+    const Grid<D>& g = flow_->grid();
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      if (!surfaced_[k] || !bodies_->touches_grid(k)) continue;
+      const std::vector<Vec>& x = bodies_->surface(k).vertices;
+      const double band = bodies_->band(k);
+      for (int d = 0; d < D; ++d) {
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (const Vec& q : x) lo = std::min(lo, q[d] - band), hi = std::max(hi, q[d] + band);
+        const double shift = d == 0 ? trial_offset_ : 0;  // grid to earth coordinates
+        const Boundary<D>& bound = flow_->boundaries()[d];
+        for (const bool high : {false, true}) {
+          const Side side = high ? bound.high.type : bound.low.type;
+          if (side == Side::wall || side == Side::slip) continue;
+          const double end = g.origin[d] + (high ? g.n[d] * g.h : 0);
+          if (high ? hi <= end : lo >= end) continue;
+          const char* names[] = {"periodic end", "wall", "slip wall", "inlet", "outlet"};
+          throw std::invalid_argument("body " + names_[k] + " reaches past the " + names[static_cast<int>(side)] + " at " + "xyz"[d] +
+                                      " = " + num(end + shift) + " at t = " + num(t) + " (with the immersion's band of " + num(band) +
+                                      " m it spans " + "xyz"[d] + " " + num(lo + shift) + " to " + num(hi + shift) +
+                                      "): keep bodies inside inlets, outlets and periodic ends (a wall may cut one)");
+        }
+      }
+    }
     for (std::size_t k = 0; k < at.size(); ++k) {
       if (!surfaced_[k] || bodies_->touches_grid(k)) continue;
-      const Grid<D>& g = flow_->grid();
       std::string where, extent;
       for (int d = 0; d < D; ++d) {
         const double lo = g.origin[d] + (d == 0 ? trial_offset_ : 0);

@@ -295,6 +295,41 @@ TEST(IbBackend, ABodyOffTheGridIsRefused) {
   EXPECT_THROW(moving.solve(0, 0.01, {at(-1, 0.5, 0)}, loads), fish::backend::BackendError);
 }
 
+// A body whose immersion reaches past an inlet, an outlet or a periodic end is refused, naming
+// the end and the body's span with the band (h = 1/32 here: eps = h); a wall may cut one.
+TEST(IbBackend, ABodyReachingPastAnInletAnOutletOrAPeriodicEndIsRefused) {
+  const nlohmann::json channel = {{"boundaries", {{"x", {"inlet", "outlet"}}, {"y", {"slip", "slip"}}}}};
+  const nlohmann::json periodic = {{"boundaries", {{"x", {"slip", "slip"}}, {"y", {"periodic", "periodic"}}}}};
+  std::vector<fish_wrench> loads;
+  auto refusal = [&](const nlohmann::json& extra, const fish_body_motion& m) -> std::string {
+    fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32, extra), ball(2, 0.2));
+    try {
+      ib.solve(0, 0, {m}, loads);
+    } catch (const fish::backend::BackendError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  // The circle (radius 0.2, a 128-gon) at x = 0.85 spans x 0.65 to 1.05 before the band.
+  EXPECT_NE(refusal(channel, at(0.85, 0.5, 0)).find("body ball reaches past the outlet at x = 1 at t = 0 (with the immersion's band "
+                                                    "of 0.03125 m it spans x 0.61875 to 1.08125)"),
+            std::string::npos);
+  EXPECT_NE(refusal(channel, at(0.15, 0.5, 0)).find("reaches past the inlet at x = 0"), std::string::npos);
+  EXPECT_EQ(refusal(channel, at(0.75, 0.5, 0)), "");  // 0.95 + eps = 0.98: inside
+  EXPECT_NE(refusal(periodic, at(0.5, 0.1, 0)).find("reaches past the periodic end at y = 0"), std::string::npos);
+  EXPECT_EQ(refusal(channel, at(0.5, 0.1, 0)), "");  // cut by the slip wall at y = 0
+  // Moved there in a step: refused at the step's end.
+  fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32, channel), ball(2, 0.2));
+  ib.solve(0, 0, {at(0.5, 0.5, 0)}, loads);
+  ib.accept();
+  try {
+    ib.solve(0, 0.01, {at(0.9, 0.5, 0)}, loads);
+    FAIL() << "accepted a body across the outlet";
+  } catch (const fish::backend::BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("reaches past the outlet at x = 1 at t = 0.01"), std::string::npos) << e.what();
+  }
+}
+
 // The coupling's added-mass estimate: a circle's potential-flow added mass rho pi R^2 on both
 // translations (its equivalent ellipse from the mass and moments is the circle itself), and the
 // largest stable step: cfl x h / max|u| in a current.
