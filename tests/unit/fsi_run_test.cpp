@@ -211,9 +211,9 @@ TEST(FsiRun, TheBackendsStepLimitIsObeyed) {
   std::printf("adaptive: %ld limited steps, %ld of time.dt, worst relative error %.3e\n", limited, full, worst);
 }
 
-// A time.end that is not a whole number of steps: the last two steps share what remains (2.5 dt:
-// dt, then 0.75 dt twice), so the last row is at time.end and no step is shorter than dt / 2 (the
-// case language refuses a dt longer than the run).
+// A time.end that is not a whole number of steps: the last two steps share what remains, so the
+// last row is at time.end and no step is shorter than dt / 2 (the case language refuses a dt
+// longer than the run).
 TEST(FsiRun, TheLastStepsLandOnTimeEnd) {
   auto text = [](const std::string& end) {
     return "name: landing\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: " + end +
@@ -221,19 +221,16 @@ TEST(FsiRun, TheLastStepsLandOnTimeEnd) {
            "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
            "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: implicit}\n";
   };
-  const RunResult r = run_text(text("0.025"), "landing");
-  ASSERT_EQ(r.code, 0) << r.err;
-  ASSERT_EQ(r.rows.size(), 4u);
-  EXPECT_EQ(r.column(1, "t"), 0.01);
-  EXPECT_NEAR(r.column(2, "t"), 0.0175, 1e-15);
-  EXPECT_EQ(r.column(3, "t"), 0.025);
-  // 3.5 dt: dt twice, then 0.75 dt twice.
-  const RunResult more = run_text(text("0.035"), "landing_more");
-  ASSERT_EQ(more.code, 0) << more.err;
-  ASSERT_EQ(more.rows.size(), 5u);
-  EXPECT_EQ(more.column(2, "t"), 0.02);
-  EXPECT_NEAR(more.column(3, "t"), 0.0275, 1e-15);
-  EXPECT_EQ(more.column(4, "t"), 0.035);
+  // 2.5 dt: dt, then 0.75 dt twice; 3.5 dt: dt twice, then 0.75 dt twice.
+  const std::vector<std::pair<std::string, std::vector<double>>> expected = {{"0.025", {0, 0.01, 0.0175, 0.025}},
+                                                                             {"0.035", {0, 0.01, 0.02, 0.0275, 0.035}}};
+  for (const auto& [end, times] : expected) {
+    const RunResult r = run_text(text(end), "landing");
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_EQ(r.rows.size(), times.size()) << end;
+    for (std::size_t i = 0; i < times.size(); ++i) EXPECT_NEAR(r.column(i, "t"), times[i], 1e-15) << end << " row " << i;
+    EXPECT_EQ(r.column(times.size() - 1, "t"), times.back()) << end;  // exactly time.end
+  }
 }
 
 // --until stops at the step nearest its time (a pause, not a landing), so a run stopped there and
