@@ -324,10 +324,10 @@ std::string phrase(const json& s, const Json& v) {
     const auto n = v.size();
     const long lo = s.value("minItems", -1L), hi = s.value("maxItems", -1L);
     if ((lo >= 0 && static_cast<long>(n) < lo) || (hi >= 0 && static_cast<long>(n) > hi)) {
-      if (lo == hi) return "expected a list of " + std::to_string(lo) + " items, got " + std::to_string(n);
-      if (hi < 0) return "expected at least " + std::to_string(lo) + " items, got " + std::to_string(n);
-      return "expected " + std::to_string(std::max(lo, 0L)) + " to " + std::to_string(hi) +
-             " items, got " + std::to_string(n);
+      const auto items = [](long k) { return std::to_string(k) + (k == 1 ? " item" : " items"); };
+      if (lo == hi) return "expected a list of " + items(lo) + ", got " + std::to_string(n);
+      if (hi < 0) return "expected at least " + items(lo) + ", got " + std::to_string(n);
+      return "expected " + std::to_string(std::max(lo, 0L)) + " to " + items(hi) + ", got " + std::to_string(n);
     }
   }
   if (v.is_string() && s.contains("pattern") &&
