@@ -174,8 +174,8 @@ TEST(FsiRun, BodyOrderInTheCaseDoesNotMatter) {
 // (r: the cylinder's radius). The light cylinder starts at 0.1 m/s, so with cfl = 0.004 the first
 // steps are 2e-3 s, shorter than time.dt = 2.5e-3 s, and they lengthen as it slows until time.dt
 // takes over (|v| < 0.08 m/s, t > 1.3 s). Every step is checked against the limit at the row before
-// it, except the last steps, which land the run on time.end (the last two share what remains when
-// it is less than two steps of the limit, one takes it when less than one); the velocity still
+// it, shortened to land the run on time.end (what remains over the whole number of steps of the
+// limit it needs, rounded up: within 1/m of the limit with m steps left); the velocity still
 // follows the exponential within the implicit-Euler bound for the longest step (as in
 // ImplicitCouplingConvergesToTheAnalyticSolution).
 TEST(FsiRun, TheBackendsStepLimitIsObeyed) {
@@ -199,8 +199,9 @@ TEST(FsiRun, TheBackendsStepLimitIsObeyed) {
     const double h = r.column(i, "t") - r.column(i - 1, "t");
     const double limit = std::min(dt, cfl * radius / std::abs(r.column(i - 1, "ref.vx")));
     const double left = 2.0 - r.column(i - 1, "t");
-    const double landing = left >= 2 * limit ? limit : left > limit ? left / 2 : left;
+    const double landing = left / std::ceil(left / limit - 1e-8);
     EXPECT_NEAR(h, landing, 1e-12) << "row " << i;
+    EXPECT_GE(h, limit * (1 - limit / left) - 1e-12) << "row " << i;  // within 1/m of the limit
     (limit < dt ? limited : full)++;
     worst = std::max(worst, std::abs(r.column(i, "ref.vx") / (0.1 * std::exp(-lambda * r.column(i, "t"))) - 1));
   }
@@ -211,9 +212,9 @@ TEST(FsiRun, TheBackendsStepLimitIsObeyed) {
   std::printf("adaptive: %ld limited steps, %ld of time.dt, worst relative error %.3e\n", limited, full, worst);
 }
 
-// A time.end that is not a whole number of steps: the last two steps share what remains, so the
-// last row is at time.end and no step is shorter than dt / 2 (the case language refuses a dt
-// longer than the run).
+// A time.end that is not a whole number of steps: every step is time.end over the number of
+// steps of dt it needs, rounded up, so the last row is at time.end (the case language refuses a
+// dt longer than the run).
 TEST(FsiRun, TheLastStepsLandOnTimeEnd) {
   auto text = [](const std::string& end) {
     return "name: landing\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: " + end +
@@ -221,9 +222,9 @@ TEST(FsiRun, TheLastStepsLandOnTimeEnd) {
            "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
            "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: implicit}\n";
   };
-  // 2.5 dt: dt, then 0.75 dt twice; 3.5 dt: dt twice, then 0.75 dt twice.
-  const std::vector<std::pair<std::string, std::vector<double>>> expected = {{"0.025", {0, 0.01, 0.0175, 0.025}},
-                                                                             {"0.035", {0, 0.01, 0.02, 0.0275, 0.035}}};
+  // 2.5 dt: 3 steps of 0.025 / 3; 3.5 dt: 4 of 0.00875.
+  const std::vector<std::pair<std::string, std::vector<double>>> expected = {{"0.025", {0, 0.025 / 3, 0.05 / 3, 0.025}},
+                                                                             {"0.035", {0, 0.00875, 0.0175, 0.02625, 0.035}}};
   for (const auto& [end, times] : expected) {
     const RunResult r = run_text(text(end), "landing");
     ASSERT_EQ(r.code, 0) << r.err;
@@ -260,8 +261,13 @@ TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
   const std::string paused = slurp(dir / "paused" / "series.csv");
   run({"-q", "--resume", (dir / "paused").string(), "--until", "0.105"});
   const std::string whole = slurp(dir / "whole" / "series.csv");
-  EXPECT_NE(paused.find("\n0.09,"), std::string::npos) << paused;  // stopped at the step nearest 0.092
-  EXPECT_NE(whole.find("\n0.105,"), std::string::npos) << whole;   // landed
+  const auto last_time = [](const std::string& series) {
+    const std::size_t row = series.rfind('\n', series.size() - 2) + 1;
+    return std::stod(series.substr(row, series.find(',', row) - row));
+  };
+  // 11 steps of 0.105 / 11 = 0.0095: the pause at the step nearest 0.092 (the 10th), the end on 0.105.
+  EXPECT_DOUBLE_EQ(last_time(paused), 10 * 0.105 / 11);
+  EXPECT_EQ(last_time(whole), 0.105);
   EXPECT_EQ(slurp(dir / "paused" / "series.csv"), whole);
   fs::remove_all(dir);
 }

@@ -60,21 +60,27 @@ void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_
   }
 }
 
-// The step that lands a run on time.end (t_end - t = r, h the step the backend allows): where
-// fewer than two steps of h remain, the last two share r equally, and where less than one, one
-// step takes it all, so no step is shorter than h / 2 unless the whole run is. A remainder within
-// 1e-9 h of one or two whole steps is round-off in t (t = t0 + n dt, so its error is about 1e-16 t)
-// and is left to the steps of h. `lands`: this step ends on time.end.
+// The step that lands a run on time.end (t_end - t = r, h the step the backend allows): r over
+// the whole number of steps of h it needs, rounded up, as OpenFOAM's adjustable time step lands
+// on its write times. Each step is then at most h and at least h (m - 1) / m with m steps left,
+// and the steps stay equal once on that schedule, so the step changes by a fraction 1/m at most
+// (a sudden change of the step is felt by the immersed-boundary backend: measured, a last step
+// 11 % short raised the DFG 2D-2 cylinder's drag 2 % at that row). A remainder within 1e-8 steps
+// of a whole number is round-off in t (t = t0 + n dt, its error about 1e-16 n steps) and keeps
+// h, so a time.end that is a whole number of steps takes them all of h. `lands`: this step ends
+// on time.end.
 struct Landing {
   double h;
   bool lands;
 };
 Landing landing_step(double h, double r) {
-  constexpr double tol = 1e-9;
+  constexpr double tol = 1e-8;
   const double k = r / h;
-  if (k <= tol || k >= 2 - tol) return {h, false};
-  if (std::abs(k - 1) <= tol) return {h, true};
-  return k < 1 ? Landing{r, true} : Landing{0.5 * r, false};
+  if (k <= tol) return {h, false};
+  const double whole = std::round(k);
+  if (whole >= 1 && std::abs(k - whole) <= tol) return {h, whole == 1};
+  const double m = std::ceil(k);
+  return {r / m, m == 1};
 }
 
 std::string where(long step, double t) { return "step " + std::to_string(step) + ", t = " + format_number(t) + " s"; }
@@ -404,8 +410,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       }
     }
     Landing l = landing_step(h, c.time.end - cp.time);
-    // The second of two equal last steps: the remainder is the first's step up to round-off.
-    if (l.lands && l.h < h && std::abs(l.h - cp.stretch_dt) <= 1e-9 * h) l.h = cp.stretch_dt;
+    // Equal steps to the end: this one is the last one's up to round-off, and keeps its stretch.
+    if (l.h != h && std::abs(l.h - cp.stretch_dt) <= 1e-9 * h) l.h = cp.stretch_dt;
     lands_next = l.lands;
     return l.h;
   };
