@@ -79,7 +79,8 @@ double refined_value(const cases::Case& c, const std::string& key, const fs::pat
 
 // A run whose backend limited its steps (a CFL limit) did not step at time.dt, so refined by
 // time.dt its h is not its step: more steps than time.dt takes to the time reached (meta.json's
-// steps and end_time; the last two may share a remainder, which adds none) say so.
+// steps and end_time; landing on a time.end that is not a whole number of dt takes that number
+// rounded up, which adds none) say so.
 std::string shorter_steps(const fs::path& run, double dt) {
   std::ifstream in(run / "meta.json");
   const cases::Json meta = cases::Json::parse(in, nullptr, false);
