@@ -67,17 +67,26 @@ int list_backends(const cli::CommonOptions& common, const cli::Log& log, std::os
   return cli::exit_ok;
 }
 
-// Validates the case and creates (then destroys) its backend, so that its section is checked
-// by the backend itself too.
+// Validates the case, creates its backend (so that its section is checked by the backend itself
+// too) and gives it the initial motion (so that it refuses bodies it cannot take where they
+// start), then destroys it.
 int check(const std::string& file, const cli::CommonOptions& common, const std::optional<std::string>& backend,
           bool print_resolved, std::ostream& out) {
   const backend::Registry registry = cli::discover_plugins(common);
   const cases::Case c = cli::load_case(file, common, registry, backend);
   const backend::Plugin& plugin = registry.get(c.backend);
+  const backend::ModelDescription description = fsi::model_description(c);
+  std::optional<backend::Instance> instance;
   try {
-    backend::Instance instance(plugin, c.backend_config, fsi::model_description(c));
+    instance.emplace(plugin, c.backend_config, description);
   } catch (const backend::BackendError& e) {
     throw cases::InputError(c.document.value_mark("/backends/" + c.backend), "backends." + c.backend, e.what());
+  }
+  try {
+    fsi::initial_loads(c, *instance, description);
+  } catch (const backend::BackendError& e) {
+    throw cases::InputError(c.document.value_mark("/reference/initial"), "reference.initial",
+                            std::string("the bodies where they start: ") + e.what());
   }
   if (print_resolved) out << cases::resolved_yaml(c);
   return cli::exit_ok;

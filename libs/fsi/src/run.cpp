@@ -108,6 +108,16 @@ std::vector<fish_wrench> solve_in_model_order(backend::Instance& backend, const 
   return ours;
 }
 
+// The initial motion handed to the backend (contract: solve with dt = 0, then accept) and its
+// loads at t = 0; data holds the kinematics at t = 0 after it.
+std::vector<fish_wrench> start_loads(const mbd::Model& model, mbd::Data& data, const mbd::State& state, std::vector<Surface>& surfaces,
+                                     backend::Instance& backend, const BackendOrder& order) {
+  mbd::forward_kinematics(model, data, state, 0.0);
+  std::vector<fish_body_motion> motion = body_motion(model, data);
+  deform(surfaces, data, 0.0, motion);
+  return solve_in_model_order(backend, order, 0.0, 0.0, motion);
+}
+
 // The free accelerations after hybrid_dynamics: the reference body's and the passive joints'.
 Eigen::VectorXd free_accelerations(const mbd::Model& model, const mbd::Data& data) {
   std::vector<double> a(data.acceleration[0].data(), data.acceleration[0].data() + 6);
@@ -418,11 +428,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   auto finished = [&](double h) { return (cp.max_steps && cp.step >= *cp.max_steps) || cp.end - cp.time <= 0.5 * h; };
 
   if (!stored) {
-    // The initial motion (backend contract: solve with dt = 0, then accept) and the loads at t = 0.
-    mbd::forward_kinematics(model, data, cp.state, 0.0);
-    std::vector<fish_body_motion> motion = body_motion(model, data);
-    deform(surfaces, data, 0.0, motion);
-    cp.loads = solve_in_model_order(backend, order, 0.0, 0.0, motion);
+    cp.loads = start_loads(model, data, cp.state, surfaces, backend, order);
     backend.accept();
     check_finite(model, cp.state, cp.loads, 0, 0.0);
   }
@@ -536,6 +542,13 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   meta["coupling"] = {{"scheme", c.coupling.scheme}, {"mean_iterations", summary.mean_iterations}, {"capped_steps", cp.capped}};
   write_meta();
   return summary;
+}
+
+std::vector<fish_wrench> initial_loads(const cases::Case& c, backend::Instance& backend, const backend::ModelDescription& model) {
+  const mbd::Model built = mbd::build_model(c);
+  mbd::Data data(built);
+  std::vector<Surface> surfaces = deforming_surfaces(c, built);
+  return start_loads(built, data, mbd::initial_state(built), surfaces, backend, backend_order(built, model));
 }
 
 }  // namespace fish::fsi

@@ -68,4 +68,10 @@ struct RunSummary {
 RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backend::ModelDescription& model,
                const RunOptions& options);
 
+// What a run starts with: the backend (created from `model`) given the case's initial motion at
+// t = 0 (solve with dt = 0), its loads per body of the model. fishrun --check calls it, so that a
+// backend refusing the bodies where they start (off its grid, across an outlet) says so there.
+// Throws backend::BackendError from the backend.
+std::vector<fish_wrench> initial_loads(const cases::Case& c, backend::Instance& backend, const backend::ModelDescription& model);
+
 }  // namespace fish::fsi
