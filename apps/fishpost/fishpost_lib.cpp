@@ -84,7 +84,9 @@ double refined_value(const cases::Case& c, const std::string& key, const fs::pat
 std::string shorter_steps(const fs::path& run, double dt) {
   std::ifstream in(run / "meta.json");
   const cases::Json meta = cases::Json::parse(in, nullptr, false);
-  if (meta.is_discarded() || !meta.contains("steps") || !meta.contains("end_time") || !(dt > 0)) return {};
+  if (meta.is_discarded() || !meta.is_object() || !meta.contains("steps") || !meta["steps"].is_number() ||
+      !meta.contains("end_time") || !meta["end_time"].is_number() || !(dt > 0))
+    return {};
   const double steps = meta["steps"].get<double>(), end = meta["end_time"].get<double>();
   if (!(steps > std::ceil(end / dt - 1e-6))) return {};
   char text[256];
