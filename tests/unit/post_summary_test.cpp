@@ -174,6 +174,32 @@ TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   EXPECT_NE(summarise(none, s).warnings[0].find("no period"), std::string::npos);
 }
 
+// Over part of a period the ratio P_out / P_c is no efficiency (the motion's kinetic energy is in
+// it): withheld, with a warning; over whole cycles it is given. St takes the motion's frequency,
+// 1 / period, whatever the run's length: A / (T U) = 0.05 / (1 x 0.1) = 0.5.
+TEST(Summary, AShortRunHasNoEfficiencyAndItsStrouhalNumberUsesThePeriod) {
+  const auto series = [](double end) {
+    return test::make_series(end, 1e-3, {"body", "fin"}, {"J"},
+                             {{"ref.vx", [](double) { return 0.1; }}, {"fin.Fx", [](double) { return 0.02; }},
+                              {"J.power", [](double) { return 0.004; }}});
+  };
+  SummarySetup setup = two_bodies();
+  setup.amplitude = 0.05;
+  const Summary short_run = summarise(setup, series(0.3));
+  ASSERT_TRUE(short_run.partial);
+  EXPECT_NEAR(short_run.consumed_power, 0.004, 1e-12);
+  EXPECT_FALSE(short_run.efficiency);
+  ASSERT_FALSE(short_run.warnings.empty());
+  EXPECT_NE(short_run.warnings[0].find("no Froude efficiency"), std::string::npos) << short_run.warnings[0];
+  ASSERT_TRUE(short_run.strouhal);
+  EXPECT_NEAR(*short_run.strouhal, 0.5, 1e-12);
+  const Summary whole = summarise(setup, series(2));
+  ASSERT_FALSE(whole.partial);
+  ASSERT_TRUE(whole.efficiency);
+  EXPECT_NEAR(*whole.efficiency, 0.02 * 0.1 / 0.004, 1e-12);
+  EXPECT_NEAR(*whole.strouhal, 0.5, 1e-12);
+}
+
 // fishrun --until stops a run at the step nearest its time (and fishrun before it landed on
 // time.end stopped every run so), so a run of 3 periods at dt = 1.1 ms ends 0.3 ms (less than half a
 // step) short of t = 3: three complete cycles, the last to the last row.

@@ -51,7 +51,11 @@ nlohmann::json metrics_of(const post::Summary& s, double mass) {
 
 double metric_value(const nlohmann::json& metrics, const std::string& name) {
   if (metrics.contains(name) && metrics[name].is_number()) return metrics[name].get<double>();
-  if (name == "froude_efficiency") throw UndefinedMetric("the Froude efficiency is undefined: the consumed power is not positive");
+  if (name == "froude_efficiency") {
+    const bool partial = metrics.contains("summary") && metrics["summary"].value("complete_cycles", 1) == 0;
+    throw UndefinedMetric(partial ? "the Froude efficiency is undefined: the run is shorter than a period (time.end < time.period)"
+                                  : "the Froude efficiency is undefined: the consumed power is not positive");
+  }
   if (name == "cost_of_transport") throw UndefinedMetric("the cost of transport is undefined: the speed is zero");
   if (name == "strouhal") throw UndefinedMetric("the Strouhal number needs post.amplitude in the case");
   const nlohmann::json* at = metrics.contains("summary") ? &metrics["summary"] : nullptr;

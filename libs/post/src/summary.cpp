@@ -130,7 +130,8 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
     out.warnings.push_back("the case gives no period (time.period, or --period): the whole run is one cycle");
   else if (whole_run)
     out.warnings.push_back("the run covers " + number(covered) + " s, less than one period (" + number(setup.period) +
-                           " s): the figures are over the whole run, not over a cycle");
+                           " s): the figures are over the whole run, not over a cycle, and there is no Froude "
+                           "efficiency (part of the power goes into the motion's kinetic energy)");
   out.partial = whole_run && setup.period > 0;
   const Column &qw = series.column("ref.qw"), &qx = series.column("ref.qx"), &qy = series.column("ref.qy"),
                &qz = series.column("ref.qz");
@@ -201,9 +202,16 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
     }
   }
   out.consumed_power = out.joint_power + out.deformation_power;
-  if (out.consumed_power > 0) out.efficiency = out.output_power / out.consumed_power;
+  // Over part of a cycle the consumed power also goes into (or comes back from) the kinetic
+  // energy of the body's and the fluid's periodic motion, so the ratio is not an efficiency (a
+  // run of a tenth of a period can give thousands of per cent): only whole cycles get one (the
+  // warning above says so).
+  if (out.consumed_power > 0 && !out.partial) out.efficiency = out.output_power / out.consumed_power;
   out.reynolds = std::abs(out.speed) * setup.length / setup.viscosity;
-  if (setup.amplitude && out.speed != 0) out.strouhal = *setup.amplitude / (T * std::abs(out.speed));
+  // St = f A / U with f the motion's frequency, 1 / period (the whole run's length only where the
+  // case gives no period).
+  const double motion_period = setup.period > 0 ? setup.period : T;
+  if (setup.amplitude && out.speed != 0) out.strouhal = *setup.amplitude / (motion_period * std::abs(out.speed));
 
   // Pushed back (a current, thesis Ch. 6): when the swimmer's displacement along the axis falls
   // below -1 % of its length, the speed crosses zero where the displacement is least (the upward
