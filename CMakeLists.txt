@@ -72,10 +72,14 @@ execute_process(COMMAND dpkg-query -W "-f=\${Version}" libvalijson-dev OUTPUT_VA
 if(NOT FISHKIT_VALIJSON_VERSION)
   set(FISHKIT_VALIJSON_VERSION "unknown")
 endif()
-execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD OUTPUT_VARIABLE FISHKIT_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FISHKIT_GIT_HASH)
-  set(FISHKIT_GIT_HASH "unknown")
-endif()
+# The commit the commands name (--version, each run's meta.json): taken at every build, not at
+# configure time (cmake/git_hash.cmake).
+set(FISHKIT_GIT_HASH_HEADER ${CMAKE_BINARY_DIR}/generated/fishkit_git_hash.hpp)
+add_custom_target(fishkit_git_hash
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DOUT=${FISHKIT_GIT_HASH_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/git_hash.cmake
+  BYPRODUCTS ${FISHKIT_GIT_HASH_HEADER}
+  COMMENT "Stamping the git commit"
+  VERBATIM)
 
 # Where plugins are found: the build folder, then the install folder (see libs/backend).
 set(FISHKIT_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/fishkit/plugins)

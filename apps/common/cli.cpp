@@ -5,6 +5,8 @@
 
 #include <sstream>
 
+#include "fishkit_git_hash.hpp"  // FISHKIT_GIT_HASH, stamped at build time
+
 namespace fish::cli {
 
 void add_common_options(CLI::App& app, CommonOptions& options) {
