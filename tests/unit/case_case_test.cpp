@@ -118,6 +118,18 @@ TEST(Case, BackendChoice) {
   EXPECT_NE(error_of(minimal, LoadOptions{}).find("available: (none found)"), std::string::npos);
 }
 
+// A backend whose section the case lacks: the keys it requires are reported where it was chosen
+// (the backend: line, or --backend), not at the top of the file.
+TEST(Case, AMissingBackendSectionIsReportedWhereTheBackendWasChosen) {
+  const std::string with_ib = std::string(minimal) + "backend: ib\n";
+  std::string msg = error_of(with_ib);
+  EXPECT_NE(msg.find("t.yaml:6:10: backends.ib.cells: required key is missing"), std::string::npos) << msg;
+  LoadOptions o = with_plugins();
+  o.backend = "ib";
+  msg = error_of(minimal, o);
+  EXPECT_NE(msg.find("<--backend>:1:1: backends.ib.cells: required key is missing"), std::string::npos) << msg;
+}
+
 TEST(Case, TimeFunctionLawMapping) {
   const std::string text = std::string(minimal) +
       "joints: []\n";

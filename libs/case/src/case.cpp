@@ -83,15 +83,24 @@ void fill_dimension_defaults(Document& doc) {
   }
 }
 
-// The selected backend's section exists (so that the walker fills in its defaults).
+// The selected backend's section exists (so that the walker fills in its defaults). One the case
+// lacks is marked where the backend was chosen (the `backend:` line, or --backend), so that a key
+// the backend requires is reported there rather than at the top of the file.
 void add_selected_backend_section(Document& doc, const LoadOptions& options, const json& schema) {
   Json& root = doc.root;
   const Json backend = root.contains("backend") ? root["backend"]
                                                 : Json(schema["properties"]["backend"]["default"].get<std::string>());
   if (!backend.is_string() || !options.backend_schemas.count(backend.get<std::string>())) return;
-  if (!root.contains("backends")) root["backends"] = Json::object();
-  if (root["backends"].is_object() && !root["backends"].contains(backend.get<std::string>()))
-    root["backends"][backend.get<std::string>()] = Json::object();
+  const SourceMark chosen = doc.value_mark("/backend");
+  if (!root.contains("backends")) {
+    root["backends"] = Json::object();
+    doc.set_mark("/backends", {chosen, chosen, false});
+  }
+  const std::string name = backend.get<std::string>();
+  if (root["backends"].is_object() && !root["backends"].contains(name)) {
+    root["backends"][name] = Json::object();
+    doc.set_mark("/backends/" + pointer_token(name), {chosen, chosen, false});
+  }
 }
 
 class Converter {
