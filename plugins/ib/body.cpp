@@ -501,13 +501,27 @@ void Bodies<D>::apply(Staggered<D>& u, double weight) {
       const std::size_t k = touched_[d][t];
       const double du = change[t];
       f[k] += du;
-      const std::size_t b = static_cast<std::size_t>(owner_[d][t]);
-      Vec e{0, 0, 0};
-      e[d] = weight * du * cell;
-      exchange_[b].linear[d] += e[d];
-      exchange_[b].angular = add(exchange_[b].angular, cross(sub(face_position(k, d), at_[b].position), e));
+      exchange_at(d, t, weight * du * cell);
     }
   }
+}
+
+// Face t of component d gave the fluid momentum m (per unit density): its body's exchange, and
+// that exchange's work at the face's body velocity (and at its deformation's part of it).
+template <int D>
+void Bodies<D>::exchange_at(int d, std::size_t t, double m) {
+  const std::size_t k = touched_[d][t];
+  const std::size_t b = static_cast<std::size_t>(owner_[d][t]);
+  const Placement& p = at_[b];
+  Exchange& x = exchange_[b];
+  Vec e{0, 0, 0};
+  e[d] = m;
+  const Vec r = sub(face_position(k, d), p.position);
+  x.linear[d] += m;
+  x.angular = add(x.angular, cross(r, e));
+  const double us = us_[d][t];
+  x.work += m * us;
+  if (p.vertex_velocities) x.deformation_work += m * (us - add(p.velocity, cross(p.angular_velocity, r))[d]);
 }
 
 // The weighted projection changes the fluid's momentum by -sum (1 - chi) grad phi h^D: the plain
@@ -522,11 +536,7 @@ void Bodies<D>::absorb(const Field& phi, double weight) {
   for (int d = 0; d < D; ++d)
     for (std::size_t t = 0; t < touched_[d].size(); ++t) {
       const std::size_t k = touched_[d][t];
-      const std::size_t b = static_cast<std::size_t>(owner_[d][t]);
-      Vec e{0, 0, 0};
-      e[d] = weight * chi_[d][k] * (phi[k] - phi[k - static_cast<std::size_t>(g.stride[d])]) / g.h * cell;
-      exchange_[b].linear[d] += e[d];
-      exchange_[b].angular = add(exchange_[b].angular, cross(sub(face_position(k, d), at_[b].position), e));
+      exchange_at(d, t, weight * chi_[d][k] * (phi[k] - phi[k - static_cast<std::size_t>(g.stride[d])]) / g.h * cell);
     }
 }
 

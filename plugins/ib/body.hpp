@@ -69,6 +69,10 @@ struct Surface {
 // fluid the body occupies.
 struct Exchange {
   Vec linear{}, angular{};  // sum of w chi (u_s - u) h^D; angular: r x it, about the body origin
+  // The work of that momentum at the body's own velocity, sum of its u_s component times u_s
+  // (the body's power into the fluid, times dt / rho), and the part at the deformation's velocity
+  // u_s - (V + omega x r) (deforming bodies only; 0 for rigid ones).
+  double work = 0, deformation_work = 0;
 };
 struct Occupied {
   Vec momentum{};     // sum chi u_s h^D
@@ -133,6 +137,7 @@ class Bodies {
   double half_thickness(std::size_t b) const;  // an open surface's: thickness / 2, at least h
   void rasterise(std::size_t b, double offset, const Placement& p);
   Vec face_position(std::size_t k, int d) const;
+  void exchange_at(int d, std::size_t t, double momentum);
   // sum chi v h^D per body (and its moment about the earth origin) of a velocity v(d, t, k) on
   // the touched faces (component d, slot t, flat index k).
   template <class V>

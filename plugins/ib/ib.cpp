@@ -3,6 +3,7 @@
 // (implicit coupling calls solve again) first rewinds the flow to the accepted state (Flow::rewind,
 // no copy: accept only leaves the trial in place).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -211,6 +212,7 @@ class Instance final : public Solver {
     }
     reference_velocity_ = at.empty() ? 0 : at[reference_].velocity[0];
     if (dt == 0) {  // the initial motion: nothing advances
+      power_.assign(at.size(), {0, 0});
       bodies_->place(offset_, at);
       trial_offset_ = offset_;
       // The fluid's own momentum there, not the bodies': a body started in fluid at rest sets that
@@ -235,8 +237,14 @@ class Instance final : public Solver {
     }
     if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
     // The momentum exchange and the occupied fluid's momentum change (body.hpp).
+    power_.assign(at.size(), {0, 0});
     for (std::size_t k = 0; k < at.size(); ++k) {
       const Exchange& x = bodies_->exchange()[k];
+      // Each body's power into the fluid, the exchange's work over the step (and its deformation's
+      // part). The occupied fluid's share (the kinetic energy of the fluid the body holds, which
+      // a periodic motion gives back each cycle) is not taken out: instant values carry it,
+      // cycle means do not.
+      power_[k] = {rho_ * x.work / dt, rho_ * x.deformation_work / dt};
       const Occupied &now = bodies_->occupied()[k], &before = previous_[k];
       const Vec& P = at[k].position;
       const auto about = [&](const Occupied& o) {  // the occupied fluid's angular momentum about P
@@ -258,6 +266,7 @@ class Instance final : public Solver {
 
   void accept() override {
     offset_ = trial_offset_;
+    accepted_power_ = power_;
     if (trial_) previous_ = bodies_->occupied();  // after the initial call: the fluid's own (solve)
     if (follow_) flow_->set_frame_velocity(reference_velocity_);
     trial_ = false;
@@ -322,6 +331,22 @@ class Instance final : public Solver {
     origin[0] += offset_;
     std::string error;
     if (!write_vti(fish::plugin::frame_file(dir, "ib", frame, "vti"), points, origin, g.h, arrays, &error)) throw std::runtime_error(error);
+    write_power(dir, frame);
+  }
+
+  // ib_NNNNNN.csv beside each field frame: each body's power into the fluid and the part through
+  // its deformation at the accepted step (W; 2D: W/m), the per-body power files fishpost's summary
+  // takes a deforming body's consumed power from (the header hydro's files have).
+  void write_power(const char* dir, std::int64_t frame) const {
+    const std::string path = fish::plugin::frame_file(dir, "ib", frame, "csv");
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + path);
+    std::fprintf(f, "body,power,deformation_power\n");
+    for (std::size_t k = 0; k < names_.size(); ++k) {
+      const std::array<double, 2> p = k < accepted_power_.size() ? accepted_power_[k] : std::array<double, 2>{0, 0};
+      std::fprintf(f, "%s,%.17g,%.17g\n", names_[k].c_str(), p[0], p[1]);
+    }
+    if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
   }
 
   // Checkpoint: a text line naming the format and the grid, then the accepted state's doubles raw.
@@ -440,6 +465,7 @@ class Instance final : public Solver {
   std::vector<bool> deforming_, surfaced_;  // per body: deforming, has a surface
   std::vector<std::string> names_;
   std::vector<Occupied> previous_;  // the occupied fluid at the accepted step
+  std::vector<std::array<double, 2>> power_, accepted_power_;  // per body: power, deformation part
   std::size_t reference_ = 0;  // the reference body (the tree's root), which a following grid tracks
   double offset_ = 0, trial_offset_ = 0, reference_velocity_ = 0;
   bool trial_ = false;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -222,6 +223,74 @@ TEST(IbBackend, ARestartIsBitForBit) {
   // A checkpoint of another grid is refused.
   fish::backend::Instance other(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
   EXPECT_THROW(other.load(dir / "checkpoint"), fish::backend::BackendError);
+  fs::remove_all(dir);
+}
+
+// Each body's power into the fluid (ib_NNNNNN.csv beside the fields): a plate (an open surface,
+// a fin's kind of body: every face it covers lies in its band, where a deforming body's velocity
+// comes from its vertices) towed broadside at U from rest through still fluid, once as a rigid
+// body and once as a deforming one whose frame stays at rest while its vertices move at U. The
+// grid sees the same body, so the power is the same to round-off at every step; all of it is the
+// deforming body's deformation power, none of the rigid one's. It is the drag's work -F_x U: the
+// load also carries the occupied fluid's momentum change, which the power leaves in and which
+// swings by about 10 % as the plate crosses a cell (h = 15.6 U dt here), so the two are compared
+// over the 31 steps in which it crosses two cells, within 1 % (measured: 0.02 %).
+TEST(IbBackend, EachBodysPowerIntoTheFluidAndItsDeformationsPart) {
+  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_power";
+  fs::remove_all(dir);
+  const double U = 0.02, dt = 0.05, r = 0.1;
+  const int steps = 40, crossing = 31;  // 31 U dt = 1.98 h
+  std::map<bool, std::vector<std::array<double, 2>>> power;
+  double drag_work = 0;
+  for (const bool deforming : {false, true}) {
+    ModelDescription d = ball(2, r, 1000, 1e-4);
+    auto& plate = d.bodies[0];
+    plate.name = "plate", plate.deforming = deforming;
+    plate.vertices.clear(), plate.elements.clear();
+    for (int i = 0; i <= 40; ++i) plate.vertices.insert(plate.vertices.end(), {0, r * (i / 20.0 - 1), 0});
+    for (int i = 0; i < 40; ++i) plate.elements.insert(plate.elements.end(), {i, i + 1});
+    fish::backend::Instance ib(ib_plugin(), config(64, 1.0 / 64), d);
+    std::vector<double> vertices(plate.vertices.size()), velocities(vertices.size(), 0.0);
+    for (std::size_t i = 0; i < velocities.size(); i += 3) velocities[i] = U;
+    const auto motion = [&](double t) {
+      fish_body_motion m = deforming ? at(0.3, 0.5, 0) : at(0.3 + U * t, 0.5, 0, U);
+      if (deforming) {
+        for (std::size_t i = 0; i < vertices.size(); i += 3)
+          vertices[i] = plate.vertices[i] + 0.3 + U * t, vertices[i + 1] = plate.vertices[i + 1] + 0.5, vertices[i + 2] = 0;
+        m.vertex_positions = vertices.data(), m.vertex_velocities = velocities.data();
+      }
+      return m;
+    };
+    const fs::path out = dir / (deforming ? "deforming" : "rigid");
+    fs::create_directories(out);
+    std::vector<fish_wrench> loads;
+    ib.solve(0, 0, {motion(0)}, loads);
+    ib.accept();
+    for (int s = 0; s < steps; ++s) {
+      ib.solve(s * dt, dt, {motion((s + 1) * dt)}, loads);
+      ib.accept();
+      ib.write_fields(out, s);
+      std::ifstream in(out / ("ib_" + std::string(6 - std::to_string(s).size(), '0') + std::to_string(s) + ".csv"));
+      std::string header, row, name, p, q;
+      std::getline(in, header), std::getline(in, row);
+      ASSERT_EQ(header, "body,power,deformation_power");
+      std::istringstream fields(row);
+      std::getline(fields, name, ','), std::getline(fields, p, ','), std::getline(fields, q);
+      ASSERT_EQ(name, "plate");
+      power[deforming].push_back({std::stod(p), std::stod(q)});
+      if (!deforming && s >= steps - crossing) drag_work += -loads[0].force[0] * U / crossing;
+    }
+  }
+  double mean = 0;
+  for (int s = 0; s < steps; ++s) {
+    const auto &rigid = power[false][s], &deforming = power[true][s];
+    EXPECT_GT(rigid[0], 0.0);
+    EXPECT_EQ(rigid[1], 0.0);
+    EXPECT_NEAR(deforming[0], rigid[0], 1e-9 * rigid[0]) << "step " << s;
+    EXPECT_NEAR(deforming[1], deforming[0], 1e-12 * rigid[0]) << "step " << s;
+    if (s >= steps - crossing) mean += rigid[0] / crossing;
+  }
+  EXPECT_NEAR(mean, drag_work, 0.01 * drag_work) << "mean power " << mean << ", mean -F_x U " << drag_work;
   fs::remove_all(dir);
 }
 

@@ -198,7 +198,8 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
                                   " frames)";
     } else {
       out.warnings.push_back("the deforming bodies' power is not in the run (fields with the backend's per-body power, "
-                             "e.g. hydro's panel_forces, covering the averaged cycles): P_c leaves it out");
+                             "which ib writes with every field frame and hydro with panel_forces, covering the averaged "
+                             "cycles: output.fields_every): P_c leaves it out");
     }
   }
   out.consumed_power = out.joint_power + out.deformation_power;

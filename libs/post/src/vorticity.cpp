@@ -330,7 +330,7 @@ VorticityResult render_vorticity(const fs::path& run, std::optional<double> peri
   std::vector<std::pair<std::size_t, Frame>> frames;
   const std::vector<Frame> all = read_collection(pvd);
   for (std::size_t i = 0; i < all.size(); ++i)
-    if (all[i].file.extension() == ".vti") frames.push_back({i, all[i]});
+    if (all[i].file.extension() == ".vti") frames.push_back({frames.size(), all[i]});  // numbered among the images
   if (frames.empty())
     throw cases::InputError({run.string(), 0, 0}, "",
                             all.empty() ? "the run has no fields (fields.pvd is absent or empty: run with "
