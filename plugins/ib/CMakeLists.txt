@@ -9,6 +9,8 @@ target_compile_options(fishkit_ib_core PRIVATE -O3)
 target_sources(fishkit_ib_core PRIVATE body.cpp vti.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(fishkit_ib_core PUBLIC ZLIB::ZLIB)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+target_link_libraries(fishkit_ib_core PRIVATE Eigen3::Eigen)  # a shape's principal axes (body.cpp)
 
 fishkit_add_plugin(NAME ib SCHEMA ${PROJECT_SOURCE_DIR}/schemas/backends/ib.schema.json SOURCES ib.cpp)
 target_link_libraries(fishkit_plugin_ib PRIVATE fishkit_ib_core)

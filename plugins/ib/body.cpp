@@ -1,5 +1,7 @@
 #include "body.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -88,12 +90,35 @@ Shape Shape::of(int dimension, std::vector<Vec> vertices, std::vector<std::array
   }
   s.closed = !s.elements.empty();
   for (const auto& [key, count] : uses) s.closed = s.closed && count == 2;
+  if (s.closed) {
+    // The vertices' covariance; its eigenvector of least eigenvalue is the direction of least
+    // spread, along which the extent is the thickness.
+    const int n = dimension == 2 ? 2 : 3;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Vec& v : s.vertices) mean += Eigen::Vector3d(v[0], v[1], v[2]);
+    mean /= static_cast<double>(s.vertices.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Vec& v : s.vertices) {
+      const Eigen::Vector3d r = Eigen::Vector3d(v[0], v[1], v[2]) - mean;
+      cov += r * r.transpose();
+    }
+    const Eigen::MatrixXd c = cov.topLeftCorner(n, n);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(c);
+    const Eigen::VectorXd axis = eigen.eigenvectors().col(0);  // eigenvalues ascending
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (const Vec& v : s.vertices) {
+      double along = 0;
+      for (int i = 0; i < n; ++i) along += axis[i] * v[static_cast<std::size_t>(i)];
+      lo = std::min(lo, along), hi = std::max(hi, along);
+    }
+    s.thickness = hi - lo;
+  }
   return s;
 }
 
 template <int D>
-Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order, double smoothing)
-    : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), boxes_(shapes_.size()), at_(shapes_.size()),
+Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order, double smoothing, bool thicken)
+    : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), thicken_(thicken), boxes_(shapes_.size()), at_(shapes_.size()),
       surfaces_(shapes_.size()), rest_tree_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order), eps_(smoothing * g.h) {
   if (!(smoothing > 0)) throw std::invalid_argument("smoothing: the half width in cells must be > 0");
   for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), slot_[d].assign(g.size, -1);
@@ -101,9 +126,18 @@ Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness,
     if (s.dimension != D) throw std::invalid_argument("a body's surface is " + std::to_string(s.dimension) + "D on a " + std::to_string(D) + "D grid");
 }
 
+// What a thin body is thickened by, so that every body is at least two cells thick (issue 7): an
+// open surface (a sheet) is given half of thickness or 2 h, whichever is larger, on each side; a
+// closed one thinner than 2 h (a fin meshed as a thin solid, a slender tail on a coarse grid: its
+// Shape::thickness) has its signed distance taken down by h - t / 2, which puts its mid-surface h
+// inside and its 1/2 contour h out each side, as a sheet's. A closed body at least 2 h thick is
+// left as it is. Without it a fin thinner than the smoothing band would be immersed as a
+// half-solid haze (chi below 3/4 everywhere at t = h / 2), which the flow leaks through.
 template <int D>
 double Bodies<D>::half_thickness(std::size_t b) const {
-  return shapes_[b].closed ? 0.0 : 0.5 * std::max(thickness_, 2 * grid_.h);
+  const Shape& s = shapes_[b];
+  if (!s.closed) return 0.5 * std::max(thickness_, 2 * grid_.h);
+  return thicken_ ? std::max(0.0, grid_.h - 0.5 * s.thickness) : 0.0;
 }
 
 template <int D>
@@ -330,7 +364,7 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   }
   box.phi.resize(count);
   for (std::size_t k = 0; k < count; ++k)
-    box.phi[k] = open ? dist[k] - half : inside[k] ? -dist[k] : dist[k];
+    box.phi[k] = (open || !inside[k] ? dist[k] : -dist[k]) - half;
 }
 
 template <int D>

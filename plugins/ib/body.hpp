@@ -46,6 +46,10 @@ struct Shape {
   std::vector<Vec> vertices;
   std::vector<std::array<std::int64_t, 3>> elements;  // 2 indices used in 2D
   bool closed = false;                                // every edge in exactly two elements
+  // A closed shape's thickness: its vertices' extent along their principal axis of least spread
+  // (a fin's or a slab's thickness, an ellipse's minor axis, a circle's diameter; 0 for an open
+  // shape).
+  double thickness = 0;
   static Shape of(int dimension, std::vector<Vec> vertices, std::vector<std::array<std::int64_t, 3>> elements);
 };
 
@@ -85,7 +89,9 @@ class Bodies {
   // order 1 adds the first-moment correction of Weymouth & Yue (2011, eq. 21; WaterLily's
   // mu_1 term): u = u_s + (1 - chi) f + mu_1 n . grad f, f = u* - u_s.
   // smoothing: eps, the kernel's half width, in cells (1: Weymouth and Yue's and WaterLily's).
-  Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order = 0, double smoothing = 1);
+  // thicken: a closed body thinner than 2 h is thickened to 2 h (half_thickness).
+  Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order = 0, double smoothing = 1,
+         bool thicken = true);
 
   std::size_t size() const { return shapes_.size(); }
   // Rasterises every body at its placement; the grid's x is earth x - offset.
@@ -118,7 +124,7 @@ class Bodies {
   // wholly outside, or one without a surface).
   bool touches_grid(std::size_t b) const { return !boxes_[b].phi.empty(); }
   // How far body b's immersion reaches beyond its placed surface: the smoothing half width, plus
-  // half the thickness a thin (open) surface is given.
+  // what a thin body is thickened by (half_thickness).
   double band(std::size_t b) const { return eps_ + half_thickness(b); }
   // The largest chi of any body at each cell centre (for the fields' mask), 0 elsewhere.
   Field mask() const;
@@ -146,6 +152,7 @@ class Bodies {
   Grid<D> grid_;
   std::vector<Shape> shapes_;
   double thickness_;
+  bool thicken_ = true;
   std::vector<Box> boxes_;
   std::vector<Placement> at_;
   double offset_ = 0;

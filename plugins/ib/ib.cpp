@@ -193,7 +193,7 @@ class Instance final : public Solver {
       deforming_.push_back(body.deforming != 0);
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
-    bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0), c.value("bdim_order", 0), c.value("smoothing", 1.0));
+    bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0), c.value("bdim_order", 0), c.value("smoothing", 1.0), c.value("thicken", true));
     const std::string projection = c.value("projection", std::string("plain"));
     if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
     weighted_ = projection == "weighted";

@@ -1,6 +1,6 @@
 // The ib backend's immersed bodies (plugins/ib/body.*): closedness, the rasterised volume
 // fraction's integral against the exact area and volume, the distances against a brute-force
-// search at any thread count, sheets' least thickness, and the immersion's velocity.
+// search at any thread count, sheets' and thin solids' least thickness, and the immersion's velocity.
 #include <omp.h>
 
 #include <algorithm>
@@ -254,6 +254,51 @@ TEST(IbBody, ASheetIsAtLeastTwoCellsThick) {
   // Length x 2 h plus the two half-disc ends.
   const double t = 2 * g.h, exact = 0.4 * t + M_PI * t * t / 4;
   EXPECT_NEAR(integral(b, g, 0), exact, 0.05 * exact);
+}
+
+// A closed body thinner than two cells is thickened like a sheet: a 2D slab t = h / 2 thick and
+// 0.4 long (a fin meshed as a thin solid; its thickness found along its least spread), its
+// distance taken down by d = h - t / 2, occupies the slab grown by d all round, (0.4 + 2 d)(t +
+// 2 d) less the rounded corners' (4 - pi) d^2, 2 h thick, with its mid-line solid; without the
+// thickening it would occupy its own 0.4 x h / 2 and nowhere be more than 0.62 solid. Tolerance
+// 1 %: the kernel is odd about the surface, so the area is the dilated shape's to O(h^2). Turned
+// by 0.5 rad, the same thickness. A circle 3 h across (its thickness) is left as it is: no band
+// beyond the smoothing.
+TEST(IbBody, AClosedBodyThinnerThanTwoCellsIsThickenedLikeASheet) {
+  const Grid<2> g({64, 64}, 1.0 / 64);
+  const double t = 0.5 * g.h;
+  const Shape slab = Shape::of(2, {{-0.2, -t / 2, 0}, {0.2, -t / 2, 0}, {0.2, t / 2, 0}, {-0.2, t / 2, 0}},
+                               {{0, 1, 0}, {1, 2, 0}, {2, 3, 0}, {3, 0, 0}});
+  ASSERT_TRUE(slab.closed);
+  EXPECT_NEAR(slab.thickness, t, 1e-15);
+  std::vector<Vec> turned;
+  for (const Vec& v : slab.vertices) turned.push_back({std::cos(0.5) * v[0] - std::sin(0.5) * v[1], std::sin(0.5) * v[0] + std::cos(0.5) * v[1], 0});
+  EXPECT_NEAR(Shape::of(2, turned, slab.elements).thickness, t, 1e-15);
+  Bodies<2> b(g, {slab}, 0);
+  Placement p;
+  p.position = {0.5, 0.5 + 0.5 * g.h, 0};  // the mid-line on a row of x faces
+  b.place(0, {p});
+  const double d = g.h - 0.5 * t;
+  EXPECT_NEAR(b.band(0), g.h + d, 1e-15);
+  const double exact = (0.4 + 2 * d) * (t + 2 * d) - (4 - M_PI) * d * d;
+  EXPECT_NEAR(integral(b, g, 0), exact, 0.01 * exact);
+  double most = 0;
+  for (double chi : b.fractions()[0]) most = std::max(most, chi);
+  EXPECT_EQ(most, 1.0);
+  // thicken: false immerses it as it is: nowhere solid, and less than half the thickened area
+  // (more than its own 0.4 t: no cell centre lies inside a slab thinner than a cell, so the
+  // fraction is the kernel's at small positive distances, about 1/2, over the band).
+  Bodies<2> kept(g, {slab}, 0, 0, 1, false);
+  kept.place(0, {p});
+  EXPECT_EQ(kept.band(0), g.h);
+  EXPECT_LT(integral(kept, g, 0), 0.5 * integral(b, g, 0));
+  most = 0;
+  for (double chi : kept.fractions()[0]) most = std::max(most, chi);
+  EXPECT_LT(most, 0.75);
+  // (A 256-gon's extent is its diameter to cos(pi / 256), 1e-4, in whatever direction.)
+  EXPECT_NEAR(circle(1.5 * g.h, 256).thickness, 3 * g.h, 1e-4 * 3 * g.h);
+  Bodies<2> thick(g, {circle(1.5 * g.h, 256)}, 0);
+  EXPECT_EQ(thick.band(0), g.h);
 }
 
 // The immersion sets a rigid body's velocity where it is solid: u_s = v + omega x r.
