@@ -1,5 +1,6 @@
-// A VTK PolyData file of points (a vertex cell each) with named 3-vector point data, the numbers
-// with 17 significant digits (they read back exactly): what the backends write as fields.
+// What the backends write as fields: a VTK PolyData file of points (a vertex cell each) with named
+// 3-vector point data, and the per-body power file, the numbers with 17 significant digits (they
+// read back exactly).
 #pragma once
 
 #include <array>
@@ -17,6 +18,21 @@ inline std::string frame_file(const char* dir, const char* stem, long long frame
   char name[96];
   std::snprintf(name, sizeof name, "/%s_%06lld.%s", stem, frame, extension);
   return std::string(dir) + name;
+}
+
+// The per-body power file fishpost's summary reads (header body,power,deformation_power): each
+// body's power into the fluid and the part through its deformation (W; 2D: W/m), 17 digits; a
+// body without a figure gets 0. Returns false when the file cannot be written.
+inline bool write_power_csv(const std::string& path, const std::vector<std::string>& bodies,
+                            const std::vector<std::array<double, 2>>& power) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) return false;
+  std::fprintf(f, "body,power,deformation_power\n");
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const std::array<double, 2> p = k < power.size() ? power[k] : std::array<double, 2>{0, 0};
+    std::fprintf(f, "%s,%.17g,%.17g\n", bodies[k].c_str(), p[0], p[1]);
+  }
+  return std::fclose(f) == 0;
 }
 
 // Returns false when the file cannot be written.

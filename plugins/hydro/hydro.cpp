@@ -159,14 +159,9 @@ int accept(fish_backend* self) {
 // 2D: W/m), at the accepted step.
 int write_power(fish_backend* self, const char* dir, int64_t frame) {
   const std::string path = fish::plugin::frame_file(dir, "hydro", frame, "csv");
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return self->error = "cannot write " + path, FISH_ERROR;
-  std::fprintf(f, "body,power,deformation_power\n");
-  for (std::size_t k = 0; k < self->names.size(); ++k) {
-    const auto p = k < self->accepted_power.size() ? self->accepted_power[k] : std::array<double, 2>{0, 0};
-    std::fprintf(f, "%s,%.17g,%.17g\n", self->names[k].c_str(), p[0], p[1]);
-  }
-  return std::fclose(f) == 0 ? FISH_OK : (self->error = "cannot write " + path, FISH_ERROR);
+  if (!fish::plugin::write_power_csv(path, self->names, self->accepted_power))
+    return self->error = "cannot write " + path, FISH_ERROR;
+  return FISH_OK;
 }
 
 int write_fields(fish_backend* self, const char* dir, int64_t frame) {

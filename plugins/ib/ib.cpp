@@ -339,14 +339,7 @@ class Instance final : public Solver {
   // takes a deforming body's consumed power from (the header hydro's files have).
   void write_power(const char* dir, std::int64_t frame) const {
     const std::string path = fish::plugin::frame_file(dir, "ib", frame, "csv");
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw std::runtime_error("cannot write " + path);
-    std::fprintf(f, "body,power,deformation_power\n");
-    for (std::size_t k = 0; k < names_.size(); ++k) {
-      const std::array<double, 2> p = k < accepted_power_.size() ? accepted_power_[k] : std::array<double, 2>{0, 0};
-      std::fprintf(f, "%s,%.17g,%.17g\n", names_[k].c_str(), p[0], p[1]);
-    }
-    if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+    if (!fish::plugin::write_power_csv(path, names_, accepted_power_)) throw std::runtime_error("cannot write " + path);
   }
 
   // Checkpoint: a text line naming the format and the grid, then the accepted state's doubles raw.
