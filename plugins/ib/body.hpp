@@ -140,7 +140,9 @@ class Bodies {
       return k;
     }
   };
-  double half_thickness(std::size_t b) const;  // an open surface's: thickness / 2, at least h
+  // What body b's signed distance is taken down by: an open surface's thickness / 2 (at least h),
+  // a closed one's h - t / 2 where it is thinner than 2 h (with thicken), else 0.
+  double half_thickness(std::size_t b) const;
   void rasterise(std::size_t b, double offset, const Placement& p);
   Vec face_position(std::size_t k, int d) const;
   void exchange_at(int d, std::size_t t, double momentum);

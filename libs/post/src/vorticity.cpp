@@ -327,10 +327,10 @@ void draw_frame(const Slice& value, const Slice& mask, const std::array<double, 
 VorticityResult render_vorticity(const fs::path& run, std::optional<double> period, const VorticityOptions& o,
                                  const std::function<void(const std::string&)>& progress) {
   const fs::path pvd = run / "fields.pvd";
-  std::vector<std::pair<std::size_t, Frame>> frames;
+  std::vector<Frame> frames;  // the images; a drawn one is numbered by its place among them
   const std::vector<Frame> all = read_collection(pvd);
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (all[i].file.extension() == ".vti") frames.push_back({frames.size(), all[i]});  // numbered among the images
+  for (const Frame& f : all)
+    if (f.file.extension() == ".vti") frames.push_back(f);
   if (frames.empty())
     throw cases::InputError({run.string(), 0, 0}, "",
                             all.empty() ? "the run has no fields (fields.pvd is absent or empty: run with "
@@ -339,7 +339,7 @@ VorticityResult render_vorticity(const fs::path& run, std::optional<double> peri
                                               " other files: its backend writes no grid fields; the ib backend does)");
   // Frames to draw, their slices, the range over all of them.
   std::vector<std::pair<std::size_t, Frame>> chosen;
-  for (std::size_t k = 0; k < frames.size(); k += o.every) chosen.push_back(frames[k]);
+  for (std::size_t k = 0; k < frames.size(); k += o.every) chosen.push_back({k, frames[k]});
   std::vector<Slice> values, masks;
   double largest = 0;
   int dimension = 2;
