@@ -119,7 +119,7 @@ Shape Shape::of(int dimension, std::vector<Vec> vertices, std::vector<std::array
 template <int D>
 Bodies<D>::Bodies(const Grid<D>& g, std::vector<Shape> shapes, double thickness, int order, double smoothing, bool thicken)
     : grid_(g), shapes_(std::move(shapes)), thickness_(thickness), thicken_(thicken), boxes_(shapes_.size()), at_(shapes_.size()),
-      surfaces_(shapes_.size()), rest_tree_(shapes_.size()), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order), eps_(smoothing * g.h) {
+      surfaces_(shapes_.size()), tree_(shapes_.size()), tree_rigid_(shapes_.size(), 0), exchange_(shapes_.size()), occupied_(shapes_.size()), radius_(shapes_.size(), 0.0), order_(order), eps_(smoothing * g.h) {
   if (!(smoothing > 0)) throw std::invalid_argument("smoothing: the half width in cells must be > 0");
   for (int d = 0; d < D; ++d) chi_[d].assign(g.size, 0.0), slot_[d].assign(g.size, -1);
   for (const Shape& s : shapes_)
@@ -216,22 +216,28 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   const bool rigid = p.vertices == nullptr;
   const double band = rigid && order_ == 0 ? eps + half + 0.5 * h + 1e-6 * h : margin + h;
   // The tree: a rigid body's over its rest elements in the body frame (built once), the query
-  // points taken there; a deforming body's over this placement's elements. It only prunes: every
-  // distance compared is the exact one to the placed element (so the answer is the same either
-  // way, the slack covering the frames' rounding).
+  // points taken there; a deforming body's over this placement's elements (built at its first
+  // placement, refitted at each later one: its elements stay the same, only their boxes move).
+  // It only prunes: every distance compared is the exact one to the placed element (so the answer
+  // is the same either way, the slack covering the frames' rounding).
+  std::vector<ElementTree::Point> elo, ehi;
   const auto element_boxes = [&](const std::vector<Vec>& at) {
-    std::vector<ElementTree::Point> elo(shape.elements.size()), ehi(shape.elements.size());
+    elo.resize(shape.elements.size()), ehi.resize(shape.elements.size());
     for (std::size_t t = 0; t < shape.elements.size(); ++t) {
       elo[t].fill(HUGE_VAL), ehi[t].fill(-HUGE_VAL);
       for (int i = 0; i < per; ++i)
         for (int d = 0; d < 3; ++d) elo[t][d] = std::min(elo[t][d], at[shape.elements[t][i]][d]), ehi[t][d] = std::max(ehi[t][d], at[shape.elements[t][i]][d]);
     }
-    return ElementTree(elo, ehi);
   };
-  std::optional<ElementTree> placed_tree;
-  if (rigid && !rest_tree_[b]) rest_tree_[b].emplace(element_boxes(shape.vertices));
-  if (!rigid) placed_tree.emplace(element_boxes(x));
-  const ElementTree& tree = rigid ? *rest_tree_[b] : *placed_tree;
+  if (!tree_[b] || tree_rigid_[b] != rigid) {  // (a body given vertices once and not another time: rebuilt in the other frame)
+    element_boxes(rigid ? shape.vertices : x);
+    tree_[b].emplace(elo, ehi);
+    tree_rigid_[b] = rigid;
+  } else if (!rigid) {
+    element_boxes(x);
+    tree_[b]->refit(elo, ehi);
+  }
+  const ElementTree& tree = *tree_[b];
   // A point in grid coordinates in the tree's frame: the body frame's R^T (x_earth - position).
   const auto in_tree = [&](const Vec& q) {
     if (!rigid) return q;
@@ -259,12 +265,14 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   constexpr int B = 4;
   Cell<D> blocks;
   for (int d = 0; d < D; ++d) blocks[d] = (box.n[d] + B - 1) / B;
-  const int planes = blocks[D - 1];
-#pragma omp parallel for schedule(dynamic) if (planes > 1 && count >= 4096)
-  for (int m = 0; m < planes; ++m) {
-    Cell<D> first{}, last = blocks;
-    for (int d = 0; d < D; ++d) last[d] -= 1;
-    first[D - 1] = last[D - 1] = m;
+  // The threads share rows of blocks along x (a small body's box has too few planes to share).
+  int rows = 1;
+  for (int d = 1; d < D; ++d) rows *= blocks[d];
+#pragma omp parallel for schedule(dynamic) if (rows > 1 && count >= 4096)
+  for (int m = 0; m < rows; ++m) {
+    Cell<D> first{}, last;
+    last[0] = blocks[0] - 1;
+    for (int d = 1, r = m; d < D; r /= blocks[d], ++d) first[d] = last[d] = r % blocks[d];
     for_each_in_box<D>(first, last, [&](const Cell<D>& block) {
       Cell<D> a, z;
       Vec mid{0, 0, 0};

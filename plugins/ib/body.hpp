@@ -167,9 +167,11 @@ class Bodies {
   std::array<std::vector<Vec>, D> mu1n_;
   std::array<FieldOf<std::int32_t>, D> slot_;
   std::vector<Surface> surfaces_;
-  // A rigid body's element boxes in its body frame, built at its first placement: its rest
-  // surface never changes, so the search tree need not be rebuilt as it moves.
-  std::vector<std::optional<ElementTree>> rest_tree_;
+  // Each body's search tree, built at its first placement: a rigid body's over its elements in
+  // its body frame (its rest surface never changes, so the tree stays as built as it moves), a
+  // deforming body's over its placed elements (refitted at each placement, rasterise).
+  std::vector<std::optional<ElementTree>> tree_;
+  std::vector<char> tree_rigid_;  // which frame each tree is in
   std::vector<Exchange> exchange_;
   std::vector<Occupied> occupied_;
   std::vector<double> radius_;  // the farthest vertex from the body origin

@@ -2,7 +2,10 @@
 // split of their centres along the widest axis, up to 4 elements a leaf), searched depth first,
 // the nearer child first, a branch dropped when its box is farther than the best distance so far
 // (plus a slack against rounding). Ties go to the lower element index, so the answer is the same
-// whatever order the branches are searched in, and the same as a scan of every element.
+// whatever order the branches are searched in, and the same as a scan of every element. A surface
+// that deforms keeps its tree and refits it (each node's box recomputed from its elements' new
+// boxes, the hierarchy as built): the tree only prunes, so the answers stay exact, and only the
+// pruning loosens if the elements move far from where the split put them.
 #pragma once
 
 #include <algorithm>
@@ -10,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -24,6 +28,28 @@ class ElementTree {
     if (order_.empty()) return;
     nodes_.resize(1);
     build(0, 0, static_cast<std::int32_t>(order_.size()), 0);
+  }
+
+  // New boxes for the same elements (as many as built with): the nodes' boxes recomputed, children
+  // before parents (every node's children sit after it), the splits kept.
+  void refit(const std::vector<Point>& lo, const std::vector<Point>& hi) {
+    if (lo.size() != lo_.size() || hi.size() != hi_.size()) throw std::invalid_argument("refit: as many element boxes as the tree was built with are needed");
+    lo_ = lo, hi_ = hi;
+    for (std::size_t i = nodes_.size(); i-- > 0;) {
+      Node& n = nodes_[i];
+      n.lo.fill(HUGE_VAL), n.hi.fill(-HUGE_VAL);
+      const auto grow = [&](const Point& l, const Point& h) {
+        for (int d = 0; d < 3; ++d) n.lo[d] = std::min(n.lo[d], l[d]), n.hi[d] = std::max(n.hi[d], h[d]);
+      };
+      if (n.count > 0) {
+        for (std::int32_t k = n.first; k < n.first + n.count; ++k) {
+          const std::size_t e = static_cast<std::size_t>(order_[static_cast<std::size_t>(k)]);
+          grow(lo_[e], hi_[e]);
+        }
+      } else {
+        for (std::int32_t c = n.first; c < n.first + 2; ++c) grow(nodes_[static_cast<std::size_t>(c)].lo, nodes_[static_cast<std::size_t>(c)].hi);
+      }
+    }
   }
 
   struct Nearest {

@@ -64,3 +64,56 @@ TEST(IbNearest, FindsWhatAScanFinds) {
   const ElementTree empty({}, {});
   EXPECT_EQ(empty.nearest({0, 0, 0}, HUGE_VAL, 0, [](std::int32_t) { return 0.0; }).element, -1);
 }
+
+// A deforming surface keeps its tree and refits it (plugins/ib/body.cpp): after the elements have
+// moved far from where the tree's splits put them (each shifted by up to half the unit box, so
+// the splits no longer separate them), the refitted tree still finds what a scan finds.
+TEST(IbNearest, ARefittedTreeFindsWhatAScanFinds) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1), step(-0.05, 0.05), move(-0.5, 0.5);
+  std::vector<Point> a, b;
+  for (int i = 0; i < 400; ++i) {
+    const Point p{u(rng), u(rng), u(rng)}, q{p[0] + step(rng), p[1] + step(rng), p[2] + step(rng)};
+    a.push_back(p), b.push_back(q);
+  }
+  const auto boxes = [&](std::vector<Point>& lo, std::vector<Point>& hi) {
+    lo.clear(), hi.clear();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      Point l, h;
+      for (int d = 0; d < 3; ++d) l[d] = std::min(a[i][d], b[i][d]), h[d] = std::max(a[i][d], b[i][d]);
+      lo.push_back(l), hi.push_back(h);
+    }
+  };
+  std::vector<Point> lo, hi;
+  boxes(lo, hi);
+  ElementTree tree(lo, hi);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Point shift{move(rng), move(rng), move(rng)};
+    for (int d = 0; d < 3; ++d) a[i][d] += shift[d], b[i][d] += shift[d];
+  }
+  boxes(lo, hi);
+  tree.refit(lo, hi);
+  int found = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Point p{2 * u(rng) - 0.5, 2 * u(rng) - 0.5, 2 * u(rng) - 0.5};
+    const double bound = n % 2 ? 0.05 : HUGE_VAL;
+    std::int32_t best = -1;
+    double best_d = bound;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double d = segment_distance(p, a[i], b[i]);
+      if (d < best_d) best = static_cast<std::int32_t>(i), best_d = d;
+    }
+    const auto got = tree.nearest(p, bound, 1e-12, [&](std::int32_t e) {
+      return segment_distance(p, a[static_cast<std::size_t>(e)], b[static_cast<std::size_t>(e)]);
+    });
+    ASSERT_EQ(got.element, best) << "point " << n;
+    if (best >= 0) {
+      EXPECT_EQ(got.distance, best_d);
+      ++found;
+    }
+  }
+  EXPECT_GT(found, 1000);
+  // A refit with another number of elements is refused.
+  lo.pop_back(), hi.pop_back();
+  EXPECT_THROW(tree.refit(lo, hi), std::invalid_argument);
+}
