@@ -265,10 +265,11 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   constexpr int B = 4;
   Cell<D> blocks;
   for (int d = 0; d < D; ++d) blocks[d] = (box.n[d] + B - 1) / B;
-  // The threads share rows of blocks along x (a small body's box has too few planes to share).
+  // The threads share rows of blocks along x (a small body's box has too few planes to share),
+  // even for a small box: a fin meshed finer than the grid costs tens of element distances a cell.
   int rows = 1;
   for (int d = 1; d < D; ++d) rows *= blocks[d];
-#pragma omp parallel for schedule(dynamic) if (rows > 1 && count >= 4096)
+#pragma omp parallel for schedule(dynamic) if (rows > 1 && count >= 256)
   for (int m = 0; m < rows; ++m) {
     Cell<D> first{}, last;
     last[0] = blocks[0] - 1;
