@@ -208,15 +208,15 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   // Unsigned distances: each cell's nearest element (ties to the lower index) of those within
   // the band, found in a bounding-box tree of the elements; +inf beyond the band. A face's phi is
   // the mean of its two centres' phi, which differ by at most h, so only a centre with |phi| <
-  // eps + h / 2 can give a face |phi| < eps, a fraction other than exactly 0 or 1: a rigid body's
-  // band is that (in distance, plus the half thickness of an open surface) and 1e-6 h, more than
-  // any rounding of the distances, so a face the band leaves out has |phi| > eps by a margin and
-  // the same fraction as with its distances. Half a cell wider for a deforming body, whose faces
-  // read the surface velocity of both their centres: a face with chi > 0 has phi < eps, so both
-  // its centres' phi are below eps + h. Two cells wider for the first-moment normals (order 1),
-  // read at the centres beside a face's.
+  // eps + h / 2 can give a face |phi| < eps, a fraction other than exactly 0 or 1, and both
+  // centres of a face with chi > 0 outside a body have phi below it: the band is that (in
+  // distance, plus the half thickness a thin surface is given) and 1e-6 h, more than any rounding of
+  // the distances, so a face the band leaves out has |phi| > eps by a margin and the same
+  // fraction as with its distances, and a deforming body's faces read its surface velocity at
+  // both centres (deeper inside a closed one they take the frame's, place). Two cells wider for
+  // the first-moment normals (order 1), read at the centres beside a face's.
   const bool rigid = p.vertices == nullptr;
-  const double band = order_ == 1 ? margin + h : eps + half + (rigid ? 0.5 : 1.0) * h + 1e-6 * h;
+  const double band = order_ == 1 ? margin + h : eps + half + 0.5 * h + 1e-6 * h;
   // The tree: a rigid body's over its rest elements in the body frame (built once), the query
   // points taken there; a deforming body's over this placement's elements (built at its first
   // placement, refitted at each later one: its elements stay the same, only their boxes move).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -206,8 +207,9 @@ TEST(IbBody, TheDistancesAreTheNearestOnAnyThreadCount) {
 
 // A rigid body's search tree is built once in its body frame and searched with the query points
 // taken there: its fractions must be those of the same surface given as placed vertices (a
-// deforming body, whose tree is built from them each step), bit for bit, at a first pose and
-// after it moved and turned (the rest tree reused).
+// deforming body, whose tree is built from them at its first placement and refitted after), bit
+// for bit, at a first pose and after it moved and turned (the rest tree reused, the placed one
+// refitted).
 TEST(IbBody, ARigidBodysTreeInItsFrameFindsWhatThePlacedSurfaceDoes) {
   const Grid<3> g({40, 36, 32}, 1.0 / 32);
   Shape s = sphere(0.3, 24, 48);
@@ -321,4 +323,68 @@ TEST(IbBody, TheImmersionImposesTheRigidVelocity) {
     EXPECT_NEAR(u.u[0][k], 0.3 - 2 * (y - 0.5), 1e-12);
   });
   EXPECT_GT(solid, 200);  // pi (R - h)^2 / h^2 = 231 faces are wholly inside
+}
+
+// A deforming body's faces take its vertices' velocity wherever it is immersed (issue 7: moving
+// and deforming bodies), up to the band's depth inside a closed one (eps + h / 2 = 1.5 h). A
+// closed ellipse 2.9 cells thick (no cell centre deeper than 1.45 h), its frame at rest and
+// every vertex moving at (0.2, -0.1): after the immersion from fluid at rest u = chi u_s on every
+// face, u_s the vertices' velocity, never the frame's (0). Then the velocity varying along the
+// body (a shear, 0.5 x in y), which the faces' nearest surface points interpolate: within the
+// shear across a face's distance from its nearest point (0.5 * 2 h). And 3.9 cells thick, the
+// x faces on its mid-line (1.95 h deep) take the frame's velocity (man fishkit-ib).
+TEST(IbBody, ADeformingBodysFacesTakeItsVerticesVelocity) {
+  const Grid<2> g({64, 64}, 1.0 / 64);
+  const auto ellipse = [&](double thickness) {
+    Shape e = circle(0.2, 256);
+    for (Vec& v : e.vertices) v[1] *= 0.5 * thickness / 0.2;
+    return Shape::of(2, e.vertices, e.elements);
+  };
+  const double y0 = 0.5 + 0.5 * g.h;  // the mid-line on a row of cell centres (of x faces)
+  const auto immersed = [&](const Shape& shape, const std::function<Vec(const Vec&)>& velocity, Bodies<2>& b) {
+    std::vector<double> vertices, velocities;
+    for (const Vec& v : shape.vertices) {
+      const Vec w = velocity(v);
+      vertices.insert(vertices.end(), {0.5 + v[0], y0 + v[1], 0}), velocities.insert(velocities.end(), {w[0], w[1], 0});
+    }
+    Placement p;
+    p.position = {0.5, y0, 0};
+    p.vertices = vertices.data(), p.vertex_velocities = velocities.data();
+    b.place(0, {p});
+    Staggered<2> u(g);
+    b.apply(u, 1.0);
+    return u;
+  };
+  const Shape thin = ellipse(2.9 * g.h);
+  Bodies<2> b(g, {thin}, 0);
+  const Staggered<2> u = immersed(thin, [](const Vec&) { return Vec{0.2, -0.1, 0}; }, b);
+  int touched = 0, solid = 0;
+  for (int d = 0; d < 2; ++d)
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
+      const double chi = b.fractions()[d][k];
+      if (chi == 0) return;
+      ++touched, solid += chi == 1;
+      EXPECT_NEAR(u.u[d][k], chi * (d == 0 ? 0.2 : -0.1), 1e-12);
+    });
+  EXPECT_GT(touched, 200);  // about 2 x 25.6 x (2.9 + 2) faces
+  EXPECT_GT(solid, 15);     // the mid-line's x faces more than h deep, where the frame's velocity would show (about 18)
+  const Staggered<2> w = immersed(thin, [](const Vec& v) { return Vec{0, 0.5 * v[0], 0}; }, b);
+  for_each_cell(g, [&](const Cell<2>& c, std::size_t k) {
+    const double chi = b.fractions()[1][k];
+    if (chi == 0) return;
+    const double x = g.origin[0] + (c[0] + 0.5) * g.h - 0.5;
+    EXPECT_NEAR(w.u[1][k], chi * 0.5 * x, 0.5 * 2 * g.h);
+    EXPECT_NEAR(w.u[0][k], 0.0, 1e-12);
+  });
+  const Shape thick = ellipse(3.9 * g.h);
+  Bodies<2> t(g, {thick}, 0);
+  const Staggered<2> v = immersed(thick, [](const Vec&) { return Vec{0.2, -0.1, 0}; }, t);
+  const int row = static_cast<int>(y0 / g.h);
+  int framed = 0;
+  for (int i = 24; i < 40; ++i) {  // the middle of the body, x within 0.13 of its centre
+    const std::size_t k = g.at(Cell<2>{i, row});
+    ASSERT_EQ(t.fractions()[0][k], 1.0);
+    framed += v.u[0][k] == 0.0;
+  }
+  EXPECT_EQ(framed, 16);
 }
