@@ -71,7 +71,7 @@ int list_backends(const cli::CommonOptions& common, const cli::Log& log, std::os
 // too) and gives it the initial motion (so that it refuses bodies it cannot take where they
 // start), then destroys it.
 int check(const std::string& file, const cli::CommonOptions& common, const std::optional<std::string>& backend,
-          bool print_resolved, std::ostream& out) {
+          bool print_resolved, std::ostream& out, const cli::Log& log) {
   const backend::Registry registry = cli::discover_plugins(common);
   const cases::Case c = cli::load_case(file, common, registry, backend);
   const backend::Plugin& plugin = registry.get(c.backend);
@@ -82,6 +82,7 @@ int check(const std::string& file, const cli::CommonOptions& common, const std::
   } catch (const backend::BackendError& e) {
     throw cases::InputError(c.document.value_mark("/backends/" + c.backend), "backends." + c.backend, e.what());
   }
+  for (const std::string& w : instance->warnings()) log.warning(w);
   try {
     fsi::initial_loads(c, *instance, description);
   } catch (const backend::BackendError& e) {
@@ -141,7 +142,7 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
       return cli::exit_usage;
     }
     const std::optional<std::string> backend = backend_name.empty() ? std::nullopt : std::optional(backend_name);
-    if (check_only || print_resolved) return check(case_file, common, backend, print_resolved, out);
+    if (check_only || print_resolved) return check(case_file, common, backend, print_resolved, out, log);
     if (output_dir.empty()) {
       log.error("no run folder given: fishrun CASE -o DIR (or --check)");
       return cli::exit_usage;

@@ -67,7 +67,46 @@ struct Solver {
   virtual void load(const char* path) = 0;
   virtual void added_mass(int body, double out[36]) const = 0;
   virtual double max_dt() const = 0;
+  const std::string& warnings() const { return warnings_; }
+
+ protected:
+  std::string warnings_;  // a line each, from the constructor
 };
+
+// What a deforming surface warrants a warning of on a grid of cells h with the smoothing half
+// width eps (empty: nothing). Its faces take the vertices' velocity only within eps + h / 2 of the
+// surface (body.cpp): deeper inside a closed body they take the frame's rigid motion. And elements
+// much smaller than a cell (mean edge under h / 8) make each cell's nearest-element search look at
+// many of them (man fishkit-ib: the flexible pufferfish's fins, 0.085 h, cost 6 times the
+// distances of the same fins held flat), for little change in the immersion.
+std::string deforming_surface_warnings(const std::string& name, const Shape& s, double h, double eps) {
+  std::string out;
+  char line[400];
+  if (s.closed && 0.5 * s.thickness > eps + 0.5 * h) {
+    std::snprintf(line, sizeof line,
+                  "body %s deforms and is %.1f cells thick: its faces more than %.1f cells inside take its frame's rigid velocity, "
+                  "not its vertices' (man fishkit-ib)\n",
+                  name.c_str(), s.thickness / h, (eps + 0.5 * h) / h);
+    out += line;
+  }
+  double length = 0;
+  std::size_t edges = 0;
+  const std::size_t per = s.dimension == 2 ? 1 : 3;
+  for (const auto& e : s.elements)
+    for (std::size_t i = 0; i < per; ++i) {
+      const Vec &a = s.vertices[static_cast<std::size_t>(e[i])], &b = s.vertices[static_cast<std::size_t>(e[(i + 1) % (per == 1 ? 2 : 3)])];
+      length += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+      ++edges;
+    }
+  if (edges > 0 && length / static_cast<double>(edges) < h / 8) {
+    std::snprintf(line, sizeof line,
+                  "body %s deforms and its surface's edges average %.3g cells: a mesh this much finer than the grid slows the "
+                  "immersion for little change in it; a lower shape.resolution would run faster (man fishkit-ib)\n",
+                  name.c_str(), length / static_cast<double>(edges) / h);
+    out += line;
+  }
+  return out;
+}
 
 // The checkpoint's format (its first line's number): 2 since the flow's state holds each
 // projection's potential two steps back and the steps' dt (the first guesses' extrapolation).
@@ -193,6 +232,8 @@ class Instance final : public Solver {
       deforming_.push_back(body.deforming != 0);
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
+    for (std::size_t k = 0; k < shapes.size(); ++k)
+      if (deforming_[k]) warnings_ += deforming_surface_warnings(names_[k], shapes[k], h, c.value("smoothing", 1.0) * h);
     bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0), c.value("bdim_order", 0), c.value("smoothing", 1.0), c.value("thicken", true));
     const std::string projection = c.value("projection", std::string("plain"));
     if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
@@ -529,12 +570,13 @@ int added_mass(fish_backend* self, int32_t body, double out[36]) {
 int max_dt(fish_backend* self, double* dt) {
   return guarded(self, [&] { *dt = self->solver->max_dt(); });
 }
+const char* warnings(const fish_backend* self) { return self->solver->warnings().c_str(); }
 
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "ib", "0.1.0",
     "Cartesian immersed-boundary incompressible Navier-Stokes (2D and 3D, staggered grid, multigrid, BDIM bodies)",
     fishkit_plugin_config_schema, create, solve, accept, write_fields, save, load, added_mass, max_dt,
-    fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>,
+    fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, warnings,
 };
 
 }  // namespace

@@ -91,6 +91,7 @@ const fish_backend_api api = {
     nullptr,
     fish::plugin::last_error<fish_backend>,
     fish::plugin::destroy<fish_backend>,
+    nullptr,
 };
 
 }  // namespace

@@ -418,3 +418,31 @@ TEST(IbBackend, AddedMassAndStableStep) {
   ASSERT_TRUE(ib.has_max_dt());
   EXPECT_DOUBLE_EQ(ib.max_dt(), 0.5 * (1.0 / 32) / 2);
 }
+
+// The backend warns of deforming surfaces it immerses poorly (man fishkit-ib), through the
+// contract's warnings entry, which the loader splits into lines naming the backend: a closed
+// circle of radius 0.2 on cells of 1/32 (12.8 cells thick, faces deeper than 1.5 cells inside
+// take its frame's velocity) meshed with 1,024 sides (edges 0.04 cells). The same circle rigid,
+// or deforming with 64 sides (edges 0.14 cells) and 2.9 cells thick (its centre 1.45 cells deep,
+// within the band's 1.5), warns of nothing.
+TEST(IbBackend, ADeformingSurfaceItImmersesPoorlyIsWarnedOf) {
+  const auto circle = [](double r, int n, bool deforming) {
+    ModelDescription d = ball(2, r);
+    auto& b = d.bodies[0];
+    b.deforming = deforming;
+    b.vertices.clear(), b.elements.clear();
+    for (int i = 0; i < n; ++i) {
+      b.vertices.insert(b.vertices.end(), {r * std::cos(2 * M_PI * i / n), r * std::sin(2 * M_PI * i / n), 0});
+      b.elements.insert(b.elements.end(), {i, (i + 1) % n});
+    }
+    return d;
+  };
+  const fish::backend::Instance thick(ib_plugin(), config(32, 1.0 / 32), circle(0.2, 1024, true));
+  const std::vector<std::string> w = thick.warnings();
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], "backend 'ib': body ball deforms and is 12.8 cells thick: its faces more than 1.5 cells inside take its frame's rigid "
+                  "velocity, not its vertices' (man fishkit-ib)");
+  EXPECT_NE(w[1].find("body ball deforms and its surface's edges average 0.0393 cells"), std::string::npos) << w[1];
+  EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), circle(0.2, 1024, false)).warnings().empty());
+  EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), circle(1.45 / 32, 64, true)).warnings().empty());
+}

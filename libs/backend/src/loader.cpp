@@ -197,6 +197,23 @@ Instance::Instance(const Plugin& plugin, const nlohmann::json& config, const Mod
                        FISH_ERROR);
 }
 
+std::vector<std::string> Instance::warnings() const {
+  std::vector<std::string> out;
+  const char* text = plugin_.api().warnings ? plugin_.api().warnings(self_) : nullptr;
+  if (!text) return out;
+  std::string line;
+  for (const char* c = text;; ++c) {
+    if (*c == '\n' || *c == '\0') {
+      if (!line.empty()) out.push_back("backend '" + plugin_.name() + "': " + line);
+      line.clear();
+      if (*c == '\0') break;
+    } else {
+      line.push_back(*c);
+    }
+  }
+  return out;
+}
+
 Instance::~Instance() {
   if (self_) plugin_.api().destroy(self_);
 }

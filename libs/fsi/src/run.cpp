@@ -255,6 +255,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   }
   const mbd::Model model = mbd::build_model(c);
   backend::Instance backend(plugin, c.backend_config, description);
+  if (options.warning)
+    for (const std::string& w : backend.warnings()) options.warning(w);
   const std::string resolved = cases::resolved_yaml(c);
   const std::string build = options.meta.value("fishkit", std::string()) + " " + options.meta.value("git", std::string());
 

@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-#define FISH_BACKEND_ABI_VERSION 1u
+#define FISH_BACKEND_ABI_VERSION 2u  /* 2: warnings */
 
 /* Return codes of the table's functions. */
 #define FISH_OK 0
@@ -114,6 +114,10 @@ typedef struct fish_backend_api {
   int (*max_dt)(fish_backend* self, double* dt_out);
   const char* (*last_error)(const fish_backend* self);
   void (*destroy)(fish_backend* self);
+  /* Optional (may be NULL): what the instance warns of since create, one warning a line (NULL or
+   * "" when none), e.g. a body its grid immerses poorly. The loop reads it once after create and
+   * prints each line as a warning (which -q silences); the run goes on. */
+  const char* (*warnings)(const fish_backend* self);
 } fish_backend_api;
 
 /* The one symbol a plugin exports. */
