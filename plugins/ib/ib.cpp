@@ -80,15 +80,15 @@ struct Solver {
 // many of them (man fishkit-ib: the flexible pufferfish's fins, 0.085 h, cost 6 times the
 // distances of the same fins held flat), for little change in the immersion.
 std::string deforming_surface_warnings(const std::string& name, const Shape& s, double h, double eps) {
+  const auto number = [](const char* format, double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, format, x);
+    return std::string(text);
+  };
   std::string out;
-  char line[400];
-  if (s.closed && 0.5 * s.thickness > eps + 0.5 * h) {
-    std::snprintf(line, sizeof line,
-                  "body %s deforms and is %.1f cells thick: its faces more than %.1f cells inside take its frame's rigid velocity, "
-                  "not its vertices' (man fishkit-ib)\n",
-                  name.c_str(), s.thickness / h, (eps + 0.5 * h) / h);
-    out += line;
-  }
+  if (s.closed && 0.5 * s.thickness > eps + 0.5 * h)
+    out += "body " + name + " deforms and is " + number("%.1f", s.thickness / h) + " cells thick: its faces more than " +
+           number("%.1f", (eps + 0.5 * h) / h) + " cells inside take its frame's rigid velocity, not its vertices' (man fishkit-ib)\n";
   double length = 0;
   std::size_t edges = 0;
   const std::size_t per = s.dimension == 2 ? 1 : 3;
@@ -98,13 +98,10 @@ std::string deforming_surface_warnings(const std::string& name, const Shape& s, 
       length += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
       ++edges;
     }
-  if (edges > 0 && length / static_cast<double>(edges) < h / 8) {
-    std::snprintf(line, sizeof line,
-                  "body %s deforms and its surface's edges average %.3g cells: a mesh this much finer than the grid slows the "
-                  "immersion for little change in it; a lower shape.resolution would run faster (man fishkit-ib)\n",
-                  name.c_str(), length / static_cast<double>(edges) / h);
-    out += line;
-  }
+  if (edges > 0 && length / static_cast<double>(edges) < h / 8)
+    out += "body " + name + " deforms and its surface's edges average " + number("%.3g", length / static_cast<double>(edges) / h) +
+           " cells: a mesh this much finer than the grid slows the immersion for little change in it; a lower shape.resolution "
+           "would run faster (man fishkit-ib)\n";
   return out;
 }
 
