@@ -233,11 +233,11 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
   };
   if (!tree_[b] || tree_rigid_[b] != rigid) {  // (a body given vertices once and not another time: rebuilt in the other frame)
     element_boxes(rigid ? shape.vertices : x);
-    tree_[b].emplace(elo, ehi);
+    tree_[b].emplace(std::move(elo), std::move(ehi));
     tree_rigid_[b] = rigid;
   } else if (!rigid) {
     element_boxes(x);
-    tree_[b]->refit(elo, ehi);
+    tree_[b]->refit(std::move(elo), std::move(ehi));
   }
   const ElementTree& tree = *tree_[b];
   // A point in grid coordinates in the tree's frame: the body frame's R^T (x_earth - position).

@@ -91,10 +91,10 @@ std::string deforming_surface_warnings(const std::string& name, const Shape& s, 
            number("%.1f", (eps + 0.5 * h) / h) + " cells inside take its frame's rigid velocity, not its vertices' (man fishkit-ib)\n";
   double length = 0;
   std::size_t edges = 0;
-  const std::size_t per = s.dimension == 2 ? 1 : 3;
+  const std::size_t corners = s.dimension == 2 ? 2 : 3, sides = s.dimension == 2 ? 1 : 3;  // a segment's one edge, a triangle's three
   for (const auto& e : s.elements)
-    for (std::size_t i = 0; i < per; ++i) {
-      const Vec &a = s.vertices[static_cast<std::size_t>(e[i])], &b = s.vertices[static_cast<std::size_t>(e[(i + 1) % (per == 1 ? 2 : 3)])];
+    for (std::size_t i = 0; i < sides; ++i) {
+      const Vec &a = s.vertices[static_cast<std::size_t>(e[i])], &b = s.vertices[static_cast<std::size_t>(e[(i + 1) % corners])];
       length += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
       ++edges;
     }

@@ -23,7 +23,7 @@ class ElementTree {
  public:
   using Point = std::array<double, 3>;
   // Each element's bounding box, lo[i] .. hi[i].
-  ElementTree(const std::vector<Point>& lo, const std::vector<Point>& hi) : lo_(lo), hi_(hi), order_(lo.size()) {
+  ElementTree(std::vector<Point> lo, std::vector<Point> hi) : lo_(std::move(lo)), hi_(std::move(hi)), order_(lo_.size()) {
     std::iota(order_.begin(), order_.end(), std::int32_t{0});
     if (order_.empty()) return;
     nodes_.resize(1);
@@ -32,9 +32,9 @@ class ElementTree {
 
   // New boxes for the same elements (as many as built with): the nodes' boxes recomputed, children
   // before parents (every node's children sit after it), the splits kept.
-  void refit(const std::vector<Point>& lo, const std::vector<Point>& hi) {
+  void refit(std::vector<Point> lo, std::vector<Point> hi) {
     if (lo.size() != lo_.size() || hi.size() != hi_.size()) throw std::invalid_argument("refit: as many element boxes as the tree was built with are needed");
-    lo_ = lo, hi_ = hi;
+    lo_ = std::move(lo), hi_ = std::move(hi);
     for (std::size_t i = nodes_.size(); i-- > 0;) {
       Node& n = nodes_[i];
       n.lo.fill(HUGE_VAL), n.hi.fill(-HUGE_VAL);
