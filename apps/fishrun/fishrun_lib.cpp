@@ -89,6 +89,7 @@ int check(const std::string& file, const cli::CommonOptions& common, const std::
     throw cases::InputError(c.document.value_mark("/reference/initial"), "reference.initial",
                             std::string("the bodies where they start: ") + e.what());
   }
+  for (const std::string& w : instance->warnings()) log.warning(w);  // of the bodies where they start
   if (print_resolved) out << cases::resolved_yaml(c);
   return cli::exit_ok;
 }

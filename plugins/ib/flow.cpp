@@ -253,7 +253,9 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
-  cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, 100);
+  cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, max_cycles);
+  unconverged_ += poisson_.last_converged() ? 0 : 1;
+  worst_residual_ = std::max(worst_residual_, poisson_.last_relative_residual());
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();
     const double* phi = potential.v.data();
@@ -299,7 +301,7 @@ template <int D>
 void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected) {
   // The pressure is the potentials over dt, and the next guesses divide by it.
   if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("Flow::step: dt must be positive and finite, got " + std::to_string(dt));
-  cycles_ = 0;
+  cycles_ = 0, unconverged_ = 0, worst_residual_ = 0;
   if (!outlets_set_) {
     for (int a = 0; a < D; ++a)
       for (int side = 0; side < 2; ++side) {

@@ -94,6 +94,12 @@ class Flow {
   double stable_dt(double cfl, double extra_speed = 0) const;
   double max_divergence() const;   // max |div u| over the cells, 1/s
   int last_cycles() const { return cycles_; }  // V-cycles of the last step's two projections
+  // Of the last step's projections: how many stopped above the tolerance (at the V-cycle cap, or
+  // stalled), and the largest residual any of them left, over max|div u*| (the tolerance's unit).
+  int last_unconverged() const { return unconverged_; }
+  double last_worst_residual() const { return worst_residual_; }
+  double pressure_tolerance() const { return tolerance_; }
+  static constexpr int max_cycles = 100;  // a projection's V-cycles at most
 
   // Convection and diffusion of u into r (component by component, at u's faces); u's ghosts
   // must be filled.
@@ -140,6 +146,8 @@ class Flow {
   bool outlets_set_ = false;  // the outlets' state is taken from the field at the first step
   bool rewindable_ = false;   // a step was taken since the last rewind or set_state
   int cycles_ = 0;
+  int unconverged_ = 0;
+  double worst_residual_ = 0;
   Staggered<D> u_, u0_, r_;
   Scalar<D> p_, div_;
   Potential phi_predictor_, phi_;

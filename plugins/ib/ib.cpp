@@ -67,10 +67,16 @@ struct Solver {
   virtual void load(const char* path) = 0;
   virtual void added_mass(int body, double out[36]) const = 0;
   virtual double max_dt() const = 0;
-  const std::string& warnings() const { return warnings_; }
+  // What the instance warned of since the last call, a line each (valid until the next call).
+  const std::string& take_warnings() {
+    given_ = std::move(warnings_);
+    warnings_.clear();
+    return given_;
+  }
 
  protected:
-  std::string warnings_;  // a line each, from the constructor
+  std::string warnings_;  // a line each, not yet taken
+  std::string given_;     // the last taken
 };
 
 // What a deforming surface warrants a warning of on a grid of cells h with the smoothing half
@@ -226,6 +232,7 @@ class Instance final : public Solver {
       added_.push_back(equivalent_added_mass(D, body, rho_));
       names_.emplace_back(body.name);
       surfaced_.push_back(mesh.vertex_count > 0);
+      cut_.push_back(0);
       deforming_.push_back(body.deforming != 0);
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
@@ -261,6 +268,7 @@ class Instance final : public Solver {
     }
     if (trial_) flow_->rewind(), trial_ = false;
     trial_offset_ = offset_ + flow_->frame_velocity() * dt;
+    trial_time_ = t + dt;
     bodies_->place(trial_offset_, at);
     check_on_grid(at, t + dt);
     trial_ = true;  // from here the flow moves on: a repeat of this trial rewinds it first
@@ -303,6 +311,7 @@ class Instance final : public Solver {
   }
 
   void accept() override {
+    if (trial_) check_pressure_solve();
     offset_ = trial_offset_;
     accepted_power_ = power_;
     if (trial_) previous_ = bodies_->occupied();  // after the initial call: the fluid's own (solve)
@@ -443,7 +452,7 @@ class Instance final : public Solver {
   // the body (measured: a cylinder 0.8 cells past an outlet blows up within 20 steps, one across
   // an inlet feels 60 times its drag), and the immersion does not wrap round periodic ends (a
   // cylinder across one blows up). A wall may cut a body (the wall's face condition holds).
-  void check_on_grid(const std::vector<Placement>& at, double t) const {
+  void check_on_grid(const std::vector<Placement>& at, double t) {
     const auto num = [](double x) {
       char text[32];
       std::snprintf(text, sizeof text, "%g", x);
@@ -461,8 +470,18 @@ class Instance final : public Solver {
         const Boundary<D>& bound = flow_->boundaries()[d];
         for (const bool high : {false, true}) {
           const Side side = high ? bound.high.type : bound.low.type;
-          if (side == Side::wall || side == Side::slip) continue;
           const double end = g.origin[d] + (high ? g.n[d] * g.h : 0);
+          if (side == Side::wall || side == Side::slip) {
+            // A wall may cut a body; its surface itself past the wall is warned of, once a body.
+            if (cut_[k]) continue;
+            bool past = false;
+            for (const Vec& q : x) past = past || (high ? q[d] > end : q[d] < end);
+            if (!past) continue;
+            cut_[k] = 1;
+            warnings_ += "body " + names_[k] + " reaches past the " + (side == Side::wall ? "wall" : "slip wall") + " at " + "xyz"[d] + " = " +
+                         num(end + shift) + " at t = " + num(t) + ": the wall cuts it, and its loads are of the part inside\n";
+            continue;
+          }
           if (high ? hi <= end : lo >= end) continue;
           const char* names[] = {"periodic end", "wall", "slip wall", "inlet", "outlet"};
           throw std::invalid_argument("body " + names_[k] + " reaches past the " + names[static_cast<int>(side)] + " at " + "xyz"[d] +
@@ -498,8 +517,36 @@ class Instance final : public Solver {
   std::vector<Occupied> previous_;  // the occupied fluid at the accepted step
   std::vector<std::array<double, 2>> power_, accepted_power_;  // per body: power, deformation part
   std::size_t reference_ = 0;  // the reference body (the tree's root), which a following grid tracks
-  double offset_ = 0, trial_offset_ = 0, reference_velocity_ = 0;
+  double offset_ = 0, trial_offset_ = 0, reference_velocity_ = 0, trial_time_ = 0;
   bool trial_ = false;
+  long missed_steps_ = 0;  // accepted steps whose pressure solve missed its tolerance
+  std::vector<char> cut_;  // per body: warned of reaching past a wall
+
+  // A step whose projections stopped above the tolerance (at the V-cycle cap, or stalled) has a velocity
+  // that is divergence-free only to the residual left: warned of at the first such step, then at
+  // the 10th, 100th, ... (a run that keeps missing says so without a line a step).
+  void check_pressure_solve() {
+    if (flow_->last_unconverged() == 0) return;
+    ++missed_steps_;
+    const auto number = [](const char* format, double x) {
+      char text[40];
+      std::snprintf(text, sizeof text, format, x);
+      return std::string(text);
+    };
+    if (missed_steps_ == 1) {
+      warnings_ += "the pressure solve at t = " + number("%.6g", trial_time_) + " s left its residual at " +
+                   number("%.3g", flow_->last_worst_residual()) + " of max|div u*|, above pressure_tolerance = " +
+                   number("%.3g", flow_->pressure_tolerance()) + " (it stops after " + std::to_string(Flow<D>::max_cycles) +
+                   " V-cycles, or sooner if it stalls): that step's velocity is divergence-free only to that (man fishkit-ib)\n";
+    } else {
+      long power = 10;
+      while (power < missed_steps_) power *= 10;
+      if (power == missed_steps_)
+        warnings_ += "the pressure solve has now missed pressure_tolerance in " + std::to_string(missed_steps_) +
+                     " steps (the last at t = " + number("%.6g", trial_time_) + " s, residual " + number("%.3g", flow_->last_worst_residual()) +
+                     "); told again at " + std::to_string(10 * missed_steps_) + "\n";
+    }
+  }
 };
 
 }  // namespace
@@ -567,7 +614,7 @@ int added_mass(fish_backend* self, int32_t body, double out[36]) {
 int max_dt(fish_backend* self, double* dt) {
   return guarded(self, [&] { *dt = self->solver->max_dt(); });
 }
-const char* warnings(const fish_backend* self) { return self->solver->warnings().c_str(); }
+const char* warnings(fish_backend* self) { return self->solver->take_warnings().c_str(); }
 
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "ib", "0.1.0",

@@ -676,6 +676,13 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
   const Grid<D>& g = top.g;
   for (auto* v : {&r_, &z_, &d_, &nld_}) v->resize(g.size);
   last_ = residual(x_, &b_, r_);
+  // Handed an answer at the round-off floor (V-cycles stop halving the residual there too), the
+  // conjugate gradients' directions are noise and the residual grows (measured: 5e-15 to 3e-7 in
+  // 12 steps, the weighted projection asked for 1e-30): the answer it was handed is kept when it
+  // ends worse. A solve that reaches its tolerance ends below the residual it started from, so
+  // this never touches one.
+  const double entry = last_;
+  x_entry_ = x_;
   // z = V(r): one V-cycle on L z = r from zero (the finest level's correction is 0 between
   // cycles, and is set back to 0 after).
   const auto precondition = [&] {
@@ -713,6 +720,10 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
   }
   // The recurrence's residual drifts from b - L x by rounding only; the true one is reported.
   last_ = residual(x_, &b_, r_);
+  if (last_ > entry) {
+    x_.swap(x_entry_);
+    last_ = entry;
+  }
   return cycles;
 }
 
@@ -765,6 +776,8 @@ int Multigrid<D>::solve(Field& p, const Field& b, double tolerance, int max_cycl
       break;
     }
   }
+  converged_ = !(last_ > tolerance * scale);
+  relative_ = scale > 0 ? last_ / scale : 0;
   reorder<false>(g, x_.data(), p.data());
   const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= pmean; });

@@ -53,6 +53,10 @@ class Multigrid {
   // nullptr: beta = 1. Cells with no open face (all beta 0) are left at 0 with no residual.
   void set_solid(const std::array<Field, D>* chi);
   double last_residual() const { return last_; }
+  // The last solve's residual over max|b| (its tolerance's unit; 0 when b is 0), and whether it
+  // reached its tolerance (false: it stopped above it, at max_cycles or stalled).
+  double last_relative_residual() const { return relative_; }
+  bool last_converged() const { return converged_; }
 
  private:
   // The split layout of a grid's samples: the flat index of the usual layout's sample k.
@@ -134,6 +138,8 @@ class Multigrid {
   double open_count_ = 0;
   std::vector<Level> levels_;
   double last_ = 0;
+  double relative_ = 0;
+  bool converged_ = true;
   bool variable_ = false;
   // The finest grid in double (split layout): the answer, the right-hand side, with variable
   // coefficients beta and the sum of a cell's beta; krylov's vectors.
@@ -145,6 +151,7 @@ class Multigrid {
   std::vector<std::array<Field, D>> usual_beta_;
   Field usual_diag_;
   Field r_, z_, d_, nld_;
+  Field x_entry_;  // the answer krylov was handed, restored if it ends farther from the solution
 };
 
 }  // namespace fish::ib

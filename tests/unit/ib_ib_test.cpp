@@ -437,12 +437,80 @@ TEST(IbBackend, ADeformingSurfaceItImmersesPoorlyIsWarnedOf) {
     }
     return d;
   };
-  const fish::backend::Instance thick(ib_plugin(), config(32, 1.0 / 32), circle(0.2, 1024, true));
+  fish::backend::Instance thick(ib_plugin(), config(32, 1.0 / 32), circle(0.2, 1024, true));
   const std::vector<std::string> w = thick.warnings();
   ASSERT_EQ(w.size(), 2u);
   EXPECT_EQ(w[0], "backend 'ib': body ball deforms and is 12.8 cells thick: its faces more than 1.5 cells inside take its frame's rigid "
                   "velocity, not its vertices' (man fishkit-ib)");
   EXPECT_NE(w[1].find("body ball deforms and its surface's edges average 0.0393 cells"), std::string::npos) << w[1];
+  EXPECT_TRUE(thick.warnings().empty()) << "warned of again: the entry gives what is new since the last call";
   EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), circle(0.2, 1024, false)).warnings().empty());
   EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), circle(1.45 / 32, 64, true)).warnings().empty());
+}
+
+// A step whose pressure solve stops above its tolerance is warned of (man
+// fishkit-ib): at the first such step, then at the 10th, 100th, ..., never twice for one. A
+// circle towed across a 32 x 32 grid with pressure_tolerance 1e-30 (no residual in double
+// precision gets there) misses it at every step; with the default 1e-6 the same run warns of
+// nothing.
+TEST(IbBackend, APressureSolveThatMissesItsToleranceIsWarnedOf) {
+  const auto run = [](double tolerance, int steps) {
+    fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32, {{"pressure_tolerance", tolerance}}), ball(2, 0.1));
+    std::vector<fish_wrench> loads;
+    ib.solve(0, 0, {at(0.5, 0.5, 0, 0.1)}, loads);
+    ib.accept();
+    EXPECT_TRUE(ib.warnings().empty());
+    std::map<int, std::vector<std::string>> said;  // step: lines
+    for (int n = 1; n <= steps; ++n) {
+      const double t = (n - 1) * 0.01;
+      ib.solve(t, 0.01, {at(0.5 + 0.1 * (t + 0.01), 0.5, 0, 0.1)}, loads);
+      ib.solve(t, 0.01, {at(0.5 + 0.1 * (t + 0.01), 0.5, 0, 0.1)}, loads);  // a repeated trial: still one step
+      ib.accept();
+      if (auto w = ib.warnings(); !w.empty()) said[n] = w;
+    }
+    return said;
+  };
+  const auto missed = run(1e-30, 12);
+  ASSERT_EQ(missed.size(), 2u);
+  ASSERT_EQ(missed.count(1), 1u);
+  ASSERT_EQ(missed.at(1).size(), 1u);
+  const std::string& first = missed.at(1)[0];
+  EXPECT_EQ(first.rfind("backend 'ib': the pressure solve at t = 0.01 s left its residual at ", 0), 0u) << first;
+  EXPECT_NE(first.find(" of max|div u*|, above pressure_tolerance = 1e-30 (it stops after 100 V-cycles, or sooner if it stalls): that step's "
+                       "velocity is divergence-free only to that (man fishkit-ib)"),
+            std::string::npos)
+      << first;
+  ASSERT_EQ(missed.count(10), 1u);
+  ASSERT_EQ(missed.at(10).size(), 1u);
+  EXPECT_EQ(missed.at(10)[0].rfind("backend 'ib': the pressure solve has now missed pressure_tolerance in 10 steps (the last at t = 0.1 s, residual ", 0),
+            0u)
+      << missed.at(10)[0];
+  EXPECT_TRUE(run(1e-6, 12).empty());
+}
+
+// A wall may cut a body (inlets, outlets and periodic ends may not: create refuses), but a body
+// whose surface reaches past one is warned of, once: a circle of radius 0.1 in the unit box of
+// slip walls, placed at y = 0.95 (its surface to y = 1.05), warns at the initial placement; moved
+// further, and back inside, it warns no more. One that stays inside never does.
+TEST(IbBackend, ABodyAWallCutsIsWarnedOfOnce) {
+  const auto run = [](double y) {
+    fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.1));
+    std::vector<fish_wrench> loads;
+    std::vector<std::vector<std::string>> said;
+    ib.solve(0, 0, {at(0.5, y, 0)}, loads);
+    ib.accept();
+    said.push_back(ib.warnings());
+    for (double to : {y + 0.01, 0.5}) {
+      ib.solve(0, 0.01, {at(0.5, to, 0)}, loads);
+      ib.accept();
+      said.push_back(ib.warnings());
+    }
+    return said;
+  };
+  const auto cut = run(0.95);
+  ASSERT_EQ(cut[0].size(), 1u);
+  EXPECT_EQ(cut[0][0], "backend 'ib': body ball reaches past the slip wall at y = 1 at t = 0: the wall cuts it, and its loads are of the part inside");
+  EXPECT_TRUE(cut[1].empty());
+  EXPECT_TRUE(cut[2].empty());
+  for (const auto& w : run(0.85)) EXPECT_TRUE(w.empty());
 }

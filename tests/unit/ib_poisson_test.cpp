@@ -238,5 +238,35 @@ TEST(Multigrid, VariableCoefficientsAroundAThinEllipse) {
   solid<2>(g, {false, false}, bodies.fractions(), 14);
 }
 
+// A tolerance below round-off cannot be met: the solve says so (last_converged false, the
+// relative residual it left) and leaves the best answer it had. With variable coefficients the
+// V-cycles stall at the floor and hand over to conjugate gradients, whose directions are noise
+// there: before the guard (krylov keeps the answer it was handed if it ends worse) the residual
+// grew by the 100th cycle to 1.6e-10 of max|b| here (measured; 1e-13 leaves 1.9e-14; the cylinder
+// wake's first step went to 1.2e-7). Now 2.8e-14. Bound: the residual a reachable 1e-13 leaves,
+// times 10 (the floor's own scatter); the same solve at 1e-10 converges and says so.
+TEST(Multigrid, AnUnreachableToleranceLeavesTheBestAnswerItHadAndSaysSo) {
+  const Grid<2> g({64, 64}, 2 * M_PI / 64);
+  Multigrid<2> mg(g, {true, true});
+  auto [exact, b] = manufactured<2>(g, mg, [](const std::array<double, 2>& x) { return std::sin(x[0]) * std::cos(2 * x[1]); });
+  const auto chi = face_fractions(g, ball<2>);
+  mg.set_solid(&chi);
+  const auto solved = [&](double tolerance) {
+    Field p(g.size, 0.0);
+    mg.solve(p, b, tolerance, 100);
+    return std::pair{mg.last_converged(), mg.last_relative_residual()};
+  };
+  const auto [reached, floor] = solved(1e-13);
+  ASSERT_TRUE(reached);
+  const auto [met, left] = solved(1e-30);
+  EXPECT_FALSE(met);
+  EXPECT_GT(left, 0.0);
+  EXPECT_LT(left, 10 * std::max(floor, 1e-16));
+  const auto [ten, ten_left] = solved(1e-10);
+  EXPECT_TRUE(ten);
+  EXPECT_LE(ten_left, 1e-10);
+  std::printf("relative residual: %.2e at tolerance 1e-13, %.2e at 1e-30, %.2e at 1e-10\n", floor, left, ten_left);
+}
+
 }  // namespace
 }  // namespace fish::ib

@@ -197,7 +197,7 @@ Instance::Instance(const Plugin& plugin, const nlohmann::json& config, const Mod
                        FISH_ERROR);
 }
 
-std::vector<std::string> Instance::warnings() const {
+std::vector<std::string> Instance::warnings() {
   std::vector<std::string> out;
   const char* text = plugin_.api().warnings ? plugin_.api().warnings(self_) : nullptr;
   if (!text) return out;

@@ -1,5 +1,6 @@
 #include "fish/fsi/run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -255,8 +256,24 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   }
   const mbd::Model model = mbd::build_model(c);
   backend::Instance backend(plugin, c.backend_config, description);
-  if (options.warning)
-    for (const std::string& w : backend.warnings()) options.warning(w);
+  // Every warning is printed (options.warning) and kept in meta.json's "warnings", each line once
+  // (a resumed run's backend warns again of what it warned of at create); those before meta.json
+  // is read or begun wait in early_warnings.
+  nlohmann::json meta = options.meta;
+  auto write_meta = [&] { write_file_atomically(dir / "meta.json", meta.dump(2) + "\n"); };
+  bool meta_begun = false;
+  std::vector<std::string> early_warnings;
+  auto keep = [&](const std::string& line) {
+    nlohmann::json& kept = meta["warnings"];
+    if (std::find(kept.begin(), kept.end(), line) == kept.end()) kept.push_back(line);
+  };
+  auto warn = [&](const std::string& line) {
+    if (options.warning) options.warning(line);
+    if (!meta_begun) return early_warnings.push_back(line);
+    keep(line);
+    write_meta();
+  };
+  for (const std::string& w : backend.warnings()) warn(w);
   const std::string resolved = cases::resolved_yaml(c);
   const std::string build = options.meta.value("fishkit", std::string()) + " " + options.meta.value("git", std::string());
 
@@ -288,8 +305,6 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
 
   // The loop's whole state is a checkpoint: cp.
   Checkpoint cp;
-  nlohmann::json meta = options.meta;
-  auto write_meta = [&] { write_file_atomically(dir / "meta.json", meta.dump(2) + "\n"); };
   std::ofstream series_file;
   if (stored) {
     cp = std::move(stored->checkpoint);
@@ -301,9 +316,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     if (cp.state.angle.size() != model.size() || cp.state.rate.size() != model.size() || cp.loads.size() != model.bodies.size() ||
         (added.on && cp.added_last.size() != model.bodies.size()))
       throw FolderError("the checkpoint of step " + std::to_string(cp.step) + " does not fit the case's model");
-    if (cp.build != build && options.warning)
-      options.warning("the checkpoint was written by fishkit " + cp.build + ", this is " + build +
-                      ": the resumed run is not guaranteed to match an uninterrupted one bit for bit");
+    if (cp.build != build)
+      warn("the checkpoint was written by fishkit " + cp.build + ", this is " + build +
+           ": the resumed run is not guaranteed to match an uninterrupted one bit for bit");
     backend.load(stored->backend_file);
     if (added.on) added.last = cp.added_last;
     rewind_folder(dir, cp);
@@ -333,6 +348,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   }
   // Wall time: the sum over the invocations that ended by themselves (a kill -9 records none).
   const double previous_wall = stored ? meta.value("wall_seconds", 0.0) : 0.0;
+  if (!meta.contains("warnings") || !meta["warnings"].is_array()) meta["warnings"] = nlohmann::json::array();
+  for (const std::string& w : early_warnings) keep(w);
+  meta_begun = true;
   write_meta();
   if (!series_file) throw std::runtime_error("cannot write " + (dir / "series.csv").string());
   SeriesWriter series(series_file, model, c.dimension, !stored);
@@ -432,6 +450,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   if (!stored) {
     cp.loads = start_loads(model, data, cp.state, surfaces, backend, order);
     backend.accept();
+    for (const std::string& w : backend.warnings()) warn("step 0: " + w);
     check_finite(model, cp.state, cp.loads, 0, 0.0);
   }
   double next_dt = step_size();
@@ -472,6 +491,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       try {
         r = coupled_step(c, model, data, backend, order, surfaces, accelerator, added, cp.state, cp.loads, t, h);
         backend.accept();
+        for (const std::string& w : backend.warnings()) warn("step " + std::to_string(cp.step + 1) + ": " + w);
       } catch (const backend::BackendError& e) {
         if (e.code() != FISH_UNSTABLE) throw;
         throw fail(where(cp.step + 1, next) + ": the backend reports an instability: " + e.what() + kept());
@@ -486,11 +506,10 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       cp.time = next;
       if (r.iterations >= c.coupling.max_iterations && c.coupling.scheme == "implicit" && r.residual > c.coupling.tolerance) {
         ++cp.capped;
-        if (!warned_cap && options.warning)
-          options.warning("step " + std::to_string(cp.step) + ": implicit coupling stopped at coupling.max_iterations = " +
-                          std::to_string(c.coupling.max_iterations) + " with the accelerations still changing by " +
-                          format_number(r.residual) + " (relative; tolerance " + format_number(c.coupling.tolerance) +
-                          "); the series marks every such step by its coupling.iterations");
+        if (!warned_cap)
+          warn("step " + std::to_string(cp.step) + ": implicit coupling stopped at coupling.max_iterations = " +
+               std::to_string(c.coupling.max_iterations) + " with the accelerations still changing by " + format_number(r.residual) +
+               " (relative; tolerance " + format_number(c.coupling.tolerance) + "); the series marks every such step by its coupling.iterations");
         warned_cap = true;
       }
       check_finite(model, cp.state, cp.loads, cp.step, cp.time);

@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-#define FISH_BACKEND_ABI_VERSION 2u  /* 2: warnings */
+#define FISH_BACKEND_ABI_VERSION 3u  /* 2: warnings; 3: warnings during the run */
 
 /* Return codes of the table's functions. */
 #define FISH_OK 0
@@ -114,10 +114,13 @@ typedef struct fish_backend_api {
   int (*max_dt)(fish_backend* self, double* dt_out);
   const char* (*last_error)(const fish_backend* self);
   void (*destroy)(fish_backend* self);
-  /* Optional (may be NULL): what the instance warns of since create, one warning a line (NULL or
-   * "" when none), e.g. a body its grid immerses poorly. The loop reads it once after create and
-   * prints each line as a warning (which -q silences); the run goes on. */
-  const char* (*warnings)(const fish_backend* self);
+  /* Optional (may be NULL): what the instance warns of since the previous call (the first call:
+   * since create), one warning a line (NULL or "" when none), e.g. a body its grid immerses
+   * poorly, or a step whose pressure solve missed its tolerance. The loop calls it after create
+   * and after every accept, prints each line as a warning (which -q silences) and keeps it in the
+   * run folder's meta.json; the run goes on. The text stays valid until the next call. A backend
+   * that meets the same condition step after step should say so once, not every step. */
+  const char* (*warnings)(fish_backend* self);
 } fish_backend_api;
 
 /* The one symbol a plugin exports. */

@@ -124,8 +124,9 @@ class Instance {
   // The largest stable dt the backend reports at its accepted state.
   double max_dt();
   const Plugin& plugin() const { return plugin_; }
-  // What the backend warned of at create, a line each, prefixed with its name (none: empty).
-  std::vector<std::string> warnings() const;
+  // What the backend warned of since the previous call (the first: since create), a line each,
+  // prefixed with its name (none: empty).
+  std::vector<std::string> warnings();
 
  private:
   void check(int code, const char* what) const;
