@@ -10,6 +10,7 @@
 #include "fish/fsi/files.hpp"
 #include "fish/post/convergence.hpp"
 #include "fish/post/plot.hpp"
+#include "fish/post/run_folder.hpp"
 #include "fish/post/summary.hpp"
 #include "fish/post/vorticity.hpp"
 
@@ -207,6 +208,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
         if (series.back().incomplete_last_row) log.warning(r + ": series.csv ends in an incomplete row (a run in progress?): left out");
         summaries.push_back(post::summarise(post::summary_setup(c, so), series.back(), post::read_power_frames(r)));
         summaries.back().run = run_label(r);
+        for (const auto& w : post::read_run_warnings(r)) summaries.back().warnings.push_back("the run warned: " + w);
         for (const auto& w : summaries.back().warnings) log.warning(r + ": " + w);
       }
     };

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
 #include "fish/case/diagnostic.hpp"
@@ -48,6 +49,23 @@ std::vector<PowerFrame> read_power_frames(const std::filesystem::path& run) {
       p.bodies.push_back(body);
     }
     out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<std::string> read_run_warnings(const std::filesystem::path& run) {
+  const std::filesystem::path file = run / "meta.json";
+  std::vector<std::string> out;
+  std::ifstream in(file);
+  if (!in) return out;
+  const nlohmann::json meta = nlohmann::json::parse(in, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object()) throw cases::InputError({file.string(), 0, 0}, "", "not a JSON object");
+  if (!meta.contains("warnings")) return out;
+  const nlohmann::json& w = meta["warnings"];
+  if (!w.is_array()) throw cases::InputError({file.string(), 0, 0}, "warnings", "expected a list of strings");
+  for (const auto& line : w) {
+    if (!line.is_string()) throw cases::InputError({file.string(), 0, 0}, "warnings", "expected a list of strings, found " + line.dump());
+    out.push_back(line.get<std::string>());
   }
   return out;
 }

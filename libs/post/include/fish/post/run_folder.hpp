@@ -1,5 +1,6 @@
 // What fishpost reads from a run folder besides series.csv: its case, the frames listed in a
-// ParaView collection (.pvd), and the per-body power a backend writes beside its fields.
+// ParaView collection (.pvd), the per-body power a backend writes beside its fields, and what the
+// run warned of.
 #pragma once
 
 #include <filesystem>
@@ -27,5 +28,11 @@ struct PowerFrame {
 
 // Every such file the run's fields.pvd lists, in time order.
 std::vector<PowerFrame> read_power_frames(const std::filesystem::path& run);
+
+// What the run warned of, as fishrun printed it (meta.json's "warnings": the backend's and the
+// coupling's, each line once). None for a folder without meta.json or a run from before fishrun
+// kept them; throws cases::InputError for a meta.json that is not a JSON object, or whose
+// "warnings" is not a list of strings.
+std::vector<std::string> read_run_warnings(const std::filesystem::path& run);
 
 }  // namespace fish::post
