@@ -111,6 +111,36 @@ std::string deforming_surface_warnings(const std::string& name, const Shape& s, 
   return out;
 }
 
+// A grid whose pressure multigrid stops coarsening early (an odd cell count) leaves a coarsest
+// level whose serial conjugate gradients take about its cells times its longest side in work
+// each V-cycle; beyond 4 times the finest level's cells that solve takes most of the run (the
+// sphere validation case at 140 x 70 x 70, coarsest 70 x 35 x 35, ran 5 times slower than at
+// 144 x 72 x 72: man fishkit-ib). Warned of with counts near the case's that halve further: each
+// rounded to a multiple of 16 (8 under 32 cells, 4 under 16).
+template <int D>
+std::string coarsening_warning(const Cell<D>& n) {
+  const auto work = [](const Cell<D>& m) {
+    double cells = 1, longest = 0;
+    for (int d = 0; d < D; ++d) cells *= m[d], longest = std::max(longest, static_cast<double>(m[d]));
+    return std::pair{cells, cells * longest};
+  };
+  const auto counts = [](const Cell<D>& m, const char* between) {
+    std::string s;
+    for (int d = 0; d < D; ++d) s += (d ? between : "") + std::to_string(m[d]);
+    return s;
+  };
+  const Cell<D> coarsest = coarsest_cells<D>(n);
+  if (work(coarsest).second <= 4 * work(n).first) return "";
+  Cell<D> better;
+  for (int d = 0; d < D; ++d) {
+    const int step = n[d] >= 32 ? 16 : n[d] >= 16 ? 8 : 4;
+    better[d] = std::max(step, (n[d] + step / 2) / step * step);
+  }
+  return "cells " + counts(n, " x ") + ": the pressure multigrid coarsens only to " + counts(coarsest, " x ") +
+         " (it halves every axis while all are even and at least 4), and its serial solve there will take most of the run; cells that "
+         "halve further, e.g. [" + counts(better, ", ") + "], coarsen to " + counts(coarsest_cells<D>(better), " x ") + " (man fishkit-ib)\n";
+}
+
 // The checkpoint's format (its first line's number): 2 since the flow's state holds each
 // projection's potential two steps back and the steps' dt (the first guesses' extrapolation).
 constexpr int checkpoint_format = 2;
@@ -211,6 +241,7 @@ class Instance final : public Solver {
                                   std::to_string(static_cast<int>(bytes_per_cell)) + " bytes a cell), more than the " + gib(have) +
                                   " this machine allows; use fewer or larger cells");
     }
+    warnings_ += coarsening_warning<D>(n);
     const Grid<D> g(n, h, origin);
     flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-6));
     for (int d = 0; d < D; ++d) std::fill(flow_->velocity().u[d].begin(), flow_->velocity().u[d].end(), current[static_cast<std::size_t>(d)]);

@@ -109,9 +109,7 @@ Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : period
   while (true) {
     auto [pairs, groups] = grouped_shell(level);
     levels_.push_back({level, Fine(level.size, 0), Fine(level.size, 0), Fine(level.size, 0), std::move(pairs), std::move(groups), {}, {}, {}, {}, {}});
-    bool halves = true;
-    for (int d = 0; d < D; ++d) halves = halves && level.n[d] % 2 == 0 && level.n[d] >= 4;
-    if (!halves) break;
+    if (!halves<D>(level.n)) break;
     Cell<D> n;
     for (int d = 0; d < D; ++d) n[d] = level.n[d] / 2;
     level = Grid<D>(n, 2 * level.h, level.origin);

@@ -35,6 +35,21 @@
 
 namespace fish::ib {
 
+// Whether a level of n cells is halved to a coarser one: every axis even and at least 4.
+template <int D>
+bool halves(const Cell<D>& n) {
+  for (int d = 0; d < D; ++d)
+    if (n[d] % 2 != 0 || n[d] < 4) return false;
+  return true;
+}
+// The cell counts of the coarsest level a grid of n cells coarsens to.
+template <int D>
+Cell<D> coarsest_cells(Cell<D> n) {
+  while (halves<D>(n))
+    for (int d = 0; d < D; ++d) n[d] /= 2;
+  return n;
+}
+
 template <int D>
 class Multigrid {
  public:

@@ -514,3 +514,17 @@ TEST(IbBackend, ABodyAWallCutsIsWarnedOfOnce) {
   EXPECT_TRUE(cut[2].empty());
   for (const auto& w : run(0.85)) EXPECT_TRUE(w.empty());
 }
+
+// A grid whose pressure multigrid stops coarsening early is warned of at create (man fishkit-ib:
+// the coarsest level's conjugate gradients are serial): 90 x 90 cells halve once, to 45 x 45,
+// whose solve (about 2,025 cells x 45 a V-cycle) exceeds 4 times the 8,100 finest cells; the
+// warning names counts that halve further. 96 x 96 (coarsest 3 x 3) and 100 x 100 (25 x 25,
+// 15,625 against 40,000) are not warned of.
+TEST(IbBackend, AGridTheMultigridCoarsensPoorlyIsWarnedOf) {
+  fish::backend::Instance odd(ib_plugin(), config(90, 1.0 / 90), ball(2, 0.1));
+  EXPECT_EQ(odd.warnings(), (std::vector<std::string>{
+                                "backend 'ib': cells 90 x 90: the pressure multigrid coarsens only to 45 x 45 (it halves every axis while all "
+                                "are even and at least 4), and its serial solve there will take most of the run; cells that halve further, "
+                                "e.g. [96, 96], coarsen to 3 x 3 (man fishkit-ib)"}));
+  for (int n : {96, 100}) EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(n, 1.0 / n), ball(2, 0.1)).warnings().empty()) << n;
+}
