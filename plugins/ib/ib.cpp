@@ -46,11 +46,16 @@ double usable_memory() {
   return bytes;
 }
 
+// x printed by a printf format, for messages.
+std::string number(const char* format, double x) {
+  char text[40];
+  std::snprintf(text, sizeof text, format, x);
+  return text;
+}
+
 std::string gib(double bytes) {
-  char s[32];
   const double g = bytes / 1073741824.0;
-  std::snprintf(s, sizeof s, g < 1024 ? "%.1f GiB" : "%.1f TiB", g < 1024 ? g : g / 1024);
-  return s;
+  return number(g < 1024 ? "%.1f GiB" : "%.1f TiB", g < 1024 ? g : g / 1024);
 }
 
 // A blow-up the backend detects (FISH_UNSTABLE).
@@ -86,11 +91,6 @@ struct Solver {
 // many of them (man fishkit-ib: the flexible pufferfish's fins, 0.085 h, cost 6 times the
 // distances of the same fins held flat), for little change in the immersion.
 std::string deforming_surface_warnings(const std::string& name, const Shape& s, double h, double eps) {
-  const auto number = [](const char* format, double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, format, x);
-    return std::string(text);
-  };
   std::string out;
   if (s.closed && 0.5 * s.thickness > eps + 0.5 * h)
     out += "body " + name + " deforms and is " + number("%.1f", s.thickness / h) + " cells thick: its faces more than " +
@@ -484,11 +484,7 @@ class Instance final : public Solver {
   // an inlet feels 60 times its drag), and the immersion does not wrap round periodic ends (a
   // cylinder across one blows up). A wall may cut a body (the wall's face condition holds).
   void check_on_grid(const std::vector<Placement>& at, double t) {
-    const auto num = [](double x) {
-      char text[32];
-      std::snprintf(text, sizeof text, "%g", x);
-      return std::string(text);
-    };
+    const auto num = [](double x) { return number("%g", x); };
     const Grid<D>& g = flow_->grid();
     for (std::size_t k = 0; k < at.size(); ++k) {
       if (!surfaced_[k] || !bodies_->touches_grid(k)) continue;
@@ -553,17 +549,12 @@ class Instance final : public Solver {
   long missed_steps_ = 0;  // accepted steps whose pressure solve missed its tolerance
   std::vector<char> cut_;  // per body: warned of reaching past a wall
 
-  // A step whose projections stopped above the tolerance (at the V-cycle cap, or stalled) has a velocity
-  // that is divergence-free only to the residual left: warned of at the first such step, then at
-  // the 10th, 100th, ... (a run that keeps missing says so without a line a step).
+  // A step whose projections stopped above the tolerance (at the V-cycle cap, or stalled) has a
+  // velocity that is divergence-free only to the residual left: warned of at the first such step,
+  // then at the 10th, 100th, ... (a run that keeps missing says so without a line a step).
   void check_pressure_solve() {
     if (flow_->last_unconverged() == 0) return;
     ++missed_steps_;
-    const auto number = [](const char* format, double x) {
-      char text[40];
-      std::snprintf(text, sizeof text, format, x);
-      return std::string(text);
-    };
     if (missed_steps_ == 1) {
       warnings_ += "the pressure solve at t = " + number("%.6g", trial_time_) + " s left its residual at " +
                    number("%.3g", flow_->last_worst_residual()) + " of max|div u*|, above pressure_tolerance = " +
