@@ -676,7 +676,7 @@ int Multigrid<D>::krylov(double stop, int max_cycles) {
   last_ = residual(x_, &b_, r_);
   // Handed an answer at the round-off floor (V-cycles stop halving the residual there too), the
   // conjugate gradients' directions are noise and the residual grows (measured: 5e-15 to 3e-7 in
-  // 12 steps, the weighted projection asked for 1e-30): the answer it was handed is kept when it
+  // 12 iterations, the weighted projection asked for 1e-30): the answer it was handed is kept when it
   // ends worse. A solve that reaches its tolerance ends below the residual it started from, so
   // this never touches one.
   const double entry = last_;
