@@ -491,8 +491,11 @@ class Instance final : public Solver {
       const std::vector<Vec>& x = bodies_->surface(k).vertices;
       const double band = bodies_->band(k);
       for (int d = 0; d < D; ++d) {
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        for (const Vec& q : x) lo = std::min(lo, q[d] - band), hi = std::max(hi, q[d] + band);
+        // The surface's extent along d, and with the immersion's band (subtracting a constant
+        // keeps the order, so these are the extremes of q - band and q + band exactly).
+        double surface_lo = HUGE_VAL, surface_hi = -HUGE_VAL;
+        for (const Vec& q : x) surface_lo = std::min(surface_lo, q[d]), surface_hi = std::max(surface_hi, q[d]);
+        const double lo = surface_lo - band, hi = surface_hi + band;
         const double shift = d == 0 ? trial_offset_ : 0;  // grid to earth coordinates
         const Boundary<D>& bound = flow_->boundaries()[d];
         for (const bool high : {false, true}) {
@@ -501,9 +504,7 @@ class Instance final : public Solver {
           if (side == Side::wall || side == Side::slip) {
             // A wall may cut a body; its surface itself past the wall is warned of, once a body.
             if (cut_[k]) continue;
-            bool past = false;
-            for (const Vec& q : x) past = past || (high ? q[d] > end : q[d] < end);
-            if (!past) continue;
+            if (high ? surface_hi <= end : surface_lo >= end) continue;
             cut_[k] = 1;
             warnings_ += "body " + names_[k] + " reaches past the " + (side == Side::wall ? "wall" : "slip wall") + " at " + "xyz"[d] + " = " +
                          num(end + shift) + " at t = " + num(t) + ": the wall cuts it, and its loads are of the part inside\n";

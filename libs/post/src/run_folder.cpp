@@ -61,7 +61,7 @@ std::vector<std::string> read_run_warnings(const std::filesystem::path& run) {
   const nlohmann::json meta = nlohmann::json::parse(in, nullptr, false);
   if (meta.is_discarded() || !meta.is_object()) throw cases::InputError({file.string(), 0, 0}, "", "not a JSON object");
   if (!meta.contains("warnings")) return out;
-  const nlohmann::json& w = meta["warnings"];
+  const nlohmann::json& w = meta.at("warnings");
   if (!w.is_array()) throw cases::InputError({file.string(), 0, 0}, "warnings", "expected a list of strings");
   for (const auto& line : w) {
     if (!line.is_string()) throw cases::InputError({file.string(), 0, 0}, "warnings", "expected a list of strings, found " + line.dump());
