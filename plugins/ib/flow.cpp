@@ -123,13 +123,21 @@ void Flow<D>::fill(Staggered<D>& u) const {
 }
 
 // Convective outlets: du/dt + U_c du/dn = 0 on the normal component by an upwind step, U_c the
-// face's mean outward speed relative to the grid (none when it flows in), then every outlet
-// face shifted alike so that the net flux through the boundary is zero.
+// face's mean outward speed relative to the grid (none when it flows in). An outlet lets nothing
+// in: a face whose state would flow in (relative to the grid) is held at no flux, as Fluent's
+// "prevent reverse flow" and OpenFOAM's inletOutlet with a still inflow do. A zero-gradient
+// outflow condition taking inflow brings in the kinetic energy of the fluid inside, unbounded
+// (the backflow instability; Dong, Karniadakis & Chryssostomidis 2014, J. Comput. Phys. 261,
+// 83-105, whose condition admits the inflow and bounds its energy by a traction term, where this
+// simpler one refuses it): the cupping fin's wake reaching its outlet's corner with two slip
+// walls drew in a jet that grew to several m/s within a cycle. Then every other outlet face
+// (every face, where all are held) is shifted alike so that the net flux through the boundary is
+// zero.
 template <int D>
 void Flow<D>::advance_outlets(double dt) {
   const Grid<D>& g = grid_;
   double net = 0;      // outward flux through every non-periodic end, per face area
-  std::size_t outlet_faces = 0;
+  std::size_t free_faces = 0, held_faces = 0;
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if (b.periodic()) continue;
@@ -149,25 +157,36 @@ void Flow<D>::advance_outlets(double dt) {
         const double grid_velocity = a == 0 ? frame_velocity_ : 0;
         const double uc = std::max(0.0, sign * (mean - grid_velocity));
         const double c = std::min(1.0, dt * uc / g.h);
+        std::vector<char>& held = held_[a][side];
+        held.assign(slab_[a].size(), 0);
         for (std::size_t i = 0; i < slab_[a].size(); ++i) {
           const std::ptrdiff_t face = static_cast<std::ptrdiff_t>(slab_[a][i]) + offset;
           v[i] -= c * (v[i] - f[face - static_cast<std::ptrdiff_t>(sign) * s]);
+          if (sign * (v[i] - grid_velocity) < 0) {
+            v[i] = grid_velocity, held[i] = 1;
+            if (slab_interior_[a][i]) ++held_faces;
+          } else if (slab_interior_[a][i]) {
+            ++free_faces;
+          }
         }
-        outlet_faces += count;
       }
       for (std::size_t i = 0; i < slab_[a].size(); ++i)
         if (slab_interior_[a][i])
           net += sign * (e.type == Side::outlet ? v[i] : e.type == Side::slip ? 0.0 : value_[a][side][a][i]);
     }
   }
-  if (outlet_faces == 0) return;
-  const double shift = net / static_cast<double>(outlet_faces);
+  held_faces_ = held_faces;
+  if (free_faces + held_faces == 0) return;
+  const bool all_held = free_faces == 0;
+  const double shift = net / static_cast<double>(all_held ? held_faces : free_faces);
   for (int a = 0; a < D; ++a)
     for (int side = 0; side < 2; ++side) {
       const End<D>& e = side == 0 ? boundaries_[a].low : boundaries_[a].high;
       if (e.type != Side::outlet) continue;
       const double sign = side == 0 ? -1 : 1;
-      for (double& x : value_[a][side][a]) x -= sign * shift;
+      std::vector<double>& v = value_[a][side][a];
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (all_held || !held_[a][side][i]) v[i] -= sign * shift;
     }
 }
 

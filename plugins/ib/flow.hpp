@@ -7,8 +7,9 @@
 //
 // Each end of each axis is periodic (both ends), a no-slip wall moving in its own plane, a slip
 // wall, a velocity inlet (any profile) or a convective outlet (du/dt + U_c du/dn = 0, U_c the mean
-// outflow speed relative to the grid; its flux then corrected so that the domain's net inflow is
-// zero, which the all-Neumann pressure problem needs).
+// outflow speed relative to the grid; a face that would take flow in held at no flux; its flux
+// then corrected so that the domain's net inflow is zero, which the all-Neumann pressure problem
+// needs).
 #pragma once
 
 #include <array>
@@ -99,6 +100,8 @@ class Flow {
   int last_unconverged() const { return unconverged_; }
   double last_worst_residual() const { return worst_residual_; }
   double pressure_tolerance() const { return tolerance_; }
+  // The outlet faces the last step held at no flux, since their state would have flowed in.
+  std::size_t last_held_outlet_faces() const { return held_faces_; }
   static constexpr int max_cycles = 100;  // a projection's V-cycles at most
 
   // Convection and diffusion of u into r (component by component, at u's faces); u's ghosts
@@ -142,6 +145,10 @@ class Flow {
   std::array<std::vector<std::size_t>, D> slab_;
   std::array<std::vector<char>, D> slab_interior_;
   std::array<std::array<std::array<std::vector<double>, D>, 2>, D> value_;
+  // Per outlet: which of its faces the last step held at no flux (they would have flowed in),
+  // and how many interior ones in all.
+  std::array<std::array<std::vector<char>, 2>, D> held_;
+  std::size_t held_faces_ = 0;
   double frame_velocity_ = 0;
   bool outlets_set_ = false;  // the outlets' state is taken from the field at the first step
   bool rewindable_ = false;   // a step was taken since the last rewind or set_state

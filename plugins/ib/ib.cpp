@@ -312,7 +312,7 @@ class Instance final : public Solver {
     } else {
       flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
     }
-    if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e\n", flow_->last_cycles(), flow_->max_divergence());
+    if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e, %zu outlet faces held\n", flow_->last_cycles(), flow_->max_divergence(), flow_->last_held_outlet_faces());
     // The momentum exchange and the occupied fluid's momentum change (body.hpp).
     power_.assign(at.size(), {0, 0});
     for (std::size_t k = 0; k < at.size(); ++k) {
