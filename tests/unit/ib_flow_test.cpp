@@ -131,6 +131,29 @@ TEST(FlowBoundaries, PoiseuilleFlowDevelopsInAChannel) {
   EXPECT_LT(f.max_divergence(), 1e-6);
 }
 
+// Sets every sample of f's velocity to field(x, y, component) at its position, then projects it.
+template <class F>
+void set_projected(Flow<2>& f, F field) {
+  const Grid<2>& g = f.grid();
+  for (int d = 0; d < 2; ++d)
+    for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
+      f.velocity().u[d][k] = field((c[0] + (d == 0 ? 0.0 : 0.5)) * g.h, (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h, d);
+    });
+  f.project(f.velocity(), 1);
+}
+
+// The kinetic energy of the disturbance to a unit stream along x (the sum over the faces of
+// (u - 1)^2 + v^2), and the fastest component seen.
+double disturbance(const Flow<2>& f, double* fastest = nullptr) {
+  double e = 0, top = 0;
+  for_each_cell(f.grid(), [&](const Cell<2>&, std::size_t k) {
+    const double u = f.velocity().u[0][k], v = f.velocity().u[1][k];
+    e += (u - 1) * (u - 1) + v * v, top = std::max({top, std::abs(u), std::abs(v)});
+  });
+  if (fastest) *fastest = top;
+  return e;
+}
+
 // A convective outlet lets a disturbance leave: a vortex carried by a uniform stream out of the
 // domain leaves the stream behind it (the kinetic energy of the disturbance falls below 1 % of its
 // start once it has crossed the outlet).
@@ -138,25 +161,15 @@ TEST(FlowBoundaries, AVortexLeavesThroughTheOutlet) {
   std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::of(Side::slip, Side::slip)};
   b[0].low.velocity = {1, 0};
   Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-3, b);
-  const Grid<2>& g = f.grid();
-  const auto vortex = [&](double x, double y, int d) {
+  const auto vortex = [](double x, double y, int d) {
     const double dx = x - 0.8, dy = y - 0.5, e = 0.2 * std::exp(-(dx * dx + dy * dy) / 0.01);
     return d == 0 ? 1 - e * dy / 0.1 : e * dx / 0.1;
   };
-  for (int d = 0; d < 2; ++d)
-    for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
-      f.velocity().u[d][k] = vortex((c[0] + (d == 0 ? 0.0 : 0.5)) * g.h, (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h, d);
-    });
-  f.project(f.velocity(), 1);
-  const auto disturbance = [&] {
-    double e = 0;
-    for_each_cell(g, [&](const Cell<2>&, std::size_t k) { e += std::pow(f.velocity().u[0][k] - 1, 2) + std::pow(f.velocity().u[1][k], 2); });
-    return e;
-  };
-  const double start = disturbance();
+  set_projected(f, vortex);
+  const double start = disturbance(f);
   const double dt = f.stable_dt(0.4, 1.2);
   for (int s = 0; s < static_cast<int>(2.0 / dt); ++s) f.step(dt);
-  EXPECT_LT(disturbance(), 0.01 * start);
+  EXPECT_LT(disturbance(f), 0.01 * start);
 }
 
 // An outlet lets nothing in: a shear flow leaving through the upper half of the outlet and
@@ -189,7 +202,7 @@ TEST(FlowBoundaries, AnOutletLetsNothingIn) {
 // vortex turning at up to 3 times the stream so that the flow runs backwards outside the pair,
 // carried out through the outlet with almost no viscosity (Re 10^4 on the domain), leaves: the
 // disturbance's kinetic energy falls below 1 % of its start, never rising on the way. Measured:
-// 0.38 % after 2 s, 2 to 6 outlet faces held while the pair crosses. With the outlet taking the
+// 0.36 % after 2 s, 2 to 6 outlet faces held while the pair crosses. With the outlet taking the
 // reversed flow in (the faces not held, as before), the disturbance grows once the pair reaches
 // the outlet, from 136 to 1,709 (95 % of its start) in 1.2 s, the flow near 5.4 times the stream.
 TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
@@ -197,7 +210,7 @@ TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
   b[0].low.velocity = {1, 0};
   Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-4, b);
   const Grid<2>& g = f.grid();
-  const auto pair = [&](double x, double y, int d) {
+  const auto pair = [](double x, double y, int d) {
     double u = d == 0 ? 1 : 0;
     for (const double yc : {0.4, 0.6}) {
       const double sense = yc < 0.5 ? -1 : 1;  // clockwise below, anticlockwise above: forward between
@@ -206,22 +219,9 @@ TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
     }
     return u;
   };
-  for (int d = 0; d < 2; ++d)
-    for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
-      f.velocity().u[d][k] = pair((c[0] + (d == 0 ? 0.0 : 0.5)) * g.h, (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h, d);
-    });
-  f.project(f.velocity(), 1);
-  const auto disturbance = [&](double* fastest) {
-    double e = 0;
-    *fastest = 0;
-    for_each_cell(g, [&](const Cell<2>&, std::size_t k) {
-      const double du = f.velocity().u[0][k] - 1, v = f.velocity().u[1][k];
-      e += du * du + v * v, *fastest = std::max({*fastest, std::abs(f.velocity().u[0][k]), std::abs(v)});
-    });
-    return e;
-  };
+  set_projected(f, pair);
   double fastest = 0;
-  const double start = disturbance(&fastest);
+  const double start = disturbance(f, &fastest);
   const double dt = 0.2 * g.h / fastest;
   double energy = start, peak = 0;
   std::size_t held = 0;
@@ -229,8 +229,8 @@ TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
     f.step(dt);
     held = std::max(held, f.last_held_outlet_faces());
     const double last = energy;
-    energy = disturbance(&fastest);
-    if (s > 0) peak = std::max(peak, energy - last);
+    energy = disturbance(f);
+    peak = std::max(peak, energy - last);
   }
   std::printf("disturbance energy %.4g -> %.4g after 2 s, its largest rise in a step %.3g, outlet faces held at most %zu\n", start,
               energy, peak, held);
