@@ -138,6 +138,7 @@ void Flow<D>::advance_outlets(double dt) {
   const Grid<D>& g = grid_;
   double net = 0;      // outward flux through every non-periodic end, per face area
   std::size_t free_faces = 0, held_faces = 0;
+  std::array<std::array<std::vector<char>, 2>, D> held;  // per outlet, its faces held at no flux
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if (b.periodic()) continue;
@@ -157,13 +158,12 @@ void Flow<D>::advance_outlets(double dt) {
         const double grid_velocity = a == 0 ? frame_velocity_ : 0;
         const double uc = std::max(0.0, sign * (mean - grid_velocity));
         const double c = std::min(1.0, dt * uc / g.h);
-        std::vector<char>& held = held_[a][side];
-        held.assign(slab_[a].size(), 0);
+        held[a][side].assign(slab_[a].size(), 0);
         for (std::size_t i = 0; i < slab_[a].size(); ++i) {
           const std::ptrdiff_t face = static_cast<std::ptrdiff_t>(slab_[a][i]) + offset;
           v[i] -= c * (v[i] - f[face - static_cast<std::ptrdiff_t>(sign) * s]);
           if (sign * (v[i] - grid_velocity) < 0) {
-            v[i] = grid_velocity, held[i] = 1;
+            v[i] = grid_velocity, held[a][side][i] = 1;
             if (slab_interior_[a][i]) ++held_faces;
           } else if (slab_interior_[a][i]) {
             ++free_faces;
@@ -186,7 +186,7 @@ void Flow<D>::advance_outlets(double dt) {
       const double sign = side == 0 ? -1 : 1;
       std::vector<double>& v = value_[a][side][a];
       for (std::size_t i = 0; i < v.size(); ++i)
-        if (all_held || !held_[a][side][i]) v[i] -= sign * shift;
+        if (all_held || !held[a][side][i]) v[i] -= sign * shift;
     }
 }
 

@@ -145,10 +145,7 @@ class Flow {
   std::array<std::vector<std::size_t>, D> slab_;
   std::array<std::vector<char>, D> slab_interior_;
   std::array<std::array<std::array<std::vector<double>, D>, 2>, D> value_;
-  // Per outlet: which of its faces the last step held at no flux (they would have flowed in),
-  // and how many interior ones in all.
-  std::array<std::array<std::vector<char>, 2>, D> held_;
-  std::size_t held_faces_ = 0;
+  std::size_t held_faces_ = 0;  // the outlets' interior faces the last step held at no flux
   double frame_velocity_ = 0;
   bool outlets_set_ = false;  // the outlets' state is taken from the field at the first step
   bool rewindable_ = false;   // a step was taken since the last rewind or set_state
