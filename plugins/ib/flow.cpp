@@ -139,6 +139,7 @@ void Flow<D>::advance_outlets(double dt) {
   double net = 0;      // outward flux through every non-periodic end, per face area
   std::size_t free_faces = 0, held_faces = 0;
   std::array<std::array<std::vector<char>, 2>, D> held;  // per outlet, its faces held at no flux
+  refused_ = {};
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if (b.periodic()) continue;
@@ -161,10 +162,17 @@ void Flow<D>::advance_outlets(double dt) {
         held[a][side].assign(slab_[a].size(), 0);
         for (std::size_t i = 0; i < slab_[a].size(); ++i) {
           const std::ptrdiff_t face = static_cast<std::ptrdiff_t>(slab_[a][i]) + offset;
-          v[i] -= c * (v[i] - f[face - static_cast<std::ptrdiff_t>(sign) * s]);
-          if (sign * (v[i] - grid_velocity) < 0) {
+          const double inside = f[face - static_cast<std::ptrdiff_t>(sign) * s];  // the face next inside
+          v[i] -= c * (v[i] - inside);
+          if (const double inward = sign * (grid_velocity - v[i]); inward > 0) {
             v[i] = grid_velocity, held[a][side][i] = 1;
-            if (slab_interior_[a][i]) ++held_faces;
+            if (slab_interior_[a][i]) {
+              ++held_faces;
+              // What is refused: the flow heading in, at the held face or (since a face held
+              // takes in only a step's convection of it) at the face next inside.
+              const double refused = std::max(inward, sign * (grid_velocity - inside));
+              if (refused > refused_.speed) refused_ = {refused, a, side};
+            }
           } else if (slab_interior_[a][i]) {
             ++free_faces;
           }
@@ -387,13 +395,19 @@ void Flow<D>::rewind() {
 }
 
 template <int D>
-double Flow<D>::stable_dt(double cfl, double extra_speed) const {
-  double umax = extra_speed;
+double Flow<D>::max_speed() const {
+  double umax = 0;
   for (int d = 0; d < D; ++d) {
     const double shift = d == 0 ? frame_velocity_ : 0;
     const double* ud = u_.u[d].data();
     umax = std::max(umax, parallel_max(grid_, [&](const Cell<D>&, std::size_t k) { return std::abs(ud[k] - shift); }));
   }
+  return umax;
+}
+
+template <int D>
+double Flow<D>::stable_dt(double cfl, double extra_speed) const {
+  const double umax = std::max(extra_speed, max_speed());
   double dt = nu_ > 0 ? grid_.h * grid_.h / (2 * D * nu_) : HUGE_VAL;
   if (umax > 0) dt = std::min(dt, grid_.h / umax);
   return cfl * dt;

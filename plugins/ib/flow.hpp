@@ -102,6 +102,16 @@ class Flow {
   double pressure_tolerance() const { return tolerance_; }
   // The outlet faces the last step held at no flux, since their state would have flowed in.
   std::size_t last_held_outlet_faces() const { return held_faces_; }
+  // Of those, the fastest inflow refused (relative to the grid: at a held face before the
+  // net-flux shift, or at the face next inside it) and the end it was at; speed 0 when none was
+  // held.
+  struct Refused {
+    double speed = 0;
+    int axis = 0, side = 0;
+  };
+  Refused last_refused_inflow() const { return refused_; }
+  // max |u - U_f| over the faces (the convective speed stable_dt takes, without the bodies').
+  double max_speed() const;
   static constexpr int max_cycles = 100;  // a projection's V-cycles at most
 
   // Convection and diffusion of u into r (component by component, at u's faces); u's ghosts
@@ -146,6 +156,7 @@ class Flow {
   std::array<std::vector<char>, D> slab_interior_;
   std::array<std::array<std::array<std::vector<double>, D>, 2>, D> value_;
   std::size_t held_faces_ = 0;  // the outlets' interior faces the last step held at no flux
+  Refused refused_;             // and the fastest inflow among them
   double frame_velocity_ = 0;
   bool outlets_set_ = false;  // the outlets' state is taken from the field at the first step
   bool rewindable_ = false;   // a step was taken since the last rewind or set_state

@@ -312,7 +312,9 @@ class Instance final : public Solver {
     } else {
       flow_->step(dt, [&](Staggered<D>& u, double w) { bodies_->apply(u, w); });
     }
-    if (debug_) std::fprintf(stderr, "ib: %d V-cycles, max div %.3e, %zu outlet faces held\n", flow_->last_cycles(), flow_->max_divergence(), flow_->last_held_outlet_faces());
+    if (debug_)
+      std::fprintf(stderr, "ib: %d V-cycles, max div %.3e, %zu outlet faces held (inflow up to %.3g refused, fastest %.3g)\n", flow_->last_cycles(),
+                   flow_->max_divergence(), flow_->last_held_outlet_faces(), flow_->last_refused_inflow().speed, flow_->max_speed());
     // The momentum exchange and the occupied fluid's momentum change (body.hpp).
     power_.assign(at.size(), {0, 0});
     for (std::size_t k = 0; k < at.size(); ++k) {
@@ -342,7 +344,7 @@ class Instance final : public Solver {
   }
 
   void accept() override {
-    if (trial_) check_pressure_solve();
+    if (trial_) check_pressure_solve(), check_outlets();
     offset_ = trial_offset_;
     accepted_power_ = power_;
     if (trial_) previous_ = bodies_->occupied();  // after the initial call: the fluid's own (solve)
@@ -547,7 +549,8 @@ class Instance final : public Solver {
   std::size_t reference_ = 0;  // the reference body (the tree's root), which a following grid tracks
   double offset_ = 0, trial_offset_ = 0, reference_velocity_ = 0, trial_time_ = 0;
   bool trial_ = false;
-  long missed_steps_ = 0;  // accepted steps whose pressure solve missed its tolerance
+  long missed_steps_ = 0;   // accepted steps whose pressure solve missed its tolerance
+  long refusing_steps_ = 0;  // accepted steps whose outlets refused a strong inflow
   std::vector<char> cut_;  // per body: warned of reaching past a wall
 
   // A step whose projections stopped above the tolerance (at the V-cycle cap, or stalled) has a
@@ -561,14 +564,46 @@ class Instance final : public Solver {
                    number("%.3g", flow_->last_worst_residual()) + " of max|div u*|, above pressure_tolerance = " +
                    number("%.3g", flow_->pressure_tolerance()) + " (it stops after " + std::to_string(Flow<D>::max_cycles) +
                    " V-cycles, or sooner if it stalls): that step's velocity is divergence-free only to that (man fishkit-ib)\n";
-    } else {
-      long power = 10;
-      while (power < missed_steps_) power *= 10;
-      if (power == missed_steps_)
-        warnings_ += "the pressure solve has now missed pressure_tolerance in " + std::to_string(missed_steps_) +
-                     " steps (the last at t = " + number("%.6g", trial_time_) + " s, residual " + number("%.3g", flow_->last_worst_residual()) +
-                     "); told again at " + std::to_string(10 * missed_steps_) + "\n";
+    } else if (a_power_of_ten(missed_steps_)) {
+      warnings_ += "the pressure solve has now missed pressure_tolerance in " + std::to_string(missed_steps_) +
+                   " steps (the last at t = " + number("%.6g", trial_time_) + " s, residual " + number("%.3g", flow_->last_worst_residual()) +
+                   "); told again at " + std::to_string(10 * missed_steps_) + "\n";
     }
+  }
+
+  // An outlet refuses inflow (flow.cpp: it holds such faces at no flux), which is harmless where
+  // the flow there is all but still (a swimmer's start: the eel's ramp holds faces a hair inward)
+  // and a sign where it is not: the flow turns back at the outlet, and near it is the boundary
+  // condition's. Warned of where the fastest inflow refused is at least refused_fraction of the
+  // flow's fastest speed (both relative to the grid), at the first such step and then at the
+  // 10th, 100th, ...
+  static constexpr double refused_fraction = 0.1;
+  void check_outlets() {
+    const typename Flow<D>::Refused r = flow_->last_refused_inflow();
+    if (r.speed == 0) return;
+    const double fastest = flow_->max_speed();
+    if (r.speed < refused_fraction * fastest) return;
+    ++refusing_steps_;
+    if (!a_power_of_ten(refusing_steps_)) return;
+    const std::string end = std::string("the ") + (r.side == 0 ? "low " : "high ") + "xyz"[r.axis] + " outlet";
+    const std::string what = number("%.3g", r.speed) + " m/s, " + number("%.0f", 100 * r.speed / fastest) + " % of the flow's fastest speed (" +
+                             number("%.3g", fastest) + " m/s)";
+    if (refusing_steps_ == 1)
+      warnings_ += end + " refused inflow at t = " + number("%.6g", trial_time_) + " s: " + std::to_string(flow_->last_held_outlet_faces()) +
+                   " faces held at no flux, the fastest inflowing at " + what +
+                   ": the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it is "
+                   "the boundary condition's; a domain longer downstream moves the outlet away (man fishkit-ib)\n";
+    else
+      warnings_ += "the outlets have now refused inflow of more than " + number("%.0f", 100 * refused_fraction) + " % of the flow's fastest speed in " +
+                   std::to_string(refusing_steps_) + " steps (the last at t = " + number("%.6g", trial_time_) + " s, " + end + ", " + what +
+                   "); told again at " + std::to_string(10 * refusing_steps_) + "\n";
+  }
+
+  // 1, 10, 100, ...: the counts at which a warning that keeps recurring is told again.
+  static bool a_power_of_ten(long n) {
+    long power = 1;
+    while (power < n) power *= 10;
+    return power == n;
   }
 };
 

@@ -186,6 +186,11 @@ TEST(FlowBoundaries, AnOutletLetsNothingIn) {
     for_each_sample(g, [&](const Cell<2>& c, std::size_t k) { f.velocity().u[0][k] = frame + (c[1] < 8 ? -0.5 : 0.5); });
     f.step(0.01);
     EXPECT_EQ(f.last_held_outlet_faces(), 8u) << frame;
+    // The inflow refused: the lower half's 0.5 towards the inside (uniform along x, so the upwind
+    // step leaves it as it was), at the high x end.
+    EXPECT_NEAR(f.last_refused_inflow().speed, 0.5, 1e-15) << frame;
+    EXPECT_EQ(f.last_refused_inflow().axis, 0);
+    EXPECT_EQ(f.last_refused_inflow().side, 1);
     double in = 0, out = 0;
     for (int j = 0; j < 16; ++j) {
       const double v = f.velocity().u[0][g.at({32, j})];
@@ -225,16 +230,20 @@ TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
   const double dt = 0.2 * g.h / fastest;
   double energy = start, peak = 0;
   std::size_t held = 0;
+  double refused = 0;  // the fastest inflow refused, over the flow's fastest speed then
   for (int s = 0; s < static_cast<int>(2.0 / dt) && std::isfinite(energy); ++s) {
     f.step(dt);
     held = std::max(held, f.last_held_outlet_faces());
+    refused = std::max(refused, f.last_refused_inflow().speed / f.max_speed());
     const double last = energy;
     energy = disturbance(f);
     peak = std::max(peak, energy - last);
   }
-  std::printf("disturbance energy %.4g -> %.4g after 2 s, its largest rise in a step %.3g, outlet faces held at most %zu\n", start,
-              energy, peak, held);
+  std::printf("disturbance energy %.4g -> %.4g after 2 s, its largest rise in a step %.3g, outlet faces held at most %zu, "
+              "inflow refused up to %.3g of the fastest speed\n",
+              start, energy, peak, held, refused);
   EXPECT_GT(held, 0u);  // the pair did reverse the stream at the outlet
+  EXPECT_GT(refused, 0.1);  // and strongly: ib warns of that (IbBackend.AnOutletThatRefusesAStrongInflowIsWarnedOf)
   EXPECT_LT(energy, 0.01 * start);
   EXPECT_LE(peak, 0.0);
 }

@@ -488,6 +488,48 @@ TEST(IbBackend, APressureSolveThatMissesItsToleranceIsWarnedOf) {
   EXPECT_TRUE(run(1e-6, 12).empty());
 }
 
+// An outlet refusing inflow of at least a tenth of the flow's fastest speed is warned of (man
+// fishkit-ib), at the first such step, then at the 10th, 100th, ...: a stream of 0.5 through a
+// 32 x 32 box whose inlet draws it backwards, out through the inlet and in through the outlet,
+// which refuses it at every step from the second (at the first, the outlet's state is the still
+// initial field's). The stream the right way round warns of nothing.
+TEST(IbBackend, AnOutletThatRefusesAStrongInflowIsWarnedOf) {
+  const auto run = [](double stream, int steps) {
+    fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32, {{"boundaries", {{"x", {"inlet", "outlet"}}, {"y", {"slip", "slip"}}}}, {"inlet_velocity", {stream, 0}}}),
+                               ball(2, 0.1));
+    std::vector<fish_wrench> loads;
+    ib.solve(0, 0, {at(0.5, 0.5, 0)}, loads);
+    ib.accept();
+    EXPECT_TRUE(ib.warnings().empty());
+    std::map<int, std::vector<std::string>> said;  // step: lines
+    for (int n = 1; n <= steps; ++n) {
+      ib.solve((n - 1) * 0.01, 0.01, {at(0.5, 0.5, 0)}, loads);
+      ib.accept();
+      if (auto w = ib.warnings(); !w.empty()) said[n] = w;
+    }
+    return said;
+  };
+  const auto reversed = run(-0.5, 12);
+  ASSERT_EQ(reversed.size(), 2u);
+  ASSERT_EQ(reversed.count(2), 1u);
+  ASSERT_EQ(reversed.at(2).size(), 1u);
+  const std::string& first = reversed.at(2)[0];
+  EXPECT_EQ(first.rfind("backend 'ib': the high x outlet refused inflow at t = 0.02 s: 32 faces held at no flux, the fastest inflowing at 0.5", 0), 0u)
+      << first;
+  EXPECT_NE(first.find("the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it is the boundary "
+                       "condition's; a domain longer downstream moves the outlet away (man fishkit-ib)"),
+            std::string::npos)
+      << first;
+  ASSERT_EQ(reversed.count(11), 1u);
+  ASSERT_EQ(reversed.at(11).size(), 1u);
+  EXPECT_EQ(reversed.at(11)[0].rfind("backend 'ib': the outlets have now refused inflow of more than 10 % of the flow's fastest speed in 10 steps (the "
+                                     "last at t = 0.11 s, the high x outlet, 0.5",
+                                     0),
+            0u)
+      << reversed.at(11)[0];
+  EXPECT_TRUE(run(0.5, 12).empty());
+}
+
 // A wall may cut a body (inlets, outlets and periodic ends may not: create refuses), but a body
 // whose surface reaches past one is warned of, once: a circle of radius 0.1 in the unit box of
 // slip walls, placed at y = 0.95 (its surface to y = 1.05), warns at the initial placement; moved
