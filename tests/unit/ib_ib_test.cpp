@@ -448,6 +448,26 @@ TEST(IbBackend, ADeformingSurfaceItImmersesPoorlyIsWarnedOf) {
   EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), circle(1.45 / 32, 64, true)).warnings().empty());
 }
 
+// A warning told at a step: the step, how its one line starts and what else it holds ("" for
+// nothing more).
+struct Told {
+  int step;
+  std::string starts, holds;
+};
+
+// A run that keeps warning of one thing (said: step -> lines) told of it twice in its steps: at
+// the first such step and at the 10th (warnings that recur are told again at 10, 100, ...).
+void expect_told_twice(const std::map<int, std::vector<std::string>>& said, const Told& first, const Told& again) {
+  ASSERT_EQ(said.size(), 2u);
+  for (const Told& t : {first, again}) {
+    ASSERT_EQ(said.count(t.step), 1u) << t.step;
+    ASSERT_EQ(said.at(t.step).size(), 1u) << t.step;
+    const std::string& line = said.at(t.step)[0];
+    EXPECT_EQ(line.rfind(t.starts, 0), 0u) << line;
+    EXPECT_NE(line.find(t.holds), std::string::npos) << line;
+  }
+}
+
 // A step whose pressure solve stops above its tolerance is warned of (man
 // fishkit-ib): at the first such step, then at the 10th, 100th, ..., never twice for one. A
 // circle towed across a 32 x 32 grid with pressure_tolerance 1e-30 (no residual in double
@@ -470,21 +490,10 @@ TEST(IbBackend, APressureSolveThatMissesItsToleranceIsWarnedOf) {
     }
     return said;
   };
-  const auto missed = run(1e-30, 12);
-  ASSERT_EQ(missed.size(), 2u);
-  ASSERT_EQ(missed.count(1), 1u);
-  ASSERT_EQ(missed.at(1).size(), 1u);
-  const std::string& first = missed.at(1)[0];
-  EXPECT_EQ(first.rfind("backend 'ib': the pressure solve at t = 0.01 s left its residual at ", 0), 0u) << first;
-  EXPECT_NE(first.find(" of max|div u*|, above pressure_tolerance = 1e-30 (it stops after 100 V-cycles, or sooner if it stalls): that step's "
-                       "velocity is divergence-free only to that (man fishkit-ib)"),
-            std::string::npos)
-      << first;
-  ASSERT_EQ(missed.count(10), 1u);
-  ASSERT_EQ(missed.at(10).size(), 1u);
-  EXPECT_EQ(missed.at(10)[0].rfind("backend 'ib': the pressure solve has now missed pressure_tolerance in 10 steps (the last at t = 0.1 s, residual ", 0),
-            0u)
-      << missed.at(10)[0];
+  expect_told_twice(run(1e-30, 12), {1, "backend 'ib': the pressure solve at t = 0.01 s left its residual at ",
+                                      " of max|div u*|, above pressure_tolerance = 1e-30 (it stops after 100 V-cycles, or sooner if it stalls): that "
+                                      "step's velocity is divergence-free only to that (man fishkit-ib)"},
+                    {10, "backend 'ib': the pressure solve has now missed pressure_tolerance in 10 steps (the last at t = 0.1 s, residual ", ""});
   EXPECT_TRUE(run(1e-6, 12).empty());
 }
 
@@ -509,24 +518,12 @@ TEST(IbBackend, AnOutletThatRefusesAStrongInflowIsWarnedOf) {
     }
     return said;
   };
-  const auto reversed = run(-0.5, 12);
-  ASSERT_EQ(reversed.size(), 2u);
-  ASSERT_EQ(reversed.count(2), 1u);
-  ASSERT_EQ(reversed.at(2).size(), 1u);
-  const std::string& first = reversed.at(2)[0];
-  EXPECT_EQ(first.rfind("backend 'ib': the high x outlet refused inflow at t = 0.02 s: 32 faces held at no flux, the fastest inflowing at 0.5", 0), 0u)
-      << first;
-  EXPECT_NE(first.find("the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it is the boundary "
-                       "condition's; a domain longer downstream moves the outlet away (man fishkit-ib)"),
-            std::string::npos)
-      << first;
-  ASSERT_EQ(reversed.count(11), 1u);
-  ASSERT_EQ(reversed.at(11).size(), 1u);
-  EXPECT_EQ(reversed.at(11)[0].rfind("backend 'ib': the outlets have now refused inflow of more than 10 % of the flow's fastest speed in 10 steps (the "
-                                     "last at t = 0.11 s, the high x outlet, 0.5",
-                                     0),
-            0u)
-      << reversed.at(11)[0];
+  expect_told_twice(run(-0.5, 12), {2, "backend 'ib': the high x outlet refused inflow at t = 0.02 s: 32 faces held at no flux, the fastest inflowing at 0.5",
+                                     "the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it "
+                                     "is the boundary condition's; a domain longer downstream moves the outlet away (man fishkit-ib)"},
+                    {11, "backend 'ib': the outlets have now refused inflow of more than 10 % of the flow's fastest speed in 10 steps (the last at t = "
+                         "0.11 s, the high x outlet, 0.5",
+                     ""});
   EXPECT_TRUE(run(0.5, 12).empty());
 }
 
