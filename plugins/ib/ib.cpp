@@ -572,12 +572,13 @@ class Instance final : public Solver {
   }
 
   // An outlet refuses inflow (flow.cpp: it holds such faces at no flux), which is harmless where
-  // the flow there is all but still (a swimmer's start: the eel's ramp holds faces a hair inward)
-  // and a sign where it is not: the flow turns back at the outlet, and near it is the boundary
-  // condition's. Warned of where the fastest inflow refused is at least refused_fraction of the
-  // flow's fastest speed (both relative to the grid), at the first such step and then at the
-  // 10th, 100th, ...
-  static constexpr double refused_fraction = 0.1;
+  // the flow there is all but still (a swimmer's start: the eel's ramp refuses inflows of at most
+  // 1e-6 of its fastest speed) and a sign where it is not: the flow turns back at the outlet, and
+  // near it is the boundary condition's (the cupping fin's wake reaching its outlet refuses up to
+  // 10 % at h = 1.6 mm, 23 % at 2 mm). Warned of where the fastest inflow refused is at least
+  // refused_fraction of the flow's fastest speed (both relative to the grid), at the first such
+  // step and then at the 10th, 100th, ...
+  static constexpr double refused_fraction = 0.01;
   void check_outlets() {
     const typename Flow<D>::Refused r = flow_->last_refused_inflow();
     if (r.speed == 0) return;

@@ -497,7 +497,7 @@ TEST(IbBackend, APressureSolveThatMissesItsToleranceIsWarnedOf) {
   EXPECT_TRUE(run(1e-6, 12).empty());
 }
 
-// An outlet refusing inflow of at least a tenth of the flow's fastest speed is warned of (man
+// An outlet refusing inflow of at least 1 % of the flow's fastest speed is warned of (man
 // fishkit-ib), at the first such step, then at the 10th, 100th, ...: a stream of 0.5 through a
 // 32 x 32 box whose inlet draws it backwards, out through the inlet and in through the outlet,
 // which refuses it at every step from the second (at the first, the outlet's state is the still
@@ -521,7 +521,7 @@ TEST(IbBackend, AnOutletThatRefusesAStrongInflowIsWarnedOf) {
   expect_told_twice(run(-0.5, 12), {2, "backend 'ib': the high x outlet refused inflow at t = 0.02 s: 32 faces held at no flux, the fastest inflowing at 0.5",
                                      "the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it "
                                      "is the boundary condition's; a domain longer downstream moves the outlet away (man fishkit-ib)"},
-                    {11, "backend 'ib': the outlets have now refused inflow of more than 10 % of the flow's fastest speed in 10 steps (the last at t = "
+                    {11, "backend 'ib': the outlets have now refused inflow of more than 1 % of the flow's fastest speed in 10 steps (the last at t = "
                          "0.11 s, the high x outlet, 0.5",
                      ""});
   EXPECT_TRUE(run(0.5, 12).empty());
