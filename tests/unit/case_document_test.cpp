@@ -117,6 +117,29 @@ TEST(Document, OverridesSetByPathIndexAndName) {
   EXPECT_EQ(d.value_mark("/time/dt").file, "<-s time.dt=0.5>");
 }
 
+// An override that replaces a mapping or a list marks the items it writes in its own text
+// (columns counted in key=value), and none of the replaced items' marks in the file stay: an
+// error in the new value points at the override, not at the line it replaced.
+TEST(Document, AnOverriddenListIsMarkedInTheOverride) {
+  Document d = parse("ib:\n  boundaries:\n    x: [inlet, outlet]\n    z: [slip, slip]\n");
+  EXPECT_EQ(d.value_mark("/ib/boundaries/z/1").line, 4);
+  apply_overrides(d, {parse_override("ib.boundaries={x: [inlet, outlett]}")});
+  const SourceMark item = d.value_mark("/ib/boundaries/x/1");
+  EXPECT_EQ(item.file, "<-s ib.boundaries={x: [inlet, outlett]}>");
+  EXPECT_EQ(item.line, 1);
+  EXPECT_EQ(item.column, 27);  // the o of outlett in ib.boundaries={x: [inlet, outlett]}
+  EXPECT_EQ(d.value_mark("/ib/boundaries").file, item.file);
+  // z is gone with the mapping it was in: its pointer falls back to the override's mark.
+  EXPECT_EQ(d.value_mark("/ib/boundaries/z/1").file, item.file);
+  EXPECT_EQ(d.value_mark("/ib").line, 2);  // the untouched parent keeps the file's mark
+  try {
+    apply_overrides(d, {parse_override("time.dt=[1")});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.diagnostics().front().mark.column, 9) << e.what();  // the value's start, after time.dt=
+  }
+}
+
 TEST(Document, OverrideErrors) {
   Document d = parse("bodies:\n  - {name: head}\n");
   EXPECT_THROW(parse_override("time.dt"), InputError);

@@ -22,6 +22,21 @@ Document Document::subdocument(const std::string& pointer) const {
   return d;
 }
 
+void Document::replace_marks(const std::string& pointer, NodeMark at, const Document& other, int column_shift) {
+  for (auto it = marks_.begin(); it != marks_.end();) {
+    if (it->first == pointer || it->first.rfind(pointer + "/", 0) == 0) it = marks_.erase(it);
+    else ++it;
+  }
+  marks_[pointer] = std::move(at);
+  for (const auto& [p, m] : other.marks_) {
+    if (p.empty()) continue;
+    NodeMark shifted = m;
+    for (SourceMark* s : {&shifted.key, &shifted.value})
+      if (s->column > 0) s->column += column_shift;
+    marks_[pointer + p] = shifted;
+  }
+}
+
 NodeMark Document::mark(const std::string& pointer) const {
   std::string p = pointer;
   while (true) {
@@ -336,13 +351,13 @@ std::vector<std::string> apply_overrides(Document& doc, const std::vector<Overri
     const auto parts = split_dots(o.key);
     if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](auto& p) { return p.empty(); }))
       throw InputError(mark, o.key, "an override key is a dotted path such as time.dt");
-    Json value;
+    Document v;
     try {
-      Document v = parse_yaml_document(o.value, origin);
-      value = v.root;
+      v = parse_yaml_document(o.value, origin);
     } catch (const InputError& e) {
       Diagnostic d = e.diagnostics().front();
       d.key_path = o.key;
+      if (d.mark.column > 0) d.mark.column += static_cast<int>(o.key.size()) + 1;  // counted in key=value
       throw InputError({d});
     }
     Json* node = &doc.root;
@@ -381,8 +396,9 @@ std::vector<std::string> apply_overrides(Document& doc, const std::vector<Overri
                                                       std::string(node->type_name()));
       }
       if (last) {
-        *node = value;
-        doc.set_mark(pointer, {mark, mark, false});
+        *node = v.root;
+        // The value's own items (a flow list or mapping) are marked in the override's text.
+        doc.replace_marks(pointer, {mark, mark, false}, v, static_cast<int>(o.key.size()) + 1);
       }
     }
   }

@@ -36,6 +36,10 @@ class Document {
 
   // The node at pointer as a document of its own, with its marks (a case inlined in a study).
   Document subdocument(const std::string& pointer) const;
+  // The marks of a node replaced by other's root: those at and below pointer dropped, pointer
+  // marked at, and other's marks below its root taken over below pointer, their columns moved by
+  // column_shift (an override's value parsed on its own, its columns counted in key=value).
+  void replace_marks(const std::string& pointer, NodeMark at, const Document& other, int column_shift);
 
   const std::string& main_file() const { return main_file_; }
   void set_main_file(std::string f) { main_file_ = std::move(f); }
