@@ -595,7 +595,7 @@ class Instance final : public Solver {
                    ": the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it is "
                    "the boundary condition's; a domain longer downstream moves the outlet away (man fishkit-ib)\n";
     else
-      warnings_ += "the outlets have now refused inflow of more than " + number("%.0f", 100 * refused_fraction) + " % of the flow's fastest speed in " +
+      warnings_ += "the outlets have now refused inflow of at least " + number("%.0f", 100 * refused_fraction) + " % of the flow's fastest speed in " +
                    std::to_string(refusing_steps_) + " steps (the last at t = " + number("%.6g", trial_time_) + " s, " + end + ", " + what +
                    "); told again at " + std::to_string(10 * refusing_steps_) + "\n";
   }
