@@ -70,7 +70,9 @@ reference:
 # The Navier-Stokes backend (man 7 fishkit-ib): h = c/32 (6.4 cells across an ellipse's minor
 # axis c/5). cases.md: a 20c x 30c domain, the joint at the centre, u = 0 on three sides, ambient
 # pressure on the right. assumption: an 8c x 8c domain around the joint's start (the stroke spans
-# 1.4c, the two wings 2.1c) to keep the run short.
+# 1.4c, the two wings 2.1c) to keep the run short. ib has no ambient-pressure end: the outlet on
+# the right, in a box closed everywhere else, carries no flux and acts as a slip wall (the series
+# with x: [wall, slip] is the same to the bit; man fishkit-ib).
 backend: ib
 backends:
   ib:

@@ -74,7 +74,9 @@ reference:
 # axis b = a/10). cases.md: a 30a x 20a domain, the body 10a from the inlet and 8a from the upper
 # boundary, u = 0 on the left, top and bottom, ambient pressure on the right. assumption: a 10a x
 # 8a domain (the body 4a from the left and from the top and bottom) to keep the run short; the
-# swimmer moves less than a over two periods.
+# swimmer moves less than a over two periods. ib has no ambient-pressure end: the outlet on the
+# right, in a box closed everywhere else, carries no flux and acts as a slip wall (the series with
+# x: [wall, slip] is the same to the bit; man fishkit-ib).
 backend: ib
 backends:
   ib:
