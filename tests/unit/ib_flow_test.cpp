@@ -203,6 +203,33 @@ TEST(FlowBoundaries, AnOutletLetsNothingIn) {
   }
 }
 
+// The same in 3D at the low end of z: a shear flow along z leaving through the outlet where x < 4
+// and trying to enter where x >= 4 has those 32 faces held at no flux, the others carrying the
+// inlet's whole flux.
+TEST(FlowBoundaries, AnOutletLetsNothingInAtTheLowEndOfAnyAxis) {
+  std::array<Boundary<3>, 3> b{Boundary<3>::of(Side::slip, Side::slip), Boundary<3>::of(Side::slip, Side::slip),
+                               Boundary<3>::of(Side::outlet, Side::inlet)};
+  b[2].high.velocity = {0, 0, -0.2};
+  Flow<3> f(Grid<3>({8, 8, 16}, 1.0 / 8), 0.01, b);
+  const Grid<3>& g = f.grid();
+  for_each_sample(g, [&](const Cell<3>& c, std::size_t k) { f.velocity().u[2][k] = c[0] < 4 ? -0.5 : 0.5; });
+  f.step(0.01);
+  EXPECT_EQ(f.last_held_outlet_faces(), 32u);
+  EXPECT_NEAR(f.last_refused_inflow().speed, 0.5, 1e-15);
+  EXPECT_EQ(f.last_refused_inflow().axis, 2);
+  EXPECT_EQ(f.last_refused_inflow().side, 0);
+  double in = 0, out = 0;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      const double v = f.velocity().u[2][g.at({i, j, 0})];
+      if (i >= 4) EXPECT_EQ(v, 0.0) << i << " " << j;
+      else EXPECT_LT(v, -0.2) << i << " " << j;
+      in -= f.velocity().u[2][g.at({i, j, 16})], out -= v;
+    }
+  EXPECT_NEAR(out, in, 1e-12);
+  EXPECT_LT(f.max_divergence(), 1e-8);
+}
+
 // The backflow instability: a vortex pair whose self-induced speed adds to a stream of 1, each
 // vortex turning at up to 3 times the stream so that the flow runs backwards outside the pair,
 // carried out through the outlet with almost no viscosity (Re 10^4 on the domain), leaves: the
