@@ -591,7 +591,7 @@ class Instance final : public Solver {
                              number("%.3g", fastest) + " m/s)";
     if (refusing_steps_ == 1)
       warnings_ += end + " refused inflow at t = " + number("%.6g", trial_time_) + " s: " + std::to_string(flow_->last_held_outlet_faces()) +
-                   " faces held at no flux, the fastest inflowing at " + what +
+                   " outlet faces held at no flux, the fastest inflowing at " + what +
                    ": the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it is "
                    "the boundary condition's; a domain longer downstream moves the outlet away (man fishkit-ib)\n";
     else
