@@ -230,6 +230,40 @@ TEST(FlowBoundaries, AnOutletLetsNothingInAtTheLowEndOfAnyAxis) {
   EXPECT_LT(f.max_divergence(), 1e-8);
 }
 
+// In a box closed everywhere else an outlet carries no net flux, so its convective speed is 0 and
+// its normal velocity stays at the still start's 0, its tangential velocities zero-gradient: it
+// is a slip wall, to the bit (the three-link swimmer's and the passive flapping plate's right
+// ends, man fishkit-ib). A disc stirred at 2 rad/s near the end, 40 steps from rest: every face
+// and ghost the same bits but the normal component's ghost past the end.
+TEST(FlowBoundaries, AnOutletInABoxClosedElsewhereIsASlipWall) {
+  const auto run = [](Side right) {
+    std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::wall, right), Boundary<2>::wall()};
+    Flow<2> f(Grid<2>({32, 32}, 1.0 / 32), 0.01, b);
+    const Grid<2>& g = f.grid();
+    const auto stir = [&](Staggered<2>& u, double) {
+      for (int d = 0; d < 2; ++d)
+        for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
+          const double x = (c[0] + (d == 0 ? 0.0 : 0.5)) * g.h - 0.8, y = (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h - 0.5;
+          if (x * x + y * y < 0.1 * 0.1) u.u[d][k] = d == 0 ? -2 * y : 2 * x;
+        });
+    };
+    for (int s = 0; s < 40; ++s) f.step(0.01, stir);
+    return f.velocity();
+  };
+  const Staggered<2> outlet = run(Side::outlet), slip = run(Side::slip);
+  double stirred = 0;
+  const Grid<2> g({32, 32}, 1.0 / 32);
+  for (int d = 0; d < 2; ++d)
+    for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
+      // Past the end face the normal component's ghost differs by its rule (even about the
+      // outlet's value, odd about the slip wall's); nothing else does, so no face depends on it.
+      if (d == 0 && c[0] > 32) return;
+      EXPECT_EQ(outlet.u[d][k], slip.u[d][k]) << d << " " << c[0] << " " << c[1];
+      stirred = std::max(stirred, std::abs(outlet.u[d][k]));
+    });
+  EXPECT_GT(stirred, 0.1);  // the flow did move, up to the disc's rim speed 0.2
+}
+
 // The backflow instability: a vortex pair whose self-induced speed adds to a stream of 1, each
 // vortex turning at up to 3 times the stream so that the flow runs backwards outside the pair,
 // carried out through the outlet with almost no viscosity (Re 10^4 on the domain), leaves: the
