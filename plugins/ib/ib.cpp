@@ -142,8 +142,12 @@ std::string coarsening_warning(const Cell<D>& n) {
 }
 
 // The checkpoint's format (its first line's number): 2 since the flow's state holds each
-// projection's potential two steps back and the steps' dt (the first guesses' extrapolation).
-constexpr int checkpoint_format = 2;
+// projection's potential two steps back and the steps' dt (the first guesses' extrapolation); 3
+// since it also holds what the run has warned of (the counts of steps whose pressure solve missed
+// its tolerance and whose outlets refused a strong inflow, and per body whether a wall's cut was
+// told), so that a resumed run goes on counting instead of warning afresh. Format 2 is still read
+// (those counts then start from zero).
+constexpr int checkpoint_format = 3, oldest_checkpoint_format = 2;
 
 Side side_of(const std::string& s) {
   if (s == "periodic") return Side::periodic;
@@ -436,6 +440,8 @@ class Instance final : public Solver {
       extra.insert(extra.end(), o.momentum.begin(), o.momentum.end());
       extra.insert(extra.end(), o.moment.begin(), o.moment.end());
     }
+    extra.push_back(static_cast<double>(missed_steps_)), extra.push_back(static_cast<double>(refusing_steps_));
+    for (const char cut : cut_) extra.push_back(cut ? 1 : 0);
     bool ok = true;
     flow_->write_state([&](const double* part, std::size_t n) { ok = ok && std::fwrite(part, sizeof(double), n, f) == n; });
     ok = ok && std::fwrite(extra.data(), sizeof(double), extra.size(), f) == extra.size();
@@ -445,24 +451,29 @@ class Instance final : public Solver {
   void load(const char* path) override {
     std::FILE* f = std::fopen(path, "rb");
     if (!f) throw std::runtime_error(std::string("cannot read ") + path);
-    const Grid<D>& g = flow_->grid();
-    char expected[160];
-    int len = std::snprintf(expected, sizeof expected, "fishkit-ib %d %d", checkpoint_format, D);
-    for (int d = 0; d < D; ++d) len += std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %d", g.n[d]);
-    std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %zu %zu\n", flow_->state_size(), previous_.size());
     std::string head;
     for (int ch; (ch = std::fgetc(f)) != EOF;) {
       head.push_back(static_cast<char>(ch));
       if (ch == '\n' || head.size() > 200) break;
     }
-    std::vector<double> state(flow_->state_size()), extra(3 + 6 * previous_.size());
-    const bool ok = head == expected && std::fread(state.data(), sizeof(double), state.size(), f) == state.size() &&
+    int format = 0;
+    if (head.rfind("fishkit-ib ", 0) == 0) format = std::atoi(head.c_str() + 11);
+    if (format != 0 && (format < oldest_checkpoint_format || format > checkpoint_format)) {
+      std::fclose(f);
+      throw std::runtime_error("an ib checkpoint of another format (" + head.substr(0, head.find(' ', 11)) + "; this fishkit reads formats " +
+                               std::to_string(oldest_checkpoint_format) + " to " + std::to_string(checkpoint_format) +
+                               ", whose state also holds the potentials two steps back): " + path);
+    }
+    const Grid<D>& g = flow_->grid();
+    char expected[160];
+    int len = std::snprintf(expected, sizeof expected, "fishkit-ib %d %d", format, D);
+    for (int d = 0; d < D; ++d) len += std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %d", g.n[d]);
+    std::snprintf(expected + len, sizeof expected - static_cast<std::size_t>(len), " %zu %zu\n", flow_->state_size(), previous_.size());
+    const std::size_t warned = format >= 3 ? 2 + cut_.size() : 0;  // what the run warned of (format 3)
+    std::vector<double> state(flow_->state_size()), extra(3 + 6 * previous_.size() + warned);
+    const bool ok = format != 0 && head == expected && std::fread(state.data(), sizeof(double), state.size(), f) == state.size() &&
                     std::fread(extra.data(), sizeof(double), extra.size(), f) == extra.size();
     std::fclose(f);
-    const std::string ours = "fishkit-ib " + std::to_string(checkpoint_format) + " ";
-    if (head.rfind("fishkit-ib ", 0) == 0 && head.rfind(ours, 0) != 0)
-      throw std::runtime_error("an ib checkpoint of another format (" + head.substr(0, head.find(' ', 11)) + "; this fishkit reads format " +
-                               std::to_string(checkpoint_format) + ", whose state also holds the potentials two steps back): " + path);
     if (!ok) throw std::runtime_error(std::string("not an ib checkpoint of this grid and model (or truncated): ") + path);
     flow_->set_state(state);
     offset_ = extra[0], trial_offset_ = extra[1], reference_velocity_ = extra[2];
@@ -470,6 +481,13 @@ class Instance final : public Solver {
       const double* x = extra.data() + 3 + 6 * k;
       previous_[k].momentum = {x[0], x[1], x[2]};
       previous_[k].moment = {x[3], x[4], x[5]};
+    }
+    missed_steps_ = refusing_steps_ = 0;
+    std::fill(cut_.begin(), cut_.end(), 0);
+    if (warned) {
+      const double* w = extra.data() + 3 + 6 * previous_.size();
+      missed_steps_ = static_cast<long>(w[0]), refusing_steps_ = static_cast<long>(w[1]);
+      for (std::size_t k = 0; k < cut_.size(); ++k) cut_[k] = w[2 + k] != 0;
     }
     trial_ = false;
   }

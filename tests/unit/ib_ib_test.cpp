@@ -317,8 +317,9 @@ TEST(IbBackend, AGridTooLargeForTheMachineIsRefused) {
   }
 }
 
-// A checkpoint of the earlier format (1: no potentials two steps back) is refused as such, not
-// read as this one's state; a torn one as not a checkpoint.
+// A checkpoint of format 1 (no potentials two steps back) is refused as such, not read as this
+// one's state; one of format 2 (no counts of what the run warned of) is read; a torn one is
+// refused as not a checkpoint.
 TEST(IbBackend, ACheckpointOfAnotherFormatIsRefused) {
   const fs::path dir = fs::temp_directory_path() / "fishkit_ib_format";
   fs::remove_all(dir);
@@ -329,14 +330,18 @@ TEST(IbBackend, ACheckpointOfAnotherFormatIsRefused) {
   a.accept();
   a.save(dir / "now");
   std::string text = bytes(dir / "now");
-  ASSERT_EQ(text.rfind("fishkit-ib 2 2 32 32 ", 0), 0u) << text.substr(0, 40);
+  ASSERT_EQ(text.rfind("fishkit-ib 3 2 32 32 ", 0), 0u) << text.substr(0, 40);
   a.load(dir / "now");  // its own reads back
+  // Format 2: the same but for the last 3 doubles (the two counts and the one body's cut).
+  std::ofstream(dir / "two", std::ios::binary) << "fishkit-ib 2" << text.substr(12, text.size() - 12 - 3 * sizeof(double));
+  a.load(dir / "two");
   std::ofstream(dir / "old", std::ios::binary) << "fishkit-ib 1" << text.substr(12);
   try {
     a.load(dir / "old");
     FAIL() << "read a format 1 checkpoint";
   } catch (const fish::backend::BackendError& e) {
-    EXPECT_NE(std::string(e.what()).find("an ib checkpoint of another format (fishkit-ib 1; this fishkit reads format 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("an ib checkpoint of another format (fishkit-ib 1; this fishkit reads formats 2 to 3"), std::string::npos)
+        << e.what();
   }
   std::ofstream(dir / "torn", std::ios::binary) << text.substr(0, text.size() / 2);
   try {
@@ -525,6 +530,45 @@ TEST(IbBackend, AnOutletThatRefusesAStrongInflowIsWarnedOf) {
                          "0.11 s, the high x outlet, 0.5",
                      ""});
   EXPECT_TRUE(run(0.5, 12).empty());
+}
+
+// A resumed run goes on counting what it warns of (the checkpoint holds the counts, man
+// fishkit-ib): the reversed stream of the test above checkpointed after 5 steps (4 refusing,
+// the first told) and resumed in a fresh instance tells its 10th refusing step at step 11, as the
+// run not stopped does, and nothing before; a wall's cut told before the checkpoint is not told
+// again.
+TEST(IbBackend, AResumedRunGoesOnCountingWhatItWarnsOf) {
+  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_warned";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const nlohmann::json c = config(32, 1.0 / 32, {{"boundaries", {{"x", {"inlet", "outlet"}}, {"y", {"slip", "slip"}}}}, {"inlet_velocity", {-0.5, 0}}});
+  std::vector<fish_wrench> loads;
+  {
+    fish::backend::Instance ib(ib_plugin(), c, ball(2, 0.1));
+    ib.solve(0, 0, {at(0.5, 0.95, 0)}, loads);  // past the slip wall at y = 1: told
+    ib.accept();
+    ASSERT_EQ(ib.warnings().size(), 1u);
+    for (int n = 1; n <= 5; ++n) {
+      ib.solve((n - 1) * 0.01, 0.01, {at(0.5, 0.95, 0)}, loads);
+      ib.accept();
+      EXPECT_EQ(ib.warnings().size(), n == 2 ? 1u : 0u) << n;
+    }
+    ib.save(dir / "checkpoint");
+  }
+  fish::backend::Instance resumed(ib_plugin(), c, ball(2, 0.1));
+  resumed.load(dir / "checkpoint");
+  std::map<int, std::vector<std::string>> said;
+  for (int n = 6; n <= 12; ++n) {
+    resumed.solve((n - 1) * 0.01, 0.01, {at(0.5, 0.95, 0)}, loads);
+    resumed.accept();
+    if (auto w = resumed.warnings(); !w.empty()) said[n] = w;
+  }
+  ASSERT_EQ(said.size(), 1u);
+  ASSERT_EQ(said.count(11), 1u);
+  ASSERT_EQ(said.at(11).size(), 1u);
+  EXPECT_EQ(said.at(11)[0].rfind("backend 'ib': the outlets have now refused inflow of at least 1 % of the flow's fastest speed in 10 steps", 0), 0u)
+      << said.at(11)[0];
+  fs::remove_all(dir);
 }
 
 // A wall may cut a body (inlets, outlets and periodic ends may not: create refuses), but a body
