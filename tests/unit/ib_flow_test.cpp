@@ -131,13 +131,19 @@ TEST(FlowBoundaries, PoiseuilleFlowDevelopsInAChannel) {
   EXPECT_LT(f.max_divergence(), 1e-6);
 }
 
+// The position (x, y) of sample c of component d of a 2D grid with its origin at 0: its face.
+std::array<double, 2> face_at(const Grid<2>& g, const Cell<2>& c, int d) {
+  return {(c[0] + (d == 0 ? 0.0 : 0.5)) * g.h, (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h};
+}
+
 // Sets every sample of f's velocity to field(x, y, component) at its position, then projects it.
 template <class F>
 void set_projected(Flow<2>& f, F field) {
   const Grid<2>& g = f.grid();
   for (int d = 0; d < 2; ++d)
     for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
-      f.velocity().u[d][k] = field((c[0] + (d == 0 ? 0.0 : 0.5)) * g.h, (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h, d);
+      const auto [x, y] = face_at(g, c, d);
+      f.velocity().u[d][k] = field(x, y, d);
     });
   f.project(f.velocity(), 1);
 }
@@ -243,16 +249,17 @@ TEST(FlowBoundaries, AnOutletInABoxClosedElsewhereIsASlipWall) {
     const auto stir = [&](Staggered<2>& u, double) {
       for (int d = 0; d < 2; ++d)
         for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
-          const double x = (c[0] + (d == 0 ? 0.0 : 0.5)) * g.h - 0.8, y = (c[1] + (d == 1 ? 0.0 : 0.5)) * g.h - 0.5;
+          const auto [fx, fy] = face_at(g, c, d);
+          const double x = fx - 0.8, y = fy - 0.5;
           if (x * x + y * y < 0.1 * 0.1) u.u[d][k] = d == 0 ? -2 * y : 2 * x;
         });
     };
     for (int s = 0; s < 40; ++s) f.step(0.01, stir);
-    return f.velocity();
+    return std::pair{f.grid(), f.velocity()};
   };
-  const Staggered<2> outlet = run(Side::outlet), slip = run(Side::slip);
+  const auto [g, outlet] = run(Side::outlet);
+  const Staggered<2> slip = run(Side::slip).second;
   double stirred = 0;
-  const Grid<2> g({32, 32}, 1.0 / 32);
   for (int d = 0; d < 2; ++d)
     for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
       // Past the end face the normal component's ghost differs by its rule (even about the
