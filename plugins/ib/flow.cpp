@@ -16,6 +16,13 @@ std::array<bool, D> periodic_axes(const std::array<Boundary<D>, D>& b) {
   for (int d = 0; d < D; ++d) p[d] = b[d].periodic();
   return p;
 }
+// The ends at ambient pressure: p = 0 there, for the multigrid.
+template <int D>
+FixedEnds<D> pressure_ends(const std::array<Boundary<D>, D>& b) {
+  FixedEnds<D> f;
+  for (int d = 0; d < D; ++d) f[d] = {b[d].low.type == Side::pressure, b[d].high.type == Side::pressure};
+  return f;
+}
 
 // u = f(u0, u, r) on every sample of every component (the ghosts too), in parallel.
 template <int D, class F>
@@ -33,7 +40,7 @@ void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r,
 template <int D>
 Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance)
     : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), div_(g),
-      phi_predictor_(g), phi_(g), p_before_(g), poisson_(g, periodic_axes<D>(boundaries)) {
+      phi_predictor_(g), phi_(g), p_before_(g), poisson_(g, periodic_axes<D>(boundaries), pressure_ends<D>(boundaries)) {
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
@@ -49,7 +56,7 @@ Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> bou
       for (int d = 0; d < D; ++d) {
         std::vector<double>& v = value_[a][s][d];
         v.assign(slab_[a].size(), 0.0);
-        if (e.type == Side::periodic || e.type == Side::slip) continue;
+        if (e.type == Side::periodic || e.type == Side::slip || e.type == Side::pressure) continue;
         if (e.type == Side::wall && d == a && e.velocity[a] != 0)
           throw std::invalid_argument("a wall moves in its own plane only (its velocity along the axis must be 0)");
         if (e.type == Side::outlet) continue;  // normal: the state, from the initial field
@@ -69,9 +76,11 @@ Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> bou
 // The ghosts (and the boundary faces) of every component, axis by axis (corners take the later
 // axes' rule). Periodic: the sample a period away. The normal component on its boundary face is
 // the wall's, inlet's or outlet's value (0 for slip walls) and its ghosts are extended oddly
-// about it (an outlet's: evenly). A tangential component is reflected so that its linear
-// interpolation on the boundary is the given value (no-slip walls, inlets: u_ghost = 2 U -
-// u_inside) or its normal derivative vanishes (slip walls, outlets: u_ghost = u_inside).
+// about it (an outlet's: evenly); at an ambient-pressure end the face is the flow's own (the
+// projection's, see solve_projection), left as it is, and its ghosts are extended evenly. A
+// tangential component is reflected so that its linear interpolation on the boundary is the
+// given value (no-slip walls, inlets: u_ghost = 2 U - u_inside) or its normal derivative vanishes
+// (slip walls, outlets, ambient pressure: u_ghost = u_inside).
 template <int D>
 void Flow<D>::fill(Staggered<D>& u) const {
   const Grid<D>& g = grid_;
@@ -102,11 +111,12 @@ void Flow<D>::fill(Staggered<D>& u) const {
           const std::ptrdiff_t k0 = static_cast<std::ptrdiff_t>(slab[i]);
           if (d == a) {
             const std::ptrdiff_t face = k0 + (side == 0 ? 0 : n) * s;
-            const double value = e.type == Side::slip ? 0.0 : v[i];
+            const bool ambient = e.type == Side::pressure;
+            const double value = e.type == Side::slip ? 0.0 : ambient ? f[face] : v[i];
             f[face] = value;
             // Ghosts: -1, -2 below face 0; n + 1 above face n (itself the first high ghost).
             for (int m = 1; m <= (side == 0 ? G : G - 1); ++m)
-              f[face + dir * m * s] = e.type == Side::outlet ? value : 2 * value - f[face - dir * m * s];
+              f[face + dir * m * s] = e.type == Side::outlet || ambient ? value : 2 * value - f[face - dir * m * s];
           } else {
             // The cells next to the boundary: index 0 (low) or n - 1 (high); ghost m mirrors inside m.
             const std::ptrdiff_t edge = k0 + (side == 0 ? 0 : n - 1) * s;
@@ -184,7 +194,9 @@ void Flow<D>::advance_outlets(double dt) {
     }
   }
   held_faces_ = held_faces;
-  if (free_faces + held_faces == 0) return;
+  // With an ambient-pressure end the pressure problem is not singular and the flow through that
+  // end makes up the net flux: nothing to correct.
+  if (free_faces + held_faces == 0 || poisson_.fixed()) return;
   const bool all_held = free_faces == 0;
   const double shift = net / static_cast<double>(all_held ? held_faces : free_faces);
   for (int a = 0; a < D; ++a)
@@ -270,17 +282,61 @@ void Flow<D>::rhs(const Staggered<D>& u, Staggered<D>& r) const {
   });
 }
 
+// At an ambient-pressure end the end face's normal velocity is an unknown: the stage takes it
+// from the face next inside (du_n/dn = 0, the usual pressure outlet's velocity condition, e.g.
+// Ferziger & Peric, Computational Methods for Fluid Dynamics, Sec. 10.3.2) and the projection
+// corrects it with the rest, u_n -= (phi_ghost - phi_inside) / h, so every cell, the last
+// included, leaves divergence-free and the flow crosses the end either way. The pressure on the
+// end face is Dong, Karniadakis & Chryssostomidis's (J. Comput. Phys. 261 (2014) 83, eq. 8 with
+// its step function sharp and the viscous normal stress, zero under du_n/dn = 0, left out):
+// p = 0 where the flow leaves, p = -|w|^2 / 2 where it comes in (w the velocity relative to the
+// grid), the ambient fluid's total pressure 0 at rest: the energy the inflow would bring in
+// through p + |w|^2 / 2 is zero, so the end cannot feed the backflow instability (a vortex pair
+// reversing the stream there grows without bound under p = 0 alone). The potential's value on the
+// face, phi_per_p x p, enters the multigrid's fixed (zero) end as a source in the cells inside,
+// -2 beta phi_b / h^2, and its ghosts after, phi_ghost = 2 phi_b - phi_inside.
 template <int D>
-void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
-  fill(u);
+void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential, double phi_per_p) {
   const Grid<D>& g = grid_;
   const double inv_h = 1 / g.h;
+  for_ambient_ends([&](int a, int side, std::vector<double>&) {
+    const std::ptrdiff_t s = g.stride[a], offset = (side == 0 ? 0 : g.n[a]) * s, inward = side == 0 ? s : -s;
+    double* f = u.u[a].data();
+    for (const std::size_t k : slab_[a]) f[static_cast<std::ptrdiff_t>(k) + offset] = f[static_cast<std::ptrdiff_t>(k) + offset + inward];
+  });
+  fill(u);
   parallel_cells(g, [&](const Cell<D>&, std::size_t k) {
     double div = 0;
     for (int d = 0; d < D; ++d) div += u.u[d][k + g.stride[d]] - u.u[d][k];
     div_[k] = div * inv_h;
   });
+  for_ambient_ends([&](int a, int side, std::vector<double>& phi_b) {
+    const std::ptrdiff_t s = g.stride[a], face = (side == 0 ? 0 : g.n[a]) * s, inside = (side == 0 ? 0 : g.n[a] - 1) * s;
+    const double outward = side == 0 ? -1 : 1;
+    phi_b.assign(slab_[a].size(), 0.0);
+    for (std::size_t i = 0; i < slab_[a].size(); ++i) {
+      if (!slab_interior_[a][i]) continue;
+      const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(slab_[a][i]);
+      const double wn = u.u[a][static_cast<std::size_t>(k + face)] - (a == 0 ? frame_velocity_ : 0);
+      if (outward * wn >= 0) continue;
+      double w2 = wn * wn;
+      for (int d = 0; d < D; ++d) {
+        if (d == a) continue;
+        const std::size_t c = static_cast<std::size_t>(k + inside);
+        const double wd = 0.5 * (u.u[d][c] + u.u[d][c + static_cast<std::size_t>(g.stride[d])]) - (d == 0 ? frame_velocity_ : 0);
+        w2 += wd * wd;
+      }
+      phi_b[i] = phi_per_p * -0.5 * w2;
+      const double beta = solid_ ? 1 - (*solid_)[a][static_cast<std::size_t>(k + face)] : 1.0;
+      div_[static_cast<std::size_t>(k + inside)] -= 2 * beta * phi_b[i] * inv_h * inv_h;
+    }
+  });
   cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, max_cycles);
+  for_ambient_ends([&](int a, int side, std::vector<double>& phi_b) {
+    const std::ptrdiff_t face = (side == 0 ? -1 : g.n[a]) * g.stride[a];  // the ghost cell past the end
+    for (std::size_t i = 0; i < slab_[a].size(); ++i)
+      if (slab_interior_[a][i]) potential.v[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(slab_[a][i]) + face)] += 2 * phi_b[i];
+  });
   unconverged_ += poisson_.last_converged() ? 0 : 1;
   worst_residual_ = std::max(worst_residual_, poisson_.last_relative_residual());
   for (int d = 0; d < D; ++d) {
@@ -293,13 +349,22 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential) {
     } else {
       parallel_cells(g, [&](const Cell<D>&, std::size_t k) { ud[k] -= (phi[k] - phi[k - sd]) * inv_h; });
     }
+    // The cells' low faces include a low end's face; a high ambient-pressure end's face is the
+    // first past the last cell.
+    if (boundaries_[d].high.type != Side::pressure) continue;
+    const std::ptrdiff_t offset = g.n[d] * sd;
+    for (std::size_t i = 0; i < slab_[d].size(); ++i) {
+      if (!slab_interior_[d][i]) continue;
+      const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(slab_[d][i]) + offset;
+      ud[k] -= (solid_ ? 1 - (*solid_)[d][static_cast<std::size_t>(k)] : 1.0) * (phi[k] - phi[k - sd]) * inv_h;
+    }
   }
   fill(u);
 }
 
 template <int D>
 void Flow<D>::project(Staggered<D>& u, double dt) {
-  solve_projection(u, phi_.now);
+  solve_projection(u, phi_.now, dt);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = phi_.now[k] / dt; });
 }
 
@@ -357,13 +422,13 @@ void Flow<D>::step(double dt, const Forcing& forcing, const Projected& projected
   for (int d = 0; d < D; ++d) std::swap(u0_.u[d], u_.u[d]);
   combine_all(u_, u0_, r_, [dt](double x0, double, double r) { return x0 + dt * r; });
   if (forcing) forcing(u_, 0.5);
-  solve_projection(u_, phi_predictor_.now);
+  solve_projection(u_, phi_predictor_.now, dt);
   if (projected) projected(phi_predictor_.now, 0.5);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] = 0.5 * phi_predictor_.now[k] / dt; });
   rhs(u_, r_);
   combine_all(u_, u0_, r_, [dt](double x0, double x, double r) { return 0.5 * (x0 + x + dt * r); });
   if (forcing) forcing(u_, 1.0);
-  solve_projection(u_, phi_.now);
+  solve_projection(u_, phi_.now, 0.5 * dt);
   if (projected) projected(phi_.now, 1.0);
   parallel_cells(grid_, [&](const Cell<D>&, std::size_t k) { p_[k] += phi_.now[k] / dt; });
 }

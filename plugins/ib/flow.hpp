@@ -9,7 +9,8 @@
 // wall, a velocity inlet (any profile) or a convective outlet (du/dt + U_c du/dn = 0, U_c the mean
 // outflow speed relative to the grid; a face that would take flow in held at no flux; its flux
 // then corrected so that the domain's net inflow is zero, which the all-Neumann pressure problem
-// needs).
+// needs) or at ambient pressure (p = 0 on the end, the flow through it either way: its normal
+// velocity is the projection's, see solve_projection).
 #pragma once
 
 #include <array>
@@ -20,7 +21,7 @@
 
 namespace fish::ib {
 
-enum class Side { periodic, wall, slip, inlet, outlet };
+enum class Side { periodic, wall, slip, inlet, outlet, pressure };
 
 template <int D>
 struct End {
@@ -127,8 +128,18 @@ class Flow {
   // The field's normal velocity on the faces of end side of axis a (an outlet's state at the first
   // step), into v.
   void field_outlet(int a, int side, std::vector<double>& v) const;
-  // u -= grad phi, phi solved from the first guess it holds.
-  void solve_projection(Staggered<D>& u, Scalar<D>& phi);
+  // u -= grad phi, phi solved from the first guess it holds; phi_per_p: the stage's potential per
+  // unit pressure (dt in the predictor, dt / 2 in the corrector: p = (phi_1 / 2 + phi_2) / dt),
+  // for the ambient-pressure ends' value.
+  void solve_projection(Staggered<D>& u, Scalar<D>& phi, double phi_per_p);
+  // f(axis, side, its potential's values on the end's faces) for each ambient-pressure end.
+  template <class F>
+  void for_ambient_ends(F&& f) {
+    for (int a = 0; a < D; ++a)
+      for (int side = 0; side < 2; ++side)
+        if ((side == 0 ? boundaries_[a].low : boundaries_[a].high).type == Side::pressure) f(a, side, ambient_[a][side]);
+  }
+  std::array<std::array<std::vector<double>, 2>, D> ambient_;  // workspace: per ambient end, phi on its faces
   // A projection's potential over the steps: the last step's (now), the one before (before),
   // and a buffer for the next (next; after a rewind, the potential of the step taken back). The
   // predictor's and the corrector's differ by about a factor 2, so each has its own.

@@ -154,6 +154,7 @@ Side side_of(const std::string& s) {
   if (s == "wall") return Side::wall;
   if (s == "slip") return Side::slip;
   if (s == "inlet") return Side::inlet;
+  if (s == "pressure") return Side::pressure;
   return Side::outlet;
 }
 
@@ -531,11 +532,11 @@ class Instance final : public Solver {
             continue;
           }
           if (high ? hi <= end : lo >= end) continue;
-          const char* names[] = {"periodic end", "wall", "slip wall", "inlet", "outlet"};
+          const char* names[] = {"periodic end", "wall", "slip wall", "inlet", "outlet", "ambient-pressure end"};
           throw std::invalid_argument("body " + names_[k] + " reaches past the " + names[static_cast<int>(side)] + " at " + "xyz"[d] +
                                       " = " + num(end + shift) + " at t = " + num(t) + " (with the immersion's band of " + num(band) +
                                       " m it spans " + "xyz"[d] + " " + num(lo + shift) + " to " + num(hi + shift) +
-                                      "): keep bodies inside inlets, outlets and periodic ends (a wall may cut one)");
+                                      "): keep bodies inside inlets, outlets, ambient-pressure and periodic ends (a wall may cut one)");
         }
       }
     }

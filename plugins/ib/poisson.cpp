@@ -104,7 +104,13 @@ double Multigrid<D>::split_max(const Grid<D>& g, F&& f) {
 }
 
 template <int D>
-Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic) : periodic_(periodic), usual_shell_(shell(g)) {
+Multigrid<D>::Multigrid(const Grid<D>& g, std::array<bool, D> periodic, FixedEnds<D> fixed)
+    : periodic_(periodic), fixed_(fixed), singular_(true), usual_shell_() {
+  for (int d = 0; d < D; ++d) {
+    if (periodic_[d] && (fixed_[d][0] || fixed_[d][1])) throw std::invalid_argument("Multigrid: a periodic axis has no fixed end");
+    singular_ = singular_ && !fixed_[d][0] && !fixed_[d][1];
+  }
+  usual_shell_ = shell(g);
   Grid<D> level = g;
   while (true) {
     auto [pairs, groups] = grouped_shell(level);
@@ -234,22 +240,25 @@ void Multigrid<D>::set_solid(const std::array<Field, D>* chi) {
 }
 
 // One ghost layer is enough for the operator and the prolongation. A ghost takes the sample
-// each of its outside coordinates maps to: wrapped on periodic axes, mirrored (zero gradient) on
-// the others; corners too. The (ghost, source) pairs of each level are listed once.
+// each of its outside coordinates maps to: wrapped on periodic axes, mirrored on the others
+// (zero gradient; negated past a fixed end, so that the value on the end face is zero, at every
+// level since the coarse end faces are the fine ones); corners too. The (ghost, source, sign)
+// of each level are listed once.
 template <int D>
-std::vector<std::pair<std::size_t, std::size_t>> Multigrid<D>::shell(const Grid<D>& g) const {
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+std::vector<typename Multigrid<D>::Mirror> Multigrid<D>::shell(const Grid<D>& g) const {
+  std::vector<Mirror> pairs;
   Cell<D> c;
   for (int d = 0; d < D; ++d) c[d] = -1;
   while (true) {
     bool outside_rest = false;
     for (int d = 1; d < D; ++d) outside_rest = outside_rest || c[d] < 0 || c[d] >= g.n[d];
     Cell<D> src = c;
+    double sign = 1;
     for (int d = 0; d < D; ++d) {
-      if (src[d] < 0) src[d] = periodic_[d] ? g.n[d] - 1 : 0;
-      else if (src[d] >= g.n[d]) src[d] = periodic_[d] ? 0 : g.n[d] - 1;
+      if (src[d] < 0) src[d] = periodic_[d] ? g.n[d] - 1 : 0, sign *= fixed_[d][0] ? -1 : 1;
+      else if (src[d] >= g.n[d]) src[d] = periodic_[d] ? 0 : g.n[d] - 1, sign *= fixed_[d][1] ? -1 : 1;
     }
-    if (src != c) pairs.emplace_back(g.at(c), g.at(src));
+    if (src != c) pairs.push_back({g.at(c), g.at(src), sign});
     // Next cell of the shell: along axis 0 an interior row jumps from its first ghost to its last.
     if (!outside_rest && c[0] == -1) c[0] = g.n[0];
     else ++c[0];
@@ -264,7 +273,7 @@ std::vector<std::pair<std::size_t, std::size_t>> Multigrid<D>::shell(const Grid<
 }
 
 template <int D>
-std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::size_t>> Multigrid<D>::grouped_shell(const Grid<D>& g) const {
+std::pair<std::vector<typename Multigrid<D>::Mirror>, std::vector<std::size_t>> Multigrid<D>::grouped_shell(const Grid<D>& g) const {
   const auto pairs = shell(g);
   const int planes = g.n[D - 1];
   // The group of a source: 2 x its plane + its colour (the parity of its coordinates' sum).
@@ -279,25 +288,25 @@ std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::siz
     return static_cast<std::size_t>(2 * plane + (sum & 1));
   };
   std::vector<std::size_t> starts(2 * static_cast<std::size_t>(planes) + 1, 0);
-  for (const auto& pair : pairs) ++starts[group(pair.second) + 1];
+  for (const Mirror& m : pairs) ++starts[group(m.source) + 1];
   for (std::size_t i = 1; i < starts.size(); ++i) starts[i] += starts[i - 1];
-  std::vector<std::pair<std::size_t, std::size_t>> sorted(pairs.size());
+  std::vector<Mirror> sorted(pairs.size());
   std::vector<std::size_t> next(starts.begin(), starts.end() - 1);
   const Split sp(g);
-  for (const auto& pair : pairs) sorted[next[group(pair.second)]++] = {sp(pair.first), sp(pair.second)};
+  for (const Mirror& m : pairs) sorted[next[group(m.source)]++] = {sp(m.ghost), sp(m.source), m.sign};
   return {std::move(sorted), std::move(starts)};
 }
 
 template <int D>
 void Multigrid<D>::fill_ghosts(const Grid<D>& g, Field& f) const {
   if (g.size != levels_.front().g.size || g.n != levels_.front().g.n) {
-    for (const auto& [ghost, source] : shell(g)) f[ghost] = f[source];
+    for (const Mirror& m : shell(g)) f[m.ghost] = m.sign * f[m.source];
     return;
   }
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(usual_shell_.size());
   const auto* pairs = usual_shell_.data();
 #pragma omp parallel for schedule(static) if (n >= 8192)
-  for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].first] = f[pairs[i].second];
+  for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].ghost] = pairs[i].sign * f[pairs[i].source];
 }
 
 template <int D>
@@ -306,7 +315,7 @@ void Multigrid<D>::refresh(const Level& l, std::vector<T, FieldAllocator<T>>& f)
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(l.shell.size());
   const auto* pairs = l.shell.data();
 #pragma omp parallel for schedule(static) if (n >= 8192)
-  for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].first] = f[pairs[i].second];
+  for (std::ptrdiff_t i = 0; i < n; ++i) f[pairs[i].ghost] = static_cast<T>(pairs[i].sign) * f[pairs[i].source];
 }
 
 // Red-black Gauss-Seidel: within a colour every update reads only the other colour, so the
@@ -380,7 +389,7 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
   }
   for (std::size_t i = first; i < last; ++i) p[l.irregular[c][i]] = l.update[i];
   const std::size_t group = 2 * plane + c;
-  for (std::size_t i = l.shell_group[group]; i < l.shell_group[group + 1]; ++i) p[l.shell[i].first] = p[l.shell[i].second];
+  for (std::size_t i = l.shell_group[group]; i < l.shell_group[group + 1]; ++i) p[l.shell[i].ghost] = static_cast<Real>(l.shell[i].sign) * p[l.shell[i].source];
 }
 
 // The even sample X = 2 i of a split row has its x neighbours at the odd samples i - 1 and i;
@@ -508,8 +517,8 @@ bool Multigrid<D>::open_cell(const Level& l, std::size_t k) const {
 }
 
 // The coarsest grid (a few cells a side, or more along an axis that cannot be halved further):
-// conjugate gradients on -L p = -b (symmetric, positive semi-definite; b has zero mean) to a
-// residual 1e-3 of b's, from p = 0.
+// conjugate gradients on -L p = -b (symmetric, positive semi-definite, b of zero mean; or
+// definite, with a fixed end) to a residual 1e-3 of b's, from p = 0.
 template <int D>
 void Multigrid<D>::coarsest(Level& l) const {
   const Grid<D>& g = l.g;
@@ -525,7 +534,7 @@ void Multigrid<D>::coarsest(Level& l) const {
   double mean = 0, count = 0;
   for (const std::size_t k : cells)
     if (open(k)) mean += l.b[k], count += 1;
-  if (count > 0) mean /= count;
+  mean = singular_ && count > 0 ? mean / count : 0.0;
   double rr = 0;
   for (const std::size_t k : cells) {
     r[k] = open(k) ? static_cast<Real>(-(l.b[k] - mean)) : Real(0), d[k] = r[k];
@@ -733,12 +742,12 @@ int Multigrid<D>::solve(Field& p, const Field& b, double tolerance, int max_cycl
     throw std::invalid_argument("Multigrid::solve: p and b need " + std::to_string(g.size) + " samples each (the grid with its ghosts), got " +
                                 std::to_string(p.size()) + " and " + std::to_string(b.size()));
   const double cells = static_cast<double>(g.cells());
-  // Singular (no fixed value anywhere): b's mean out. With variable coefficients only over the
+  // Singular (no fixed end): b's mean out. With variable coefficients only over the
   // cells with an open face: a cell wholly inside a body has no equation (its residual is held
   // at 0), and the divergence a deforming or articulated body's own velocity field has there
   // (links overlapping at a joint) must not enter the open cells' compatibility condition.
   const double count = variable_ ? open_count_ : cells;
-  const double mean = count > 0 ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return !variable_ || open_[k] ? b[k] : 0.0; }) / count : 0.0;
+  const double mean = singular_ && count > 0 ? parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return !variable_ || open_[k] ? b[k] : 0.0; }) / count : 0.0;
   // b less its mean into b_ (split), and its largest magnitude: row by row, each half of the
   // split row from every other sample of b's.
   const Split sp(g);
@@ -777,8 +786,10 @@ int Multigrid<D>::solve(Field& p, const Field& b, double tolerance, int max_cycl
   converged_ = !(last_ > tolerance * scale);
   relative_ = scale > 0 ? last_ / scale : 0;
   reorder<false>(g, x_.data(), p.data());
-  const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
-  parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= pmean; });
+  if (singular_) {
+    const double pmean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= pmean; });
+  }
   fill_ghosts(g, p);
   return cycles;
 }

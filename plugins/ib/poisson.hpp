@@ -2,8 +2,9 @@
 // Laplacian (2D + 1 points), solved by geometric multigrid: V-cycles of red-black
 // Gauss-Seidel, restriction by the average of the 2^D children, cell-centred (bi/tri)linear
 // prolongation (orders 1 + 2 > 2, so the convergence factor does not degrade with the grid).
-// Each axis is periodic or has zero-gradient (Neumann) ends; with no other boundary the problem
-// is singular, b's mean is removed and p's mean kept at zero. Coarsening stops when an axis cannot
+// Each axis is periodic or has ends of zero gradient (Neumann) or of zero value (homogeneous
+// Dirichlet, on the end face: the ghost the source's negative, at every level); with no Dirichlet
+// end the problem is singular, b's mean is removed and p's mean kept at zero. Coarsening stops when an axis cannot
 // be halved; the coarsest grid is solved by conjugate gradients. With variable coefficients the
 // V-cycles precondition conjugate gradients (krylov).
 //
@@ -50,10 +51,16 @@ Cell<D> coarsest_cells(Cell<D> n) {
   return n;
 }
 
+// Which ends of each axis hold p = 0 ([axis][0]: low, [1]: high); the others zero gradient.
+template <int D>
+using FixedEnds = std::array<std::array<bool, 2>, D>;
+
 template <int D>
 class Multigrid {
  public:
-  Multigrid(const Grid<D>& g, std::array<bool, D> periodic);
+  Multigrid(const Grid<D>& g, std::array<bool, D> periodic, FixedEnds<D> fixed = {});
+  // Whether some end holds p = 0 (the problem is then not singular).
+  bool fixed() const { return singular_ == false; }
 
   // Solves until the residual's max norm is below tolerance x max|b| (or max_cycles V-cycles);
   // p holds the first guess and the answer (interior; ghosts filled). Returns the cycles taken.
@@ -75,6 +82,12 @@ class Multigrid {
 
  private:
   // The split layout of a grid's samples: the flat index of the usual layout's sample k.
+  // A ghost and the sample it takes, times sign (-1 past a fixed end, the product past a corner
+  // of two: 1 or -1, so the copy is exact).
+  struct Mirror {
+    std::size_t ghost, source;
+    double sign;
+  };
   struct Split {
     std::size_t row, half;  // samples a padded row (stride[1]); even samples in it, (row + 1) / 2
     explicit Split(const Grid<D>& g) : row(static_cast<std::size_t>(g.stride[1])), half((row + 1) / 2) {}
@@ -89,7 +102,7 @@ class Multigrid {
     Fine p, b, r;  // the level's correction, its right-hand side, its residual
     // (ghost, its source), grouped by the source's plane (the last axis's coordinate) and colour
     // (the red-black ordering's): group 2 m + c is shell[shell_group[2 m + c] .. [2 m + c + 1]).
-    std::vector<std::pair<std::size_t, std::size_t>> shell;
+    std::vector<Mirror> shell;
     std::vector<std::size_t> shell_group;
     std::array<Fine, D> beta;                 // variable coefficients (or empty)
     // Variable coefficients: per cell the sum of its faces' beta (0: a closed cell); per colour
@@ -119,10 +132,10 @@ class Multigrid {
   // The x neighbours (left, right) of the cell at split index s of grid g.
   static std::pair<std::size_t, std::size_t> x_neighbours(const Grid<D>& g, std::size_t s);
   // The shell of grid g grouped as Level::shell is (split indices), and the groups' offsets.
-  std::pair<std::vector<std::pair<std::size_t, std::size_t>>, std::vector<std::size_t>> grouped_shell(const Grid<D>& g) const;
+  std::pair<std::vector<Mirror>, std::vector<std::size_t>> grouped_shell(const Grid<D>& g) const;
   // One colour's half-sweep on one plane of level l, then the ghosts its cells are sources of.
   void half_sweep(Level& l, int plane, int colour) const;
-  std::vector<std::pair<std::size_t, std::size_t>> shell(const Grid<D>& g) const;
+  std::vector<Mirror> shell(const Grid<D>& g) const;
   void smooth(Level& l, int sweeps) const;
   // sum_faces beta x_n at cell k (split index) of grid g, in B's or X's precision, whichever is wider.
   template <class B, class X>
@@ -148,7 +161,9 @@ class Multigrid {
   int krylov(double stop, int max_cycles);
 
   std::array<bool, D> periodic_;
-  std::vector<std::pair<std::size_t, std::size_t>> usual_shell_;  // the finest grid's, the usual layout
+  FixedEnds<D> fixed_;
+  bool singular_;
+  std::vector<Mirror> usual_shell_;  // the finest grid's, the usual layout
   std::vector<char> open_;                                         // its open cells (usual layout)
   double open_count_ = 0;
   std::vector<Level> levels_;

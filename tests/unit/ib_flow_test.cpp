@@ -271,6 +271,18 @@ TEST(FlowBoundaries, AnOutletInABoxClosedElsewhereIsASlipWall) {
   EXPECT_GT(stirred, 0.1);  // the flow did move, up to the disc's rim speed 0.2
 }
 
+// A vortex pair whose self-induced speed adds to a stream of 1 along x, each vortex turning at up
+// to 3 times the stream, so that the flow runs backwards outside the pair.
+double vortex_pair(double x, double y, int d) {
+  double u = d == 0 ? 1 : 0;
+  for (const double yc : {0.4, 0.6}) {
+    const double sense = yc < 0.5 ? -1 : 1;  // clockwise below, anticlockwise above: forward between
+    const double dx = x - 1.5, dy = y - yc, e = sense * 3 * std::exp(0.5 - (dx * dx + dy * dy) / (2 * 0.08 * 0.08));
+    u += d == 0 ? -e * dy / 0.08 : e * dx / 0.08;
+  }
+  return u;
+}
+
 // The backflow instability: a vortex pair whose self-induced speed adds to a stream of 1, each
 // vortex turning at up to 3 times the stream so that the flow runs backwards outside the pair,
 // carried out through the outlet with almost no viscosity (Re 10^4 on the domain), leaves: the
@@ -283,16 +295,7 @@ TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
   b[0].low.velocity = {1, 0};
   Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-4, b);
   const Grid<2>& g = f.grid();
-  const auto pair = [](double x, double y, int d) {
-    double u = d == 0 ? 1 : 0;
-    for (const double yc : {0.4, 0.6}) {
-      const double sense = yc < 0.5 ? -1 : 1;  // clockwise below, anticlockwise above: forward between
-      const double dx = x - 1.5, dy = y - yc, e = sense * 3 * std::exp(0.5 - (dx * dx + dy * dy) / (2 * 0.08 * 0.08));
-      u += d == 0 ? -e * dy / 0.08 : e * dx / 0.08;
-    }
-    return u;
-  };
-  set_projected(f, pair);
+  set_projected(f, vortex_pair);
   double fastest = 0;
   const double start = disturbance(f, &fastest);
   const double dt = 0.2 * g.h / fastest;
@@ -314,6 +317,97 @@ TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
   EXPECT_GT(refused, 0.01);  // and strongly: ib warns of that (IbBackend.AnOutletThatRefusesAStrongInflowIsWarnedOf)
   EXPECT_LT(energy, 0.01 * start);
   EXPECT_LE(peak, 0.0);
+}
+
+// An ambient-pressure end (p = 0 on the end face): a developed plane Poiseuille flow between
+// no-slip walls has its pressure fall linearly to exactly 0 at the end, p = G (L - x). The
+// staggered grid's developed profile with its walls' odd ghosts is u_j = G / (2 nu) (y_j (H - y_j)
+// + h^2 / 4) (quadratic, so its second difference is exact, -G / nu; the constant makes the
+// ghost the negative of the first cell), an exact steady solution of the discrete equations with
+// p = G (L - x) when the inlet gives that profile. 100 steps from it: p against G (L - x) on every
+// cell to 1e-8 of G L (the projections' tolerance, 1e-10 of max |div u*|, leaves less), the flow
+// still developed (|v| < 1e-10), div u to 1e-8. No convective outlet could show this: with every
+// end zero-gradient the pressure is known only up to a constant.
+TEST(FlowBoundaries, AnAmbientPressureEndHoldsTheChannelsPressureAtZero) {
+  const int nx = 64, ny = 16;
+  const double H = 1, h = H / ny, L = nx * h, G = 1, nu = 0.05;
+  const auto developed = [&](double y) { return G / (2 * nu) * (y * (H - y) + h * h / 4); };
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::pressure), Boundary<2>::wall()};
+  b[0].low.profile = [&](const std::array<double, 2>& x) { return std::array<double, 2>{developed(x[1]), 0}; };
+  Flow<2> f(Grid<2>({nx, ny}, h), nu, b);
+  const Grid<2>& g = f.grid();
+  for (int i = 0; i <= nx; ++i)  // the end face too (the flow's own there)
+    for (int j = 0; j < ny; ++j) f.velocity().u[0][g.at({i, j})] = developed((j + 0.5) * h);
+  f.fill(f.velocity());
+  for (int s = 0; s < 100; ++s) f.step(0.01);
+  double worst = 0, cross = 0;
+  for_each_cell(g, [&](const Cell<2>& c, std::size_t k) {
+    cross = std::max(cross, std::abs(f.velocity().u[1][k]));
+    worst = std::max(worst, std::abs(f.pressure()[k] - G * (L - (c[0] + 0.5) * h)));
+  });
+  std::printf("pressure within %.3g of G (L - x) (G L = %.4g), max |v| %.3g\n", worst, G * L, cross);
+  EXPECT_LT(worst, 1e-8 * G * L);
+  EXPECT_LT(cross, 1e-10);
+  EXPECT_LT(f.max_divergence(), 1e-8);
+}
+
+// An ambient-pressure end lets the flow cross it either way: the disc stirred near the end of a
+// box closed elsewhere (as for the outlet above, which is a slip wall there) drives flow out
+// through part of the end and in through the rest, the net flux zero (incompressible, closed
+// elsewhere: the sum of the cells' divergence, which the projections' tolerance leaves at
+// 1e-9 of the flux either way; measured 5e-12), every cell divergence-free.
+TEST(FlowBoundaries, AnAmbientPressureEndLetsTheFlowThroughEitherWay) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::wall, Side::pressure), Boundary<2>::wall()};
+  Flow<2> f(Grid<2>({32, 32}, 1.0 / 32), 0.01, b);
+  const Grid<2>& g = f.grid();
+  const auto stir = [&](Staggered<2>& u, double) {
+    for (int d = 0; d < 2; ++d)
+      for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
+        const auto [fx, fy] = face_at(g, c, d);
+        const double x = fx - 0.8, y = fy - 0.5;
+        if (x * x + y * y < 0.1 * 0.1) u.u[d][k] = d == 0 ? -2 * y : 2 * x;
+      });
+  };
+  for (int s = 0; s < 40; ++s) f.step(0.01, stir);
+  double out = 0, in = 0;
+  for (int j = 0; j < 32; ++j) {
+    const double v = f.velocity().u[0][g.at({32, j})];
+    (v > 0 ? out : in) += std::abs(v);
+  }
+  std::printf("through the end: out %.4g, in %.4g (sums of |u| over its faces)\n", out, in);
+  EXPECT_GT(out, 0.05);
+  EXPECT_GT(in, 0.05);
+  EXPECT_NEAR(out, in, 1e-9 * out);
+  EXPECT_LT(f.max_divergence(), 1e-8);
+}
+
+// The same vortex pair reversing the stream at an ambient-pressure end, which takes the reversed
+// flow in: with p = 0 on the whole end (no backflow term) the disturbance grew from 277 to 1.1e5
+// by t = 1.65 s and the run went to NaN (measured); with Dong et al.'s p = -|w|^2 / 2 on the
+// faces taking flow in, the energy the inflow brings is zero and the disturbance stays below its
+// start (measured: 1,126 -> 38 after 2 s, 3.4 %, passing through a rise from 277 to 456 between
+// t = 0.29 and 0.58 s while the pair's low-pressure cores leave through an end held at ambient
+// pressure, the reflection a pressure end makes and a convective outlet does not). Bounds: never
+// above the start, below 5 % of it at 2 s.
+TEST(FlowBoundaries, AStreamReversedAtAnAmbientPressureEndStaysBounded) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::pressure), Boundary<2>::of(Side::slip, Side::slip)};
+  b[0].low.velocity = {1, 0};
+  Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-4, b);
+  const Grid<2>& g = f.grid();
+  set_projected(f, vortex_pair);
+  double fastest = 0;
+  const double start = disturbance(f, &fastest);
+  const double dt = 0.2 * g.h / fastest;
+  double energy = start, highest = 0;
+  for (int s = 0; s < static_cast<int>(2.0 / dt) && std::isfinite(energy); ++s) {
+    f.step(dt);
+    energy = disturbance(f);
+    highest = std::max(highest, energy);
+  }
+  std::printf("disturbance energy %.4g -> %.4g after 2 s, at most %.4g on the way\n", start, energy, highest);
+  EXPECT_LT(highest, start);
+  EXPECT_LT(energy, 0.05 * start);
+  EXPECT_LT(f.max_divergence(), 1e-8);
 }
 
 // The whole state round-trips: a flow restored from state() steps to the same bits.

@@ -99,10 +99,11 @@ std::array<Field, D> face_fractions(const Grid<D>& g, Chi chi_at) {
 // a solid of face fractions chi, against the discrete operator's own exact solution (b from a
 // smooth p by the same flux form, anything in the cells with no open face): to 1e-10 within
 // max_cycles V-cycles, the answer p on the open cells (up to a constant).
+// With a fixed end (p = 0 there) the answer itself, no constant free.
 template <int D>
-void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<Field, D>& chi, int max_cycles) {
+void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<Field, D>& chi, int max_cycles, FixedEnds<D> fixed = {}) {
   const int n = g.n[0];
-  Multigrid<D> mg(g, periodic);
+  Multigrid<D> mg(g, periodic, fixed);
   Field exact(g.size, 0.0), b(g.size, 0.0);
   for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
     exact[k] = std::sin(2 * M_PI * (c[0] + 0.5) / g.n[0]) * std::cos(4 * M_PI * (c[1] + 0.5) / g.n[1]);
@@ -139,7 +140,8 @@ void solid(const Grid<D>& g, std::array<bool, D> periodic, const std::array<Fiel
     EXPECT_LE(cycles, max_cycles) << D << "D " << n << " " << inside;
     double mean_p = 0, mean_e = 0, count = 0;
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
-      if (open[k]) mean_p += p[k], mean_e += exact[k], ++count;
+      if (open[k] && !mg.fixed()) mean_p += p[k], mean_e += exact[k];
+      count += open[k] ? 1 : 0;
     });
     double error = 0;
     for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
@@ -236,6 +238,68 @@ TEST(Multigrid, VariableCoefficientsAroundAThinEllipse) {
   Bodies<2> bodies(g, {Shape::of(2, v, e)}, 0);
   bodies.place(0, {Placement{}});
   solid<2>(g, {false, false}, bodies.fractions(), 14);
+}
+
+// A fixed end (an ambient-pressure end: p = 0 on the end face, the ghost the negative of the cell
+// inside, at every level): p = sin(pi x / 2) cos(pi y) on [0, 1]^2, zero at x = 0 and of zero
+// normal derivative on the other ends, L p = -(5/4) pi^2 p, solved on three grids. The
+// Laplacian and the end's rule are second order, so the error vs the continuous p must fall by
+// 4 per halving (bound: observed order 1.9). The V-cycles (from zero to 1e-10) grow by one a
+// level, as the periodic test allows (measured 11 / 12 / 13 at n = 16 / 32 / 64, 3D 12 / 13):
+// bound 14, and at most 2 more on the finest grid than on the coarsest. No mean is taken out: the answer is p itself. And 3D, the high z end fixed: p = cos(pi
+// x) cos(pi y) cos(pi z / 2).
+TEST(Multigrid, AFixedEndHoldsZeroAtSecondOrder) {
+  std::vector<int> cycles2, cycles3;
+  const auto run = [&](auto dim, int n, auto f, double lap_factor, FixedEnds<decltype(dim)::value> fixed) {
+    constexpr int D = decltype(dim)::value;
+    Cell<D> cells;
+    cells.fill(n);
+    const Grid<D> g(cells, 1.0 / n);
+    std::array<bool, D> periodic{};
+    Multigrid<D> mg(g, periodic, fixed);
+    EXPECT_TRUE(mg.fixed());
+    Field exact(g.size, 0.0), b(g.size, 0.0), p(g.size, 0.0);
+    for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
+      std::array<double, D> x;
+      for (int d = 0; d < D; ++d) x[d] = (c[d] + 0.5) * g.h;
+      exact[k] = f(x), b[k] = lap_factor * exact[k];
+    });
+    const int cycles = mg.solve(p, b, 1e-10, 50);
+    EXPECT_LE(cycles, 14) << D << "D n = " << n;
+    EXPECT_TRUE(mg.last_converged());
+    (D == 2 ? cycles2 : cycles3).push_back(cycles);
+    std::printf("%dD n = %d: %d V-cycles, max error %.3e\n", D, n, cycles, max_error(g, p, exact));
+    return max_error(g, p, exact);
+  };
+  const double pi2 = M_PI * M_PI;
+  std::vector<double> errors;
+  for (int n : {16, 32, 64})
+    errors.push_back(run(std::integral_constant<int, 2>{}, n,
+                         [](const std::array<double, 2>& x) { return std::sin(M_PI * x[0] / 2) * std::cos(M_PI * x[1]); }, -1.25 * pi2,
+                         FixedEnds<2>{{{true, false}, {false, false}}}));
+  for (std::size_t i = 1; i < errors.size(); ++i) EXPECT_GT(std::log2(errors[i - 1] / errors[i]), 1.9) << i;
+  std::vector<double> errors3;
+  for (int n : {16, 32})
+    errors3.push_back(run(std::integral_constant<int, 3>{}, n,
+                          [](const std::array<double, 3>& x) { return std::cos(M_PI * x[0]) * std::cos(M_PI * x[1]) * std::cos(M_PI * x[2] / 2); },
+                          -2.25 * pi2, FixedEnds<3>{{{false, false}, {false, false}, {false, true}}}));
+  EXPECT_GT(std::log2(errors3[0] / errors3[1]), 1.9);
+  EXPECT_LE(cycles2.back(), cycles2.front() + 2);
+  EXPECT_LE(cycles3.back(), cycles3.front() + 2);
+  // Fixing an end of a periodic axis is a contradiction, refused.
+  EXPECT_THROW(Multigrid<2>(Grid<2>({8, 8}, 0.125), {true, false}, FixedEnds<2>{{{false, true}, {false, false}}}), std::invalid_argument);
+}
+
+// The weighted projection's operator with a fixed end: a disc in a box whose high x end holds
+// p = 0 (2D), a sphere with the low y end fixed (3D); the discrete solution to 1e-7 with no
+// constant removed. Bound on the V-cycles: the periodic ball's 12.
+TEST(Multigrid, VariableCoefficientsWithAFixedEnd) {
+  for (int n : {64, 128}) {
+    const Grid<2> g({n, n}, 2 * M_PI / n);
+    solid<2>(g, {false, false}, face_fractions(g, ball<2>), 12, FixedEnds<2>{{{false, true}, {false, false}}});
+  }
+  const Grid<3> g3({32, 32, 32}, 2 * M_PI / 32);
+  solid<3>(g3, {false, false, false}, face_fractions(g3, ball<3>), 12, FixedEnds<3>{{{false, false}, {true, false}, {false, false}}});
 }
 
 // A tolerance below round-off cannot be met: the solve says so (last_converged false, the
