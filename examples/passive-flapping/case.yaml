@@ -70,16 +70,18 @@ reference:
 # The Navier-Stokes backend (man 7 fishkit-ib): h = c/32 (6.4 cells across an ellipse's minor
 # axis c/5). cases.md: a 20c x 30c domain, the joint at the centre, u = 0 on three sides, ambient
 # pressure on the right. assumption: an 8c x 8c domain around the joint's start (the stroke spans
-# 1.4c, the two wings 2.1c) to keep the run short. ib has no ambient-pressure end: the outlet on
-# the right, in a box closed everywhere else, carries no flux and acts as a slip wall (the series
-# with x: [wall, slip] is the same to the bit; man fishkit-ib).
+# 1.4c, the two wings 2.1c) to keep the run short. The right end at ambient pressure (`pressure`:
+# p = 0 where the flow leaves, the ambient's total pressure 0 where it comes in; man fishkit-ib).
+# An outlet there would act as a slip wall in a box closed everywhere else (no net flux through
+# it): measured 2026-12-22, the included angle -10.23 / 10.82 deg with an outlet, -10.31 / 10.80
+# with the ambient end.
 backend: ib
 backends:
   ib:
     cells: [256, 256]
     cell_size: c/32
     origin: [-4*c, -4*c, 0]
-    boundaries: {x: [wall, outlet], y: [wall, wall]}
+    boundaries: {x: [wall, pressure], y: [wall, wall]}
 
 output:
   series_every: 5

@@ -74,13 +74,15 @@ reference:
 # axis b = a/10). cases.md: a 30a x 20a domain, the body 10a from the inlet and 8a from the upper
 # boundary, u = 0 on the left, top and bottom, ambient pressure on the right. assumption: a 10a x
 # 8a domain (the body 4a from the left and from the top and bottom) to keep the run short; the
-# swimmer moves less than a over two periods. ib has no ambient-pressure end: the outlet on the
-# right, in a box closed everywhere else, carries no flux and acts as a slip wall (the series with
-# x: [wall, slip] is the same to the bit; man fishkit-ib).
+# swimmer moves less than a over two periods. The right end at ambient pressure (`pressure`: p = 0
+# where the flow leaves, the ambient's total pressure 0 where it comes in; man fishkit-ib). An
+# outlet there would act as a slip wall in a box closed everywhere else (no net flux through it):
+# measured 2026-12-22, alpha -0.8868 to 0.1226 rad, U 0.08546, V -0.03758 m/s with an outlet,
+# -0.8872 to 0.1226, 0.08547, -0.03782 with the ambient end.
 backend: ib
 backends:
   ib:
     cells: [400, 320]
     cell_size: 0.025
     origin: [-4, -4, 0]
-    boundaries: {x: [wall, outlet], y: [wall, wall]}
+    boundaries: {x: [wall, pressure], y: [wall, wall]}
