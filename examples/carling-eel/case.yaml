@@ -115,7 +115,9 @@ reference:
 # tail), a grid that follows the head along x. cases.md: the body 5 l from the outlet, u = 0 on
 # three sides. assumption: a 6 l x 2.4 l domain (2 l ahead of the head, 3 l behind the tail),
 # slip side walls, the front end an inlet of still water (the earth frame's u = 0 as the domain
-# moves), the back end the convective outlet.
+# moves). The back end at ambient pressure as cases.md has it (`pressure`, man fishkit-ib; since
+# 2026-12-22, before a convective outlet: the same mean speed over the last 3 periods, 0.36088
+# wave speeds, the two series within 3e-5 of each other's largest values).
 backend: ib
 backends:
   ib:
@@ -123,7 +125,7 @@ backends:
     cell_size: 0.00075
     origin: [-0.32, -0.096, 0]
     follow: true
-    boundaries: {x: [outlet, inlet], y: [slip, slip]}
+    boundaries: {x: [pressure, inlet], y: [slip, slip]}
 
 output:
   series_every: 5
