@@ -333,9 +333,9 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential, double phi
   });
   cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, max_cycles);
   for_ambient_ends([&](int a, int side, std::vector<double>& phi_b) {
-    const std::ptrdiff_t face = (side == 0 ? -1 : g.n[a]) * g.stride[a];  // the ghost cell past the end
+    const std::ptrdiff_t ghost = (side == 0 ? -1 : g.n[a]) * g.stride[a];  // the cell past the end
     for (std::size_t i = 0; i < slab_[a].size(); ++i)
-      if (slab_interior_[a][i]) potential.v[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(slab_[a][i]) + face)] += 2 * phi_b[i];
+      if (slab_interior_[a][i]) potential.v[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(slab_[a][i]) + ghost)] += 2 * phi_b[i];
   });
   unconverged_ += poisson_.last_converged() ? 0 : 1;
   worst_residual_ = std::max(worst_residual_, poisson_.last_relative_residual());

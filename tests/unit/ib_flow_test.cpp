@@ -410,16 +410,19 @@ TEST(FlowBoundaries, AStreamReversedAtAnAmbientPressureEndStaysBounded) {
   EXPECT_LT(f.max_divergence(), 1e-8);
 }
 
-// The whole state round-trips: a flow restored from state() steps to the same bits.
+// The whole state round-trips: a flow restored from state() steps to the same bits, with an
+// outlet or an ambient-pressure end (whose face velocities are the flow's own).
 TEST(FlowBoundaries, StateRestoresBitForBit) {
-  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::wall()};
-  b[0].low.velocity = {1, 0.1};
-  Flow<2> a(Grid<2>({32, 16}, 1.0 / 16), 0.01, b), c(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
-  for (int s = 0; s < 5; ++s) a.step(0.01);
-  c.set_state(a.state());
-  a.step(0.01), c.step(0.01);
-  EXPECT_EQ(a.state(), c.state());
-  EXPECT_THROW(c.set_state({1, 2, 3}), std::invalid_argument);
+  for (const Side end : {Side::outlet, Side::pressure}) {
+    std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, end), Boundary<2>::wall()};
+    b[0].low.velocity = {1, 0.1};
+    Flow<2> a(Grid<2>({32, 16}, 1.0 / 16), 0.01, b), c(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
+    for (int s = 0; s < 5; ++s) a.step(0.01);
+    c.set_state(a.state());
+    a.step(0.01), c.step(0.01);
+    EXPECT_EQ(a.state(), c.state()) << static_cast<int>(end);
+    EXPECT_THROW(c.set_state({1, 2, 3}), std::invalid_argument);
+  }
 }
 
 // Before the first step an outlet's state is the initial field's: a flow restored from a state
@@ -436,27 +439,30 @@ TEST(FlowBoundaries, StateBeforeTheFirstStepRestoresBitForBit) {
 }
 
 // rewind() takes the last step back to the bit (velocity, pressure, potentials, the outlets'
-// state), so the step taken again is the same; once per step.
+// state), so the step taken again is the same; once per step. With an outlet or an
+// ambient-pressure end.
 TEST(FlowBoundaries, RewindTakesTheLastStepBack) {
-  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::wall()};
-  b[0].low.velocity = {1, 0.1};
-  Flow<2> a(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
-  EXPECT_THROW(a.rewind(), std::logic_error);  // no step yet
-  for (int s = 0; s < 3; ++s) a.step(0.01);
-  const std::vector<double> before = a.state();
-  a.step(0.01);
-  const std::vector<double> after = a.state();
-  ASSERT_NE(before, after);
-  a.rewind();
-  EXPECT_EQ(a.state(), before);
-  EXPECT_THROW(a.rewind(), std::logic_error);  // once per step
-  a.step(0.02);  // another dt from the same start
-  a.rewind();
-  EXPECT_EQ(a.state(), before);
-  a.step(0.01);
-  EXPECT_EQ(a.state(), after);
-  a.set_state(before);
-  EXPECT_THROW(a.rewind(), std::logic_error);  // a state set is not a step to take back
+  for (const Side end : {Side::outlet, Side::pressure}) {
+    std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, end), Boundary<2>::wall()};
+    b[0].low.velocity = {1, 0.1};
+    Flow<2> a(Grid<2>({32, 16}, 1.0 / 16), 0.01, b);
+    EXPECT_THROW(a.rewind(), std::logic_error);  // no step yet
+    for (int s = 0; s < 3; ++s) a.step(0.01);
+    const std::vector<double> before = a.state();
+    a.step(0.01);
+    const std::vector<double> after = a.state();
+    ASSERT_NE(before, after);
+    a.rewind();
+    EXPECT_EQ(a.state(), before);
+    EXPECT_THROW(a.rewind(), std::logic_error);  // once per step
+    a.step(0.02);  // another dt from the same start
+    a.rewind();
+    EXPECT_EQ(a.state(), before);
+    a.step(0.01);
+    EXPECT_EQ(a.state(), after);
+    a.set_state(before);
+    EXPECT_THROW(a.rewind(), std::logic_error);  // a state set is not a step to take back
+  }
 }
 
 // Each projection starts from its potential extrapolated in time from the last two steps (as
