@@ -351,6 +351,33 @@ TEST(FlowBoundaries, AnAmbientPressureEndHoldsTheChannelsPressureAtZero) {
   EXPECT_LT(f.max_divergence(), 1e-8);
 }
 
+// The same in 3D along z towards an ambient-pressure end at the low z end (walls across x,
+// periodic y; the inlet at the high z end): w = -G / (2 nu) (x (H - x) + h^2 / 4) leaving through
+// z = 0, p = G z. The same bounds.
+TEST(FlowBoundaries, AnAmbientPressureEndAtTheLowEndOfAnAxisIn3D) {
+  const int n = 8, nz = 16;
+  const double H = 1, h = H / n, G = 1, nu = 0.05;
+  const auto developed = [&](double x) { return -G / (2 * nu) * (x * (H - x) + h * h / 4); };
+  std::array<Boundary<3>, 3> b{Boundary<3>::wall(), Boundary<3>::of(Side::periodic, Side::periodic), Boundary<3>::of(Side::pressure, Side::inlet)};
+  b[2].high.profile = [&](const std::array<double, 3>& x) { return std::array<double, 3>{0, 0, developed(x[0])}; };
+  Flow<3> f(Grid<3>({n, 4, nz}, h), nu, b);
+  const Grid<3>& g = f.grid();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k <= nz; ++k) f.velocity().u[2][g.at({i, j, k})] = developed((i + 0.5) * h);
+  f.fill(f.velocity());
+  for (int s = 0; s < 50; ++s) f.step(0.01);
+  double worst = 0, cross = 0;
+  for_each_cell(g, [&](const Cell<3>& c, std::size_t k) {
+    cross = std::max({cross, std::abs(f.velocity().u[0][k]), std::abs(f.velocity().u[1][k])});
+    worst = std::max(worst, std::abs(f.pressure()[k] - G * (c[2] + 0.5) * h));
+  });
+  std::printf("3D: pressure within %.3g of G z (G L = %.4g), max |u|, |v| %.3g\n", worst, G * nz * h, cross);
+  EXPECT_LT(worst, 1e-8 * G * nz * h);
+  EXPECT_LT(cross, 1e-10);
+  EXPECT_LT(f.max_divergence(), 1e-8);
+}
+
 // An ambient-pressure end lets the flow cross it either way: the disc stirred near the end of a
 // box closed elsewhere (as for the outlet above, which is a slip wall there) drives flow out
 // through part of the end and in through the rest, the net flux zero (incompressible, closed
