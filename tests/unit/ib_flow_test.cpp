@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <stdexcept>
 #include <vector>
@@ -241,24 +242,30 @@ TEST(FlowBoundaries, AnOutletLetsNothingInAtTheLowEndOfAnyAxis) {
 // is a slip wall, to the bit (the three-link swimmer's and the passive flapping plate's right
 // ends, man fishkit-ib). A disc stirred at 2 rad/s near the end, 40 steps from rest: every face
 // and ghost the same bits but the normal component's ghost past the end.
-TEST(FlowBoundaries, AnOutletInABoxClosedElsewhereIsASlipWall) {
-  const auto run = [](Side right) {
-    std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::wall, right), Boundary<2>::wall()};
-    Flow<2> f(Grid<2>({32, 32}, 1.0 / 32), 0.01, b);
-    const Grid<2>& g = f.grid();
-    const auto stir = [&](Staggered<2>& u, double) {
-      for (int d = 0; d < 2; ++d)
-        for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
-          const auto [fx, fy] = face_at(g, c, d);
-          const double x = fx - 0.8, y = fy - 0.5;
-          if (x * x + y * y < 0.1 * 0.1) u.u[d][k] = d == 0 ? -2 * y : 2 * x;
-        });
-    };
-    for (int s = 0; s < 40; ++s) f.step(0.01, stir);
-    return std::pair{f.grid(), f.velocity()};
+// A 32 x 32 box of walls but its right end (right), the disc of radius 0.1 at (0.8, 0.5) stirred
+// at 2 rad/s (its faces' velocity set before each projection), 40 steps of 0.01 from rest.
+std::unique_ptr<Flow<2>> stirred_near_the_end(Side right) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::wall, right), Boundary<2>::wall()};
+  auto f = std::make_unique<Flow<2>>(Grid<2>({32, 32}, 1.0 / 32), 0.01, b);
+  const Grid<2>& g = f->grid();
+  const auto stir = [&](Staggered<2>& u, double) {
+    for (int d = 0; d < 2; ++d)
+      for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
+        const auto [fx, fy] = face_at(g, c, d);
+        const double x = fx - 0.8, y = fy - 0.5;
+        if (x * x + y * y < 0.1 * 0.1) u.u[d][k] = d == 0 ? -2 * y : 2 * x;
+      });
   };
-  const auto [g, outlet] = run(Side::outlet);
-  const Staggered<2> slip = run(Side::slip).second;
+  for (int s = 0; s < 40; ++s) f->step(0.01, stir);
+  return f;
+}
+
+TEST(FlowBoundaries, AnOutletInABoxClosedElsewhereIsASlipWall) {
+  const auto outlet_flow = stirred_near_the_end(Side::outlet);
+  const Grid<2>& g = outlet_flow->grid();
+  const Staggered<2>& outlet = outlet_flow->velocity();
+  const auto slip_flow = stirred_near_the_end(Side::slip);
+  const Staggered<2>& slip = slip_flow->velocity();
   double stirred = 0;
   for (int d = 0; d < 2; ++d)
     for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
@@ -384,18 +391,9 @@ TEST(FlowBoundaries, AnAmbientPressureEndAtTheLowEndOfAnAxisIn3D) {
 // elsewhere: the sum of the cells' divergence, which the projections' tolerance leaves at
 // 1e-9 of the flux either way; measured 5e-12), every cell divergence-free.
 TEST(FlowBoundaries, AnAmbientPressureEndLetsTheFlowThroughEitherWay) {
-  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::wall, Side::pressure), Boundary<2>::wall()};
-  Flow<2> f(Grid<2>({32, 32}, 1.0 / 32), 0.01, b);
+  const auto flow = stirred_near_the_end(Side::pressure);
+  const Flow<2>& f = *flow;
   const Grid<2>& g = f.grid();
-  const auto stir = [&](Staggered<2>& u, double) {
-    for (int d = 0; d < 2; ++d)
-      for_each_sample(g, [&](const Cell<2>& c, std::size_t k) {
-        const auto [fx, fy] = face_at(g, c, d);
-        const double x = fx - 0.8, y = fy - 0.5;
-        if (x * x + y * y < 0.1 * 0.1) u.u[d][k] = d == 0 ? -2 * y : 2 * x;
-      });
-  };
-  for (int s = 0; s < 40; ++s) f.step(0.01, stir);
   double out = 0, in = 0;
   for (int j = 0; j < 32; ++j) {
     const double v = f.velocity().u[0][g.at({32, j})];
