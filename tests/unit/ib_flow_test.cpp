@@ -290,6 +290,29 @@ double vortex_pair(double x, double y, int d) {
   return u;
 }
 
+// The vortex pair in a stream of 1 through a 64 x 32 box (an inlet, then end; slip walls) with
+// almost no viscosity (Re 10^4 on the domain), carried for 2 s at a Courant number of 0.2 on its
+// start's fastest speed (or until its energy is not finite), watch(flow, the disturbance's energy
+// before the step, after it) after each step. Returns the energy at the start and at the end.
+template <class Watch>
+std::pair<double, double> carry_the_reversing_pair(Side end, Watch watch) {
+  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, end), Boundary<2>::of(Side::slip, Side::slip)};
+  b[0].low.velocity = {1, 0};
+  Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-4, b);
+  set_projected(f, vortex_pair);
+  double fastest = 0;
+  const double start = disturbance(f, &fastest);
+  const double dt = 0.2 * f.grid().h / fastest;
+  double energy = start;
+  for (int s = 0; s < static_cast<int>(2.0 / dt) && std::isfinite(energy); ++s) {
+    f.step(dt);
+    const double last = energy;
+    energy = disturbance(f);
+    watch(f, last, energy);
+  }
+  return {start, energy};
+}
+
 // The backflow instability: a vortex pair whose self-induced speed adds to a stream of 1, each
 // vortex turning at up to 3 times the stream so that the flow runs backwards outside the pair,
 // carried out through the outlet with almost no viscosity (Re 10^4 on the domain), leaves: the
@@ -298,25 +321,14 @@ double vortex_pair(double x, double y, int d) {
 // reversed flow in (the faces not held, as before), the disturbance grows once the pair reaches
 // the outlet, from 136 to 1,709 (95 % of its start) in 1.2 s, the flow near 5.4 times the stream.
 TEST(FlowBoundaries, AStreamReversedAtTheOutletDoesNotGrow) {
-  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::outlet), Boundary<2>::of(Side::slip, Side::slip)};
-  b[0].low.velocity = {1, 0};
-  Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-4, b);
-  const Grid<2>& g = f.grid();
-  set_projected(f, vortex_pair);
-  double fastest = 0;
-  const double start = disturbance(f, &fastest);
-  const double dt = 0.2 * g.h / fastest;
-  double energy = start, peak = 0;
+  double peak = 0;
   std::size_t held = 0;
   double refused = 0;  // the fastest inflow refused, over the flow's fastest speed then
-  for (int s = 0; s < static_cast<int>(2.0 / dt) && std::isfinite(energy); ++s) {
-    f.step(dt);
+  const auto [start, energy] = carry_the_reversing_pair(Side::outlet, [&](const Flow<2>& f, double last, double now) {
     held = std::max(held, f.last_held_outlet_faces());
     refused = std::max(refused, f.last_refused_inflow().speed / f.max_speed());
-    const double last = energy;
-    energy = disturbance(f);
-    peak = std::max(peak, energy - last);
-  }
+    peak = std::max(peak, now - last);
+  });
   std::printf("disturbance energy %.4g -> %.4g after 2 s, its largest rise in a step %.3g, outlet faces held at most %zu, "
               "inflow refused up to %.3g of the fastest speed\n",
               start, energy, peak, held, refused);
@@ -415,24 +427,15 @@ TEST(FlowBoundaries, AnAmbientPressureEndLetsTheFlowThroughEitherWay) {
 // pressure, the reflection a pressure end makes and a convective outlet does not). Bounds: never
 // above the start, below 5 % of it at 2 s.
 TEST(FlowBoundaries, AStreamReversedAtAnAmbientPressureEndStaysBounded) {
-  std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::inlet, Side::pressure), Boundary<2>::of(Side::slip, Side::slip)};
-  b[0].low.velocity = {1, 0};
-  Flow<2> f(Grid<2>({64, 32}, 1.0 / 32), 1e-4, b);
-  const Grid<2>& g = f.grid();
-  set_projected(f, vortex_pair);
-  double fastest = 0;
-  const double start = disturbance(f, &fastest);
-  const double dt = 0.2 * g.h / fastest;
-  double energy = start, highest = 0;
-  for (int s = 0; s < static_cast<int>(2.0 / dt) && std::isfinite(energy); ++s) {
-    f.step(dt);
-    energy = disturbance(f);
-    highest = std::max(highest, energy);
-  }
+  double highest = 0, divergence = 0;
+  const auto [start, energy] = carry_the_reversing_pair(Side::pressure, [&](const Flow<2>& f, double, double now) {
+    highest = std::max(highest, now);
+    divergence = std::max(divergence, f.max_divergence());
+  });
   std::printf("disturbance energy %.4g -> %.4g after 2 s, at most %.4g on the way\n", start, energy, highest);
   EXPECT_LT(highest, start);
   EXPECT_LT(energy, 0.05 * start);
-  EXPECT_LT(f.max_divergence(), 1e-8);
+  EXPECT_LT(divergence, 1e-8);
 }
 
 // The whole state round-trips: a flow restored from state() steps to the same bits, with an
