@@ -612,7 +612,8 @@ class Instance final : public Solver {
       warnings_ += end + " refused inflow at t = " + number("%.6g", trial_time_) + " s: " + std::to_string(flow_->last_held_outlet_faces()) +
                    " outlet faces held at no flux, the fastest inflowing at " + what +
                    ": the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it is "
-                   "the boundary condition's; a domain longer downstream moves the outlet away (man fishkit-ib)\n";
+                   "the boundary condition's; a domain longer downstream moves the outlet away, and an ambient-pressure end (pressure) lets "
+                   "the flow through (man fishkit-ib)\n";
     else
       warnings_ += "the outlets have now refused inflow of at least " + number("%.0f", 100 * refused_fraction) + " % of the flow's fastest speed in " +
                    std::to_string(refusing_steps_) + " steps (the last at t = " + number("%.6g", trial_time_) + " s, " + end + ", " + what +

@@ -525,7 +525,8 @@ TEST(IbBackend, AnOutletThatRefusesAStrongInflowIsWarnedOf) {
   };
   expect_told_twice(run(-0.5, 12), {2, "backend 'ib': the high x outlet refused inflow at t = 0.02 s: 32 outlet faces held at no flux, the fastest inflowing at 0.5",
                                      "the flow turns back there (a wake's vortex reaching the outlet, or a corner with a wall), and near the outlet it "
-                                     "is the boundary condition's; a domain longer downstream moves the outlet away (man fishkit-ib)"},
+                                     "is the boundary condition's; a domain longer downstream moves the outlet away, and an ambient-pressure end "
+                                     "(pressure) lets the flow through (man fishkit-ib)"},
                     {11, "backend 'ib': the outlets have now refused inflow of at least 1 % of the flow's fastest speed in 10 steps (the last at t = "
                          "0.11 s, the high x outlet, 0.5",
                      ""});
