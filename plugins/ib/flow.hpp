@@ -139,7 +139,6 @@ class Flow {
       for (int side = 0; side < 2; ++side)
         if ((side == 0 ? boundaries_[a].low : boundaries_[a].high).type == Side::pressure) f(a, side, ambient_[a][side]);
   }
-  std::array<std::array<std::vector<double>, 2>, D> ambient_;  // workspace: per ambient end, phi on its faces
   // A projection's potential over the steps: the last step's (now), the one before (before),
   // and a buffer for the next (next; after a rewind, the potential of the step taken back). The
   // predictor's and the corrector's differ by about a factor 2, so each has its own.
@@ -166,6 +165,7 @@ class Flow {
   std::array<std::vector<std::size_t>, D> slab_;
   std::array<std::vector<char>, D> slab_interior_;
   std::array<std::array<std::array<std::vector<double>, D>, 2>, D> value_;
+  std::array<std::array<std::vector<double>, 2>, D> ambient_;  // workspace: per ambient-pressure end, phi on its faces
   std::size_t held_faces_ = 0;  // the outlets' interior faces the last step held at no flux
   Refused refused_;             // and the fastest inflow among them
   double frame_velocity_ = 0;

@@ -4,9 +4,9 @@
 // prolongation (orders 1 + 2 > 2, so the convergence factor does not degrade with the grid).
 // Each axis is periodic or has ends of zero gradient (Neumann) or of zero value (homogeneous
 // Dirichlet, on the end face: the ghost the source's negative, at every level); with no Dirichlet
-// end the problem is singular, b's mean is removed and p's mean kept at zero. Coarsening stops when an axis cannot
-// be halved; the coarsest grid is solved by conjugate gradients. With variable coefficients the
-// V-cycles precondition conjugate gradients (krylov).
+// end the problem is singular, b's mean is removed and p's mean kept at zero. Coarsening stops
+// when an axis cannot be halved; the coarsest grid is solved by conjugate gradients. With
+// variable coefficients the V-cycles precondition conjugate gradients (krylov).
 //
 // Mixed precision (iterative refinement: the mixed-precision defect correction of Goeddeke,
 // Strzodka & Turek, Int. J. Parallel Emergent Distrib. Syst. 22 (2007) 221): the answer, the
@@ -60,7 +60,7 @@ class Multigrid {
  public:
   Multigrid(const Grid<D>& g, std::array<bool, D> periodic, FixedEnds<D> fixed = {});
   // Whether some end holds p = 0 (the problem is then not singular).
-  bool fixed() const { return singular_ == false; }
+  bool fixed() const { return !singular_; }
 
   // Solves until the residual's max norm is below tolerance x max|b| (or max_cycles V-cycles);
   // p holds the first guess and the answer (interior; ghosts filled). Returns the cycles taken.
@@ -81,13 +81,13 @@ class Multigrid {
   bool last_converged() const { return converged_; }
 
  private:
-  // The split layout of a grid's samples: the flat index of the usual layout's sample k.
   // A ghost and the sample it takes, times sign (-1 past a fixed end, the product past a corner
   // of two: 1 or -1, so the copy is exact).
   struct Mirror {
     std::size_t ghost, source;
     double sign;
   };
+  // The split layout of a grid's samples: the flat index of the usual layout's sample k.
   struct Split {
     std::size_t row, half;  // samples a padded row (stride[1]); even samples in it, (row + 1) / 2
     explicit Split(const Grid<D>& g) : row(static_cast<std::size_t>(g.stride[1])), half((row + 1) / 2) {}
