@@ -77,8 +77,8 @@ reference:
 # swimmer moves less than a over two periods. The right end at ambient pressure (`pressure`: p = 0
 # where the flow leaves, the ambient's total pressure 0 where it comes in; man fishkit-ib). An
 # outlet there would act as a slip wall in a box closed everywhere else (no net flux through it):
-# measured 2026-12-22, alpha -0.8868 to 0.1226 rad, U 0.08546, V -0.03758 m/s with an outlet,
-# -0.8872 to 0.1226, 0.08547, -0.03782 with the ambient end.
+# measured 2026-12-22 (make validate's figures), alpha -0.8868 to 0.1226 rad, mean U 0.0855,
+# V -0.0377 with an outlet; -0.8872 to 0.1226, 0.0855, -0.0379 with the ambient end.
 backend: ib
 backends:
   ib:
