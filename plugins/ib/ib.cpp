@@ -594,7 +594,8 @@ class Instance final : public Solver {
   // the flow there is all but still (a swimmer's start: the eel's ramp refuses inflows of at most
   // 1e-6 of its fastest speed) and a sign where it is not: the flow turns back at the outlet, and
   // near it is the boundary condition's (the cupping fin's wake reaching its outlet refuses up to
-  // 10 % at h = 1.6 mm, 23 % at 2 mm). Warned of where the fastest inflow refused is at least
+  // 10 % at h = 1.6 mm, 23 % at 2 mm; the flexible pufferfish, whose fins pump the flow back with
+  // nothing flowing through, from its 4th step). Warned of where the fastest inflow refused is at least
   // refused_fraction of the flow's fastest speed (both relative to the grid), at the first such
   // step and then at the 10th, 100th, ...
   static constexpr double refused_fraction = 0.01;
