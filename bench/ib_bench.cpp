@@ -28,13 +28,15 @@ void time_fishrun(benchmark::State& state, const std::vector<std::string>& args,
   std::filesystem::remove_all(dir);
 }
 
+// Arguments: dimension, threads, steps, and the pressure solver (0 multigrid, 1 fft).
 void BM_IbEndToEnd(benchmark::State& state) {
-  const long dimension = state.range(0), threads = state.range(1), steps = state.range(2);
+  const long dimension = state.range(0), threads = state.range(1), steps = state.range(2), fft = state.range(3);
   const double cells = dimension == 2 ? 512.0 * 256 : 128.0 * 64 * 64;
   const auto dir = std::filesystem::temp_directory_path() / ("ib_bench_" + std::to_string(::getpid()));
   const std::vector<std::string> args = {std::string(FISHKIT_SOURCE_DIR) + "/bench/cases/ib-" + std::to_string(dimension) + "d.yaml",
                                          "-q", "--force", "-o", dir.string(), "--steps", std::to_string(steps),
-                                         "-s", "backends.ib.threads=" + std::to_string(threads), "-s", "time.dt=0.001"};
+                                         "-s", "backends.ib.threads=" + std::to_string(threads), "-s", "time.dt=0.001",
+                                         "-s", std::string("backends.ib.pressure_solver=") + (fft ? "fft" : "multigrid")};
   time_fishrun(state, args, dir, cells, steps);
 }
 void BM_IbPufferfishFins(benchmark::State& state) {
@@ -53,7 +55,10 @@ void BM_IbPufferfishFins(benchmark::State& state) {
 }
 BENCHMARK(BM_IbPufferfishFins)->Args({0, 1, 50})->Args({1, 1, 50})->Args({0, 2, 50})->Args({1, 2, 50})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
-BENCHMARK(BM_IbEndToEnd)->Args({2, 1, 100})->Args({2, 2, 100})->Args({3, 1, 20})->Args({3, 2, 20})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_IbEndToEnd)
+    ->Args({2, 1, 100, 0})->Args({2, 2, 100, 0})->Args({3, 1, 20, 0})->Args({3, 2, 20, 0})
+    ->Args({2, 1, 100, 1})->Args({2, 2, 100, 1})->Args({3, 1, 20, 1})->Args({3, 2, 20, 1})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

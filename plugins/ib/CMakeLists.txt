@@ -1,9 +1,13 @@
 # The ib backend: the solver core (staggered grid, multigrid Poisson, Navier-Stokes step, bodies)
 # as a static library the unit tests and validation cases use, and the plugin around it.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-add_library(fishkit_ib_core STATIC poisson.cpp flow.cpp)
+add_library(fishkit_ib_core STATIC poisson.cpp fft_poisson.cpp flow.cpp)
 target_include_directories(fishkit_ib_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishkit_ib_core PUBLIC OpenMP::OpenMP_CXX)
+# FFTW (double precision; its lines transformed on our own OpenMP threads): the direct Poisson
+# solver of pressure_solver: fft (fft_poisson.hpp).
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+target_link_libraries(fishkit_ib_core PRIVATE PkgConfig::FFTW3)
 set_target_properties(fishkit_ib_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(fishkit_ib_core PRIVATE -O3)
 target_sources(fishkit_ib_core PRIVATE body.cpp vti.cpp)

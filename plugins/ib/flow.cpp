@@ -40,7 +40,7 @@ void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r,
 template <int D>
 Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance)
     : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), div_(g),
-      phi_predictor_(g), phi_(g), p_before_(g), poisson_(g, periodic_axes<D>(boundaries), pressure_ends<D>(boundaries)) {
+      phi_predictor_(g), phi_(g), p_before_(g), periodic_(periodic_axes<D>(boundaries)), fixed_ends_(pressure_ends<D>(boundaries)), poisson_(g, periodic_, fixed_ends_) {
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
@@ -331,14 +331,19 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential, double phi
       div_[static_cast<std::size_t>(k + inside)] -= 2 * beta * phi_b[i] * inv_h * inv_h;
     }
   });
-  cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, max_cycles);
+  if (fft_) {
+    cycles_ += fft_->solve(potential.v, div_.v);
+  } else {
+    cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, max_cycles);
+  }
   for_ambient_ends([&](int a, int side, std::vector<double>& phi_b) {
     const std::ptrdiff_t ghost = (side == 0 ? -1 : g.n[a]) * g.stride[a];  // the cell past the end
     for (std::size_t i = 0; i < slab_[a].size(); ++i)
       if (slab_interior_[a][i]) potential.v[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(slab_[a][i]) + ghost)] += 2 * phi_b[i];
   });
-  unconverged_ += poisson_.last_converged() ? 0 : 1;
-  worst_residual_ = std::max(worst_residual_, poisson_.last_relative_residual());
+  const double relative = fft_ ? fft_->last_relative_residual() : poisson_.last_relative_residual();
+  unconverged_ += (fft_ ? !(relative <= tolerance_) : !poisson_.last_converged()) ? 1 : 0;
+  worst_residual_ = std::max(worst_residual_, relative);
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();
     const double* phi = potential.v.data();

@@ -15,7 +15,10 @@
 
 #include <array>
 #include <functional>
+#include <memory>
+#include <stdexcept>
 
+#include "fft_poisson.hpp"
 #include "grid.hpp"
 #include "poisson.hpp"
 
@@ -88,14 +91,22 @@ class Flow {
   // leaves the bodies' velocity where chi = 1. nullptr: the plain projection.
   // Call after the bodies move: the multigrid's coefficients are computed here, once per step.
   void set_solid(const std::array<Field, D>* chi) {
+    if (chi && fft_) throw std::logic_error("Flow::set_solid: the fft pressure solver needs constant coefficients (the plain projection)");
     solid_ = chi;
     poisson_.set_solid(chi);
   }
+  // The projections solved by fast transforms (fft_poisson.hpp: direct, to round-off) instead
+  // of the multigrid: for the plain projection only (set_solid(chi) then throws).
+  void use_fft_pressure() {
+    if (solid_) throw std::logic_error("Flow::use_fft_pressure: the fft pressure solver needs constant coefficients (the plain projection)");
+    fft_ = std::make_unique<FftPoisson<D>>(grid_, periodic_, fixed_ends_);
+  }
+  bool fft_pressure() const { return fft_ != nullptr; }
   // The largest step with CFL number cfl for convection (h / max|u - U_f|) and for diffusion
   // (h^2 / (2 D nu)); body velocities given as extra_speed.
   double stable_dt(double cfl, double extra_speed = 0) const;
   double max_divergence() const;   // max |div u| over the cells, 1/s
-  int last_cycles() const { return cycles_; }  // V-cycles of the last step's two projections
+  int last_cycles() const { return cycles_; }  // V-cycles of the last step's two projections (fft: 1 a projection)
   // Of the last step's projections: how many stopped above the tolerance (at the V-cycle cap, or
   // stalled), and the largest residual any of them left, over max|div u*| (the tolerance's unit).
   int last_unconverged() const { return unconverged_; }
@@ -181,7 +192,10 @@ class Flow {
   // potentials' buffers what rewind() restores.
   Scalar<D> p_before_;
   std::array<std::array<std::vector<double>, 2>, D> outlets_before_;
+  std::array<bool, D> periodic_;
+  FixedEnds<D> fixed_ends_;
   Multigrid<D> poisson_;
+  std::unique_ptr<FftPoisson<D>> fft_;  // use_fft_pressure: solves instead of poisson_
   const std::array<Field, D>* solid_ = nullptr;
 };
 

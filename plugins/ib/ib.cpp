@@ -138,7 +138,8 @@ std::string coarsening_warning(const Cell<D>& n) {
   }
   return "cells " + counts(n, " x ") + ": the pressure multigrid coarsens only to " + counts(coarsest, " x ") +
          " (it halves every axis while all are even and at least 4), and its serial solve there will take most of the run; cells that "
-         "halve further, e.g. [" + counts(better, ", ") + "], coarsen to " + counts(coarsest_cells<D>(better), " x ") + " (man fishkit-ib)\n";
+         "halve further, e.g. [" + counts(better, ", ") + "], coarsen to " + counts(coarsest_cells<D>(better), " x ") +
+         "; or, with projection: plain, pressure_solver: fft, which takes any counts (man fishkit-ib)\n";
 }
 
 // The checkpoint's format (its first line's number): 2 since the flow's state holds each
@@ -246,7 +247,9 @@ class Instance final : public Solver {
                                   std::to_string(static_cast<int>(bytes_per_cell)) + " bytes a cell), more than the " + gib(have) +
                                   " this machine allows; use fewer or larger cells");
     }
-    warnings_ += coarsening_warning<D>(n);
+    const std::string solver = c.value("pressure_solver", std::string("multigrid"));
+    if (solver != "multigrid" && solver != "fft") throw std::invalid_argument("pressure_solver: multigrid or fft, not " + solver);
+    if (solver == "multigrid") warnings_ += coarsening_warning<D>(n);
     const Grid<D> g(n, h, origin);
     flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-6));
     for (int d = 0; d < D; ++d) std::fill(flow_->velocity().u[d].begin(), flow_->velocity().u[d].end(), current[static_cast<std::size_t>(d)]);
@@ -278,6 +281,11 @@ class Instance final : public Solver {
     const std::string projection = c.value("projection", std::string("plain"));
     if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
     weighted_ = projection == "weighted";
+    if (solver == "fft") {
+      if (weighted_)
+        throw std::invalid_argument("pressure_solver: fft solves the plain projection's equation (constant coefficients); projection: weighted needs pressure_solver: multigrid");
+      flow_->use_fft_pressure();
+    }
     previous_.resize(bodies_->size());
   }
 

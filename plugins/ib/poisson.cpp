@@ -239,13 +239,11 @@ void Multigrid<D>::set_solid(const std::array<Field, D>* chi) {
   }
 }
 
-// One ghost layer is enough for the operator and the prolongation. A ghost takes the sample
-// each of its outside coordinates maps to: wrapped on periodic axes, mirrored on the others
-// (zero gradient; negated past a fixed end, so that the value on the end face is zero, at every
-// level since the coarse end faces are the fine ones); corners too. The (ghost, source, sign)
-// of each level are listed once.
+// One ghost layer is enough for the operator and the prolongation (and the coarse end faces are
+// the fine ones, so a fixed end's rule holds at every level). The (ghost, source, sign) of each
+// level are listed once.
 template <int D>
-std::vector<typename Multigrid<D>::Mirror> Multigrid<D>::shell(const Grid<D>& g) const {
+std::vector<Mirror> ghost_mirrors(const Grid<D>& g, const std::array<bool, D>& periodic, const FixedEnds<D>& fixed) {
   std::vector<Mirror> pairs;
   Cell<D> c;
   for (int d = 0; d < D; ++d) c[d] = -1;
@@ -255,8 +253,8 @@ std::vector<typename Multigrid<D>::Mirror> Multigrid<D>::shell(const Grid<D>& g)
     Cell<D> src = c;
     double sign = 1;
     for (int d = 0; d < D; ++d) {
-      if (src[d] < 0) src[d] = periodic_[d] ? g.n[d] - 1 : 0, sign *= fixed_[d][0] ? -1 : 1;
-      else if (src[d] >= g.n[d]) src[d] = periodic_[d] ? 0 : g.n[d] - 1, sign *= fixed_[d][1] ? -1 : 1;
+      if (src[d] < 0) src[d] = periodic[d] ? g.n[d] - 1 : 0, sign *= fixed[d][0] ? -1 : 1;
+      else if (src[d] >= g.n[d]) src[d] = periodic[d] ? 0 : g.n[d] - 1, sign *= fixed[d][1] ? -1 : 1;
     }
     if (src != c) pairs.push_back({g.at(c), g.at(src), sign});
     // Next cell of the shell: along axis 0 an interior row jumps from its first ghost to its last.
@@ -271,9 +269,16 @@ std::vector<typename Multigrid<D>::Mirror> Multigrid<D>::shell(const Grid<D>& g)
   }
   return pairs;
 }
+template std::vector<Mirror> ghost_mirrors<2>(const Grid<2>&, const std::array<bool, 2>&, const FixedEnds<2>&);
+template std::vector<Mirror> ghost_mirrors<3>(const Grid<3>&, const std::array<bool, 3>&, const FixedEnds<3>&);
 
 template <int D>
-std::pair<std::vector<typename Multigrid<D>::Mirror>, std::vector<std::size_t>> Multigrid<D>::grouped_shell(const Grid<D>& g) const {
+std::vector<Mirror> Multigrid<D>::shell(const Grid<D>& g) const {
+  return ghost_mirrors<D>(g, periodic_, fixed_);
+}
+
+template <int D>
+std::pair<std::vector<Mirror>, std::vector<std::size_t>> Multigrid<D>::grouped_shell(const Grid<D>& g) const {
   const auto pairs = shell(g);
   const int planes = g.n[D - 1];
   // The group of a source: 2 x its plane + its colour (the parity of its coordinates' sum).

@@ -55,6 +55,18 @@ Cell<D> coarsest_cells(Cell<D> n) {
 template <int D>
 using FixedEnds = std::array<std::array<bool, 2>, D>;
 
+// A ghost and the sample it takes, times sign (-1 past a fixed end, the product past a corner
+// of two: 1 or -1, so the copy is exact).
+struct Mirror {
+  std::size_t ghost, source;
+  double sign;
+};
+// The first ghost layer of grid g as (ghost, source, sign) under the boundary rule: wrapped on
+// periodic axes, mirrored on the others (zero gradient; negated past a fixed end, so that the
+// value on the end face is zero); corners too. Usual layout.
+template <int D>
+std::vector<Mirror> ghost_mirrors(const Grid<D>& g, const std::array<bool, D>& periodic, const FixedEnds<D>& fixed);
+
 template <int D>
 class Multigrid {
  public:
@@ -81,12 +93,6 @@ class Multigrid {
   bool last_converged() const { return converged_; }
 
  private:
-  // A ghost and the sample it takes, times sign (-1 past a fixed end, the product past a corner
-  // of two: 1 or -1, so the copy is exact).
-  struct Mirror {
-    std::size_t ghost, source;
-    double sign;
-  };
   // The split layout of a grid's samples: the flat index of the usual layout's sample k.
   struct Split {
     std::size_t row, half;  // samples a padded row (stride[1]); even samples in it, (row + 1) / 2

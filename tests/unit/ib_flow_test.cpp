@@ -29,11 +29,12 @@ void taylor_green(Flow<D>& f, double nu, double t, Staggered<D>* into = nullptr)
 }
 
 template <int D>
-double error_after(int n, double nu, double end) {
+double error_after(int n, double nu, double end, bool fft = false) {
   Cell<D> cells;
   cells[0] = cells[1] = n;
   if constexpr (D == 3) cells[2] = 4;
   Flow<D> f(Grid<D>(cells, 2 * M_PI / n), nu);
+  if (fft) f.use_fft_pressure();
   taylor_green(f, nu, 0);
   const int steps = static_cast<int>(std::ceil(end / (0.2 * f.grid().h)));
   const double dt = end / steps;
@@ -48,17 +49,35 @@ double error_after(int n, double nu, double end) {
 }
 
 template <int D>
-void check_order(std::array<int, 3> grids) {
+void check_order(std::array<int, 3> grids, bool fft = false) {
   std::vector<double> errors;
-  for (int n : grids) errors.push_back(error_after<D>(n, 0.1, 1.0));
+  for (int n : grids) errors.push_back(error_after<D>(n, 0.1, 1.0, fft));
   for (int k = 1; k < 3; ++k) {
     const double order = std::log2(errors[k - 1] / errors[k]);
-    std::printf("%dD Taylor-Green velocity error %.3e -> %.3e: order %.3f\n", D, errors[k - 1], errors[k], order);
+    std::printf("%dD Taylor-Green velocity error %.3e -> %.3e: order %.3f%s\n", D, errors[k - 1], errors[k], order, fft ? " (fft)" : "");
     EXPECT_GE(order, 1.8);
   }
 }
 
 TEST(Flow, TaylorGreenSecondOrder2D) { check_order<2>({16, 32, 64}); }
+
+// The projections solved by transforms instead of V-cycles: the same order (measured 1.975 and
+// 1.994 in 2D, 1.896 and 1.975 in 3D, as with the multigrid), the same error to 1e-6 of it (the
+// multigrid's tolerance is 1e-10 of max|div u*| a projection).
+TEST(Flow, TaylorGreenSecondOrderWithTheFftPressureSolver) {
+  check_order<2>({16, 32, 64}, true);
+  check_order<3>({8, 16, 32}, true);
+  EXPECT_NEAR(error_after<2>(32, 0.1, 1.0, true), error_after<2>(32, 0.1, 1.0), 1e-6 * error_after<2>(32, 0.1, 1.0));
+}
+
+TEST(Flow, TheFftPressureSolverRefusesABodysVariableCoefficients) {
+  Flow<2> f(Grid<2>({16, 16}, 1.0 / 16), 0.01);
+  f.use_fft_pressure();
+  const std::array<Field, 2> chi{Field(f.grid().size, 0.0), Field(f.grid().size, 0.0)};
+  EXPECT_THROW(f.set_solid(&chi), std::logic_error);
+  f.set_solid(nullptr);  // the plain projection stays allowed
+  EXPECT_TRUE(f.fft_pressure());
+}
 // The same vortex in a 3D box 4 cells deep (the 3D code path; coarser grids for the suite's time).
 TEST(Flow, TaylorGreenSecondOrder3D) { check_order<3>({8, 16, 32}); }
 
@@ -244,9 +263,10 @@ TEST(FlowBoundaries, AnOutletLetsNothingInAtTheLowEndOfAnyAxis) {
 // and ghost the same bits but the normal component's ghost past the end.
 // A 32 x 32 box of walls but its right end (right), the disc of radius 0.1 at (0.8, 0.5) stirred
 // at 2 rad/s (its faces' velocity set before each projection), 40 steps of 0.01 from rest.
-std::unique_ptr<Flow<2>> stirred_near_the_end(Side right) {
+std::unique_ptr<Flow<2>> stirred_near_the_end(Side right, bool fft = false) {
   std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::wall, right), Boundary<2>::wall()};
   auto f = std::make_unique<Flow<2>>(Grid<2>({32, 32}, 1.0 / 32), 0.01, b);
+  if (fft) f->use_fft_pressure();
   const Grid<2>& g = f->grid();
   const auto stir = [&](Staggered<2>& u, double) {
     for (int d = 0; d < 2; ++d)
@@ -426,6 +446,30 @@ TEST(FlowBoundaries, AnAmbientPressureEndLetsTheFlowThroughEitherWay) {
 // t = 0.29 and 0.58 s while the pair's low-pressure cores leave through an end held at ambient
 // pressure, the reflection a pressure end makes and a convective outlet does not). Bounds: never
 // above the start, below 5 % of it at 2 s.
+// The stirred box with its right end a wall, a slip wall, an outlet or at ambient pressure (the
+// fixed end's Dong inflow term included): the transforms give the multigrid's flow, every face
+// within 1e-9 of the fastest (the multigrid's tolerance, 1e-10 of max|div u*| a projection;
+// measured 5.6e-12 to 1.1e-11), and a projection's residual at round-off (measured 2e-16 to
+// 4e-16).
+TEST(FlowBoundaries, TheFftPressureSolverGivesTheMultigridsFlowAtEveryKindOfEnd) {
+  for (const Side end : {Side::wall, Side::slip, Side::outlet, Side::pressure}) {
+    const auto mg = stirred_near_the_end(end), fft = stirred_near_the_end(end, true);
+    double fastest = 0, worst = 0;
+    for (int d = 0; d < 2; ++d)
+      for_each_cell(mg->grid(), [&](const Cell<2>&, std::size_t k) {
+        fastest = std::max(fastest, std::abs(mg->velocity().u[d][k]));
+        worst = std::max(worst, std::abs(mg->velocity().u[d][k] - fft->velocity().u[d][k]));
+      });
+    std::printf("end %d: fft against multigrid %.3g of the fastest %.3g, residual %.3g\n", static_cast<int>(end), worst / fastest, fastest,
+                fft->last_worst_residual());
+    EXPECT_GT(fastest, 0.1);
+    EXPECT_LT(worst, 1e-9 * fastest) << static_cast<int>(end);
+    EXPECT_LT(fft->last_worst_residual(), 1e-12) << static_cast<int>(end);
+    EXPECT_EQ(fft->last_unconverged(), 0);
+    EXPECT_EQ(fft->last_cycles(), 2);  // one solve a projection
+  }
+}
+
 TEST(FlowBoundaries, AStreamReversedAtAnAmbientPressureEndStaysBounded) {
   double highest = 0, divergence = 0;
   const auto [start, energy] = carry_the_reversing_pair(Side::pressure, [&](const Flow<2>& f, double, double now) {

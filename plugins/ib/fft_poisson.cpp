@@ -1,0 +1,147 @@
+#include "fft_poisson.hpp"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace fish::ib {
+
+namespace {
+// FFTW's planner is not thread-safe (its execute is): plans are made and destroyed under this.
+std::mutex& planner() {
+  static std::mutex m;
+  return m;
+}
+constexpr double pi = 3.14159265358979323846;
+}  // namespace
+
+template <int D>
+FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedEnds<D> fixed)
+    : g_(g), mirrors_(ghost_mirrors<D>(g, periodic, fixed)), w_(g.cells(), 0.0) {
+  const std::ptrdiff_t cells = static_cast<std::ptrdiff_t>(g.cells());
+  std::ptrdiff_t below = 1;  // the samples of the axes below (the dense layout's stride)
+  const std::lock_guard<std::mutex> lock(planner());
+  for (int d = 0; d < D; ++d) {
+    if (periodic[d] && (fixed[d][0] || fixed[d][1])) throw std::invalid_argument("FftPoisson: a periodic axis has no fixed end");
+    singular_ = singular_ && !fixed[d][0] && !fixed[d][1];
+    Axis& a = axes_[static_cast<std::size_t>(d)];
+    const int n = g.n[d];
+    a.n = n;
+    // Axis 0's lines are the rows (n apart); another axis's lines are the samples of the axes
+    // below it (stride 1 apart, in groups of that many per coordinate of the axes above).
+    a.stride = below;
+    const std::ptrdiff_t dist = d == 0 ? n : 1;
+    a.lines = d == 0 ? cells / n : below;
+    a.outer = d == 0 ? 1 : cells / (below * n);
+    fftw_r2r_kind fwd, bwd;
+    double scale = 2.0 * n;
+    a.lambda.resize(static_cast<std::size_t>(n));
+    const double inv_h2 = 1 / (g.h * g.h);
+    for (int k = 0; k < n; ++k) {
+      double theta;
+      if (periodic[d]) theta = 2 * pi * std::min(k, n - k) / n;  // halfcomplex: r_k, then i_(n-k)
+      else if (fixed[d][0] == fixed[d][1]) theta = pi * (fixed[d][0] ? k + 1 : k) / n;
+      else theta = pi * (k + 0.5) / n;
+      a.lambda[static_cast<std::size_t>(k)] = (2 * std::cos(theta) - 2) * inv_h2;
+    }
+    if (periodic[d]) fwd = FFTW_R2HC, bwd = FFTW_HC2R, scale = n;
+    else if (!fixed[d][0] && !fixed[d][1]) fwd = FFTW_REDFT10, bwd = FFTW_REDFT01;
+    else if (fixed[d][0] && fixed[d][1]) fwd = FFTW_RODFT10, bwd = FFTW_RODFT01;
+    else if (fixed[d][1]) fwd = bwd = FFTW_REDFT11;  // zero gradient low, p = 0 high
+    else fwd = bwd = FFTW_RODFT11;
+    norm_ *= scale;
+    const auto plan = [&](std::ptrdiff_t count, fftw_r2r_kind kind) -> void* {
+      if (count <= 0) return nullptr;
+      int len = n;
+      return fftw_plan_many_r2r(1, &len, static_cast<int>(count), w_.data(), nullptr, static_cast<int>(a.stride), static_cast<int>(dist),
+                                w_.data(), nullptr, static_cast<int>(a.stride), static_cast<int>(dist), &kind, FFTW_ESTIMATE | FFTW_UNALIGNED);
+    };
+    const std::ptrdiff_t whole = a.lines >= block ? block : 0, rest = a.lines % block;
+    a.forward = {plan(whole, fwd), plan(rest, fwd)};
+    a.backward = {plan(whole, bwd), plan(rest, bwd)};
+    for (int i = 0; i < 2; ++i)
+      if ((i == 0 ? whole : rest) > 0 && (!a.forward[static_cast<std::size_t>(i)] || !a.backward[static_cast<std::size_t>(i)]))
+        throw std::runtime_error("FftPoisson: FFTW could not plan a transform of " + std::to_string(n) + " samples");
+    below *= n;
+  }
+}
+
+template <int D>
+FftPoisson<D>::~FftPoisson() {
+  const std::lock_guard<std::mutex> lock(planner());
+  for (Axis& a : axes_)
+    for (void* p : {a.forward[0], a.forward[1], a.backward[0], a.backward[1]})
+      if (p) fftw_destroy_plan(static_cast<fftw_plan>(p));
+}
+
+template <int D>
+void FftPoisson<D>::transform(Axis& a, bool forward) {
+  const std::ptrdiff_t blocks = (a.lines + block - 1) / block, tasks = a.outer * blocks;
+  const std::ptrdiff_t dist = &a == &axes_[0] ? a.n : 1, outer_step = a.stride * a.n;
+  const std::array<void*, 2>& plans = forward ? a.forward : a.backward;
+  double* w = w_.data();
+#pragma omp parallel for schedule(static) if (w_.size() >= parallel_min_cells)
+  for (std::ptrdiff_t t = 0; t < tasks; ++t) {
+    const std::ptrdiff_t o = t / blocks, b = t % blocks;
+    const bool whole = (b + 1) * block <= a.lines;
+    double* start = w + o * outer_step + b * block * dist;
+    fftw_execute_r2r(static_cast<fftw_plan>(plans[whole ? 0 : 1]), start, start);
+  }
+}
+
+template <int D>
+int FftPoisson<D>::solve(Field& p, const Field& b) {
+  const Grid<D>& g = g_;
+  if (p.size() != g.size || b.size() != g.size)
+    throw std::invalid_argument("FftPoisson::solve: p and b need " + std::to_string(g.size) + " samples each (the grid with its ghosts), got " +
+                                std::to_string(p.size()) + " and " + std::to_string(b.size()));
+  const int rows = g.rows(), n0 = g.n[0];
+  const bool parallel = g.cells() >= parallel_min_cells;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int r = 0; r < rows; ++r) std::copy_n(b.data() + g.row_start(r), n0, w_.data() + static_cast<std::ptrdiff_t>(r) * n0);
+  for (Axis& a : axes_) transform(a, true);
+  // Divide each mode by its eigenvalue (and the transforms' scale); the constant mode of a
+  // singular problem (eigenvalue 0: b's mean, which has no solution) to 0.
+  const double inv_norm = 1 / norm_;
+  const std::vector<double>& l0 = axes_[0].lambda;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int r = 0; r < rows; ++r) {
+    double rest = axes_[1].lambda[static_cast<std::size_t>(r % g.n[1])];
+    if constexpr (D == 3) rest += axes_[2].lambda[static_cast<std::size_t>(r / g.n[1])];
+    double* row = w_.data() + static_cast<std::ptrdiff_t>(r) * n0;
+    for (int i = 0; i < n0; ++i) {
+      const double lambda = l0[static_cast<std::size_t>(i)] + rest;
+      row[i] = lambda != 0 ? row[i] * inv_norm / lambda : 0.0;
+    }
+  }
+  for (Axis& a : axes_) transform(a, false);
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int r = 0; r < rows; ++r) std::copy_n(w_.data() + static_cast<std::ptrdiff_t>(r) * n0, n0, p.data() + g.row_start(r));
+  const double cells = static_cast<double>(g.cells());
+  double b_mean = 0;
+  if (singular_) {
+    const double p_mean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
+    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= p_mean; });
+    b_mean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return b[k]; }) / cells;
+  }
+  for (const Mirror& m : mirrors_) p[m.ghost] = m.sign * p[m.source];
+  // The residual of the answer, as the multigrid judges its own.
+  const double inv_h2 = 1 / (g.h * g.h);
+  const double residual = parallel_max(g, [&](const Cell<D>&, std::size_t k) {
+    double lap = -2.0 * D * p[k];
+    for (int d = 0; d < D; ++d) lap += p[k + static_cast<std::size_t>(g.stride[d])] + p[k - static_cast<std::size_t>(g.stride[d])];
+    return std::abs(b[k] - b_mean - lap * inv_h2);
+  });
+  const double scale = parallel_max(g, [&](const Cell<D>&, std::size_t k) { return std::abs(b[k] - b_mean); });
+  relative_ = scale > 0 ? residual / scale : 0;
+  return 1;
+}
+
+template class FftPoisson<2>;
+template class FftPoisson<3>;
+
+}  // namespace fish::ib

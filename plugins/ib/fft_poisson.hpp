@@ -1,0 +1,68 @@
+// The pressure Poisson equation L p = b of poisson.hpp (the same operator, ends and ghosts) with
+// constant coefficients, solved directly by fast transforms (FFTW, Frigo & Johnson, Proc. IEEE 93
+// (2005) 216): each axis's second difference is diagonal in a real trigonometric basis chosen by
+// its ends (Schumann & Sweet, J. Comput. Phys. 20 (1976) 171, for the cell-centred grid):
+//
+//   periodic                     real DFT (halfcomplex)  eigenvalue 2 cos(2 pi k / n) - 2
+//   zero gradient at both ends   DCT-II, back DCT-III    2 cos(pi k / n) - 2
+//   p = 0 on both end faces      DST-II, back DST-III    2 cos(pi (k + 1) / n) - 2
+//   zero gradient low, p = 0 high  DCT-IV (its own inverse)  2 cos(pi (k + 1/2) / n) - 2
+//   p = 0 low, zero gradient high  DST-IV                     the same
+//
+// so p = T^-1 [ h^2 T b / sum_d lambda_d ], T the transforms of every axis; with no fixed end the
+// all-constant mode (lambda = 0, b's mean) is set to 0, so p has zero mean, as the multigrid's.
+// One solve costs two transforms of the grid, O(N log N), whatever the right-hand side: no first
+// guess, no tolerance. It needs constant coefficients (the plain projection). Each line's
+// transform is planned once (FFTW_ESTIMATE, no measuring: the plan, hence the answer, does not
+// depend on timings) and the lines are shared among OpenMP threads in blocks of fixed size, so
+// the answer is the same bits for any number of threads.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "grid.hpp"
+#include "poisson.hpp"
+
+namespace fish::ib {
+
+template <int D>
+class FftPoisson {
+ public:
+  FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedEnds<D> fixed = {});
+  ~FftPoisson();
+  FftPoisson(const FftPoisson&) = delete;
+  FftPoisson& operator=(const FftPoisson&) = delete;
+
+  bool fixed() const { return !singular_; }
+  // p = the solution (interior; ghosts filled by the boundary rule), whatever p held. Returns 1
+  // (one direct solve). The residual b - L p is measured after (one pass), relative to max|b|
+  // (b less its mean where the problem is singular), for last_relative_residual.
+  int solve(Field& p, const Field& b);
+  double last_relative_residual() const { return relative_; }
+
+ private:
+  // One axis: the forward and backward plans of a block of lines (and of the last, shorter
+  // block), the lines' stride, and the eigenvalue of each wavenumber over h^2.
+  struct Axis {
+    int n = 0;
+    std::ptrdiff_t stride = 1;                     // between a line's samples (dense layout)
+    std::ptrdiff_t lines = 1;                      // lines side by side at stride 1 (the axes below)
+    std::ptrdiff_t outer = 1;                      // groups of them (the axes above)
+    std::array<void*, 2> forward{}, backward{};    // fftw_plan: [0] a whole block, [1] the rest
+    std::vector<double> lambda;
+  };
+  static constexpr std::ptrdiff_t block = 16;  // lines per transform call (fixed: thread-independent)
+  void transform(Axis& a, bool forward);
+
+  Grid<D> g_;
+  bool singular_ = true;
+  std::array<Axis, D> axes_;
+  std::vector<Mirror> mirrors_;
+  std::vector<double> w_;  // the dense interior (x fastest), transformed in place
+  double norm_ = 1;        // the product of the transforms' scale factors
+  double relative_ = 0;
+};
+
+}  // namespace fish::ib
