@@ -609,6 +609,11 @@ TEST(IbBackend, AGridTheMultigridCoarsensPoorlyIsWarnedOf) {
   EXPECT_EQ(odd.warnings(), (std::vector<std::string>{
                                 "backend 'ib': cells 90 x 90: the pressure multigrid coarsens only to 45 x 45 (it halves every axis while all "
                                 "are even and at least 4), and its serial solve there will take most of the run; cells that halve further, "
-                                "e.g. [96, 96], coarsen to 3 x 3 (man fishkit-ib)"}));
+                                "e.g. [96, 96], coarsen to 3 x 3; or, with projection: plain, pressure_solver: fft, which takes any "
+                                "counts (man fishkit-ib)"}));
   for (int n : {96, 100}) EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(n, 1.0 / n), ball(2, 0.1)).warnings().empty()) << n;
+  // The transforms take any counts: nothing to warn of.
+  auto fft = config(90, 1.0 / 90);
+  fft["pressure_solver"] = "fft";
+  EXPECT_TRUE(fish::backend::Instance(ib_plugin(), fft, ball(2, 0.1)).warnings().empty());
 }
