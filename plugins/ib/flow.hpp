@@ -1,9 +1,10 @@
 // Incompressible Navier-Stokes on the staggered grid: du/dt + div(u u) = -grad p + nu lap u,
 // div u = 0. Second order in space (energy-conserving central convection, the standard
 // Laplacian) and in time (Heun's predictor-corrector, each stage projected onto div u = 0 by the
-// multigrid Poisson solver), as WaterLily.jl's mom_step. The grid may translate along x at a
-// velocity U_f (a frame following a swimmer): the velocity stays the earth-frame one and the
-// convection becomes div(u u) - U_f du/dx (the ALE form for a uniform grid velocity).
+// multigrid Poisson solver, or the transform one for the plain projection), as WaterLily.jl's
+// mom_step. The grid may translate along x at a velocity U_f (a frame following a swimmer): the
+// velocity stays the earth-frame one and the convection becomes div(u u) - U_f du/dx (the ALE
+// form for a uniform grid velocity).
 //
 // Each end of each axis is periodic (both ends), a no-slip wall moving in its own plane, a slip
 // wall, a velocity inlet (any profile) or a convective outlet (du/dt + U_c du/dn = 0, U_c the mean
