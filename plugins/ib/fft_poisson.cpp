@@ -34,7 +34,8 @@ FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedE
     // Axis 0's lines are the rows (n apart); another axis's lines are the samples of the axes
     // below it (stride 1 apart, in groups of that many per coordinate of the axes above).
     a.stride = below;
-    const std::ptrdiff_t dist = d == 0 ? n : 1;
+    a.dist = d == 0 ? n : 1;
+    const std::ptrdiff_t dist = a.dist;
     a.lines = d == 0 ? cells / n : below;
     a.outer = d == 0 ? 1 : cells / (below * n);
     fftw_r2r_kind fwd, bwd;
@@ -81,7 +82,7 @@ FftPoisson<D>::~FftPoisson() {
 template <int D>
 void FftPoisson<D>::transform(Axis& a, bool forward) {
   const std::ptrdiff_t blocks = (a.lines + block - 1) / block, tasks = a.outer * blocks;
-  const std::ptrdiff_t dist = &a == &axes_[0] ? a.n : 1, outer_step = a.stride * a.n;
+  const std::ptrdiff_t dist = a.dist, outer_step = a.stride * a.n;
   const std::array<void*, 2>& plans = forward ? a.forward : a.backward;
   double* w = w_.data();
 #pragma omp parallel for schedule(static) if (w_.size() >= parallel_min_cells)

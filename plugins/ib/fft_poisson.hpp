@@ -48,8 +48,9 @@ class FftPoisson {
   struct Axis {
     int n = 0;
     std::ptrdiff_t stride = 1;                     // between a line's samples (dense layout)
-    std::ptrdiff_t lines = 1;                      // lines side by side at stride 1 (the axes below)
-    std::ptrdiff_t outer = 1;                      // groups of them (the axes above)
+    std::ptrdiff_t dist = 1;                       // between neighbouring lines of a block
+    std::ptrdiff_t lines = 1;                      // lines per group (axis 0: the rows; else the axes below)
+    std::ptrdiff_t outer = 1;                      // groups (the axes above; axis 0: one)
     std::array<void*, 2> forward{}, backward{};    // fftw_plan: [0] a whole block, [1] the rest
     std::vector<double> lambda;
   };
