@@ -38,9 +38,9 @@ void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r,
 }  // namespace
 
 template <int D>
-Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance)
+Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance, PressureSolver solver)
     : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), div_(g),
-      phi_predictor_(g), phi_(g), p_before_(g), periodic_(periodic_axes<D>(boundaries)), fixed_ends_(pressure_ends<D>(boundaries)), poisson_(g, periodic_, fixed_ends_) {
+      phi_predictor_(g), phi_(g), p_before_(g), periodic_(periodic_axes<D>(boundaries)), fixed_ends_(pressure_ends<D>(boundaries)) {
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
@@ -71,6 +71,8 @@ Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> bou
       }
     }
   }
+  if (solver == PressureSolver::fft) fft_ = std::make_unique<FftPoisson<D>>(g, periodic_, fixed_ends_);
+  else poisson_ = std::make_unique<Multigrid<D>>(g, periodic_, fixed_ends_);
 }
 
 // The ghosts (and the boundary faces) of every component, axis by axis (corners take the later
@@ -196,7 +198,7 @@ void Flow<D>::advance_outlets(double dt) {
   held_faces_ = held_faces;
   // With an ambient-pressure end the pressure problem is not singular and the flow through that
   // end makes up the net flux: nothing to correct.
-  if (free_faces + held_faces == 0 || poisson_.fixed()) return;
+  if (free_faces + held_faces == 0 || (fft_ ? fft_->fixed() : poisson_->fixed())) return;
   const bool all_held = free_faces == 0;
   const double shift = net / static_cast<double>(all_held ? held_faces : free_faces);
   for (int a = 0; a < D; ++a)
@@ -334,15 +336,15 @@ void Flow<D>::solve_projection(Staggered<D>& u, Scalar<D>& potential, double phi
   if (fft_) {
     cycles_ += fft_->solve(potential.v, div_.v);
   } else {
-    cycles_ += poisson_.solve(potential.v, div_.v, tolerance_, max_cycles);
+    cycles_ += poisson_->solve(potential.v, div_.v, tolerance_, max_cycles);
   }
   for_ambient_ends([&](int a, int side, std::vector<double>& phi_b) {
     const std::ptrdiff_t ghost = (side == 0 ? -1 : g.n[a]) * g.stride[a];  // the cell past the end
     for (std::size_t i = 0; i < slab_[a].size(); ++i)
       if (slab_interior_[a][i]) potential.v[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(slab_[a][i]) + ghost)] += 2 * phi_b[i];
   });
-  const double relative = fft_ ? fft_->last_relative_residual() : poisson_.last_relative_residual();
-  unconverged_ += (fft_ ? !(relative <= tolerance_) : !poisson_.last_converged()) ? 1 : 0;
+  const double relative = fft_ ? fft_->last_relative_residual() : poisson_->last_relative_residual();
+  unconverged_ += (fft_ ? !(relative <= tolerance_) : !poisson_->last_converged()) ? 1 : 0;
   worst_residual_ = std::max(worst_residual_, relative);
   for (int d = 0; d < D; ++d) {
     double* ud = u.u[d].data();

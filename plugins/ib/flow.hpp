@@ -46,11 +46,19 @@ struct Boundary {
   static Boundary of(Side lo, Side hi) { return {{lo, {}, {}}, {hi, {}, {}}}; }
 };
 
+// What solves the projections' Poisson equation: the geometric multigrid (poisson.hpp; any
+// coefficients, iterative to pressure_tolerance) or fast transforms (fft_poisson.hpp: direct, to
+// round-off, any cell counts, constant coefficients only: the plain projection). Only the one
+// chosen is built.
+enum class PressureSolver { multigrid, fft };
+
 template <int D>
 class Flow {
  public:
-  // pressure_tolerance: each projection's multigrid stops at residual <= this x max|div u*|.
-  Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries = {}, double pressure_tolerance = 1e-10);
+  // pressure_tolerance: each projection's multigrid stops at residual <= this x max|div u*| (with
+  // fft: the bound its residual is judged by, for the unconverged count).
+  Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries = {}, double pressure_tolerance = 1e-10,
+       PressureSolver solver = PressureSolver::multigrid);
 
   const Grid<D>& grid() const { return grid_; }
   const std::array<Boundary<D>, D>& boundaries() const { return boundaries_; }
@@ -91,16 +99,11 @@ class Flow {
   // u -= (1 - chi) grad phi (Weymouth & Yue 2011's BDIM projection; WaterLily's L = mu_0), so it
   // leaves the bodies' velocity where chi = 1. nullptr: the plain projection.
   // Call after the bodies move: the multigrid's coefficients are computed here, once per step.
+  // With PressureSolver::fft, set_solid(chi) throws std::logic_error (constant coefficients only).
   void set_solid(const std::array<Field, D>* chi) {
     if (chi && fft_) throw std::logic_error("Flow::set_solid: the fft pressure solver needs constant coefficients (the plain projection)");
     solid_ = chi;
-    poisson_.set_solid(chi);
-  }
-  // The projections solved by fast transforms (fft_poisson.hpp: direct, to round-off) instead
-  // of the multigrid: for the plain projection only (set_solid(chi) then throws).
-  void use_fft_pressure() {
-    if (solid_) throw std::logic_error("Flow::use_fft_pressure: the fft pressure solver needs constant coefficients (the plain projection)");
-    fft_ = std::make_unique<FftPoisson<D>>(grid_, periodic_, fixed_ends_);
+    if (poisson_) poisson_->set_solid(chi);
   }
   bool fft_pressure() const { return fft_ != nullptr; }
   // The largest step with CFL number cfl for convection (h / max|u - U_f|) and for diffusion
@@ -195,8 +198,8 @@ class Flow {
   std::array<std::array<std::vector<double>, 2>, D> outlets_before_;
   std::array<bool, D> periodic_;
   FixedEnds<D> fixed_ends_;
-  Multigrid<D> poisson_;
-  std::unique_ptr<FftPoisson<D>> fft_;  // use_fft_pressure: solves instead of poisson_
+  std::unique_ptr<Multigrid<D>> poisson_;  // the one of these two the constructor chose; the other null
+  std::unique_ptr<FftPoisson<D>> fft_;
   const std::array<Field, D>* solid_ = nullptr;
 };
 

@@ -32,11 +32,13 @@ using namespace fish::ib;
 namespace {
 
 // The memory a grid needs, at least, per sample (a cell with the ghosts counted): the largest
-// resident size of 3 steps on two grids each, less the smaller grid's, per added sample: 264
-// bytes in 2D (the DFG channel, 704 x 128 and 1408 x 256) and 272 in 3D (the sphere, 72 x 56 x
-// 56 and 144 x 112 x 112), measured 2026-12-18. 250 is a floor under both, so a grid that fits
-// is never refused.
-constexpr double bytes_per_cell = 250;
+// resident size of a short run on two grids, less the smaller grid's, per added sample (the DFG
+// channel 704 x 128 and 1408 x 256 in 2D, the sphere 72 x 56 x 56 and 144 x 112 x 112 in 3D;
+// measured 2026-12-23, bytes 2D / 3D): the weighted projection 273 / 278 (its coefficients and
+// solid fractions), the plain one with the multigrid 177 / 214, with fft 154 / 190 (no multigrid
+// levels; one dense copy of the cells). Each floor is under both of its figures, so a grid that
+// fits is never refused.
+double bytes_per_cell(bool weighted, bool fft) { return weighted ? 250 : fft ? 150 : 170; }
 
 // The memory this process may use: the machine's, or its control group's limit if lower.
 double usable_memory() {
@@ -236,22 +238,29 @@ class Instance final : public Solver {
       if ((bounds[d].low.type == Side::periodic) != (bounds[d].high.type == Side::periodic))
         throw std::invalid_argument(std::string("boundaries.") + axes[d] + ": periodic at one end only (both ends or neither)");
     }
+    const std::string projection = c.value("projection", std::string("plain"));
+    if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
+    weighted_ = projection == "weighted";
+    const std::string solver = c.value("pressure_solver", std::string("multigrid"));
+    if (solver != "multigrid" && solver != "fft") throw std::invalid_argument("pressure_solver: multigrid or fft, not " + solver);
+    const bool fft = solver == "fft";
+    if (fft && weighted_)
+      throw std::invalid_argument("pressure_solver: fft solves the plain projection's equation (constant coefficients); projection: weighted needs pressure_solver: multigrid");
     // A grid that cannot fit is refused before it is allocated (the kernel would otherwise let
     // the allocations through and stop the run once it touched more memory than there is).
     double samples = 1;
     for (int d = 0; d < D; ++d) samples *= n[d] + 2.0 * Grid<D>::ghosts;
-    if (const double need = samples * bytes_per_cell, have = usable_memory(); need > have) {
+    if (const double per = bytes_per_cell(weighted_, fft), need = samples * per, have = usable_memory(); need > have) {
       std::string counts;
       for (int d = 0; d < D; ++d) counts += (d ? " x " : "") + std::to_string(n[d]);
       throw std::invalid_argument("cells: " + counts + " cells need at least " + gib(need) + " of memory (about " +
-                                  std::to_string(static_cast<int>(bytes_per_cell)) + " bytes a cell), more than the " + gib(have) +
+                                  std::to_string(static_cast<int>(per)) + " bytes a cell), more than the " + gib(have) +
                                   " this machine allows; use fewer or larger cells");
     }
-    const std::string solver = c.value("pressure_solver", std::string("multigrid"));
-    if (solver != "multigrid" && solver != "fft") throw std::invalid_argument("pressure_solver: multigrid or fft, not " + solver);
-    if (solver == "multigrid") warnings_ += coarsening_warning<D>(n);
+    if (!fft) warnings_ += coarsening_warning<D>(n);
     const Grid<D> g(n, h, origin);
-    flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-6));
+    flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-6),
+                                      fft ? PressureSolver::fft : PressureSolver::multigrid);
     for (int d = 0; d < D; ++d) std::fill(flow_->velocity().u[d].begin(), flow_->velocity().u[d].end(), current[static_cast<std::size_t>(d)]);
     std::vector<Shape> shapes;
     for (int k = 0; k < model->body_count; ++k) {
@@ -278,14 +287,6 @@ class Instance final : public Solver {
     for (std::size_t k = 0; k < shapes.size(); ++k)
       if (deforming_[k]) warnings_ += deforming_surface_warnings(names_[k], shapes[k], h, c.value("smoothing", 1.0) * h);
     bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0), c.value("bdim_order", 0), c.value("smoothing", 1.0), c.value("thicken", true));
-    const std::string projection = c.value("projection", std::string("plain"));
-    if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
-    weighted_ = projection == "weighted";
-    if (solver == "fft") {
-      if (weighted_)
-        throw std::invalid_argument("pressure_solver: fft solves the plain projection's equation (constant coefficients); projection: weighted needs pressure_solver: multigrid");
-      flow_->use_fft_pressure();
-    }
     previous_.resize(bodies_->size());
   }
 

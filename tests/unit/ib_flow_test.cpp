@@ -33,8 +33,7 @@ double error_after(int n, double nu, double end, bool fft = false) {
   Cell<D> cells;
   cells[0] = cells[1] = n;
   if constexpr (D == 3) cells[2] = 4;
-  Flow<D> f(Grid<D>(cells, 2 * M_PI / n), nu);
-  if (fft) f.use_fft_pressure();
+  Flow<D> f(Grid<D>(cells, 2 * M_PI / n), nu, {}, 1e-10, fft ? PressureSolver::fft : PressureSolver::multigrid);
   taylor_green(f, nu, 0);
   const int steps = static_cast<int>(std::ceil(end / (0.2 * f.grid().h)));
   const double dt = end / steps;
@@ -71,8 +70,7 @@ TEST(Flow, TaylorGreenSecondOrderWithTheFftPressureSolver) {
 }
 
 TEST(Flow, TheFftPressureSolverRefusesABodysVariableCoefficients) {
-  Flow<2> f(Grid<2>({16, 16}, 1.0 / 16), 0.01);
-  f.use_fft_pressure();
+  Flow<2> f(Grid<2>({16, 16}, 1.0 / 16), 0.01, {}, 1e-10, PressureSolver::fft);
   const std::array<Field, 2> chi{Field(f.grid().size, 0.0), Field(f.grid().size, 0.0)};
   EXPECT_THROW(f.set_solid(&chi), std::logic_error);
   f.set_solid(nullptr);  // the plain projection stays allowed
@@ -265,8 +263,7 @@ TEST(FlowBoundaries, AnOutletLetsNothingInAtTheLowEndOfAnyAxis) {
 // at 2 rad/s (its faces' velocity set before each projection), 40 steps of 0.01 from rest.
 std::unique_ptr<Flow<2>> stirred_near_the_end(Side right, bool fft = false) {
   std::array<Boundary<2>, 2> b{Boundary<2>::of(Side::wall, right), Boundary<2>::wall()};
-  auto f = std::make_unique<Flow<2>>(Grid<2>({32, 32}, 1.0 / 32), 0.01, b);
-  if (fft) f->use_fft_pressure();
+  auto f = std::make_unique<Flow<2>>(Grid<2>({32, 32}, 1.0 / 32), 0.01, b, 1e-10, fft ? PressureSolver::fft : PressureSolver::multigrid);
   const Grid<2>& g = f->grid();
   const auto stir = [&](Staggered<2>& u, double) {
     for (int d = 0; d < 2; ++d)

@@ -305,15 +305,23 @@ TEST(IbBackend, ABadGridIsRefusedWithItsReason) {
                fish::backend::BackendError);
 }
 
-// A grid too large for the machine is refused before it is allocated, with the memory it needs:
-// 10^5 x 10^5 cells at 250 bytes a cell (at least) are 2.3 TiB (not std::bad_alloc, nor a run the
-// kernel stops once its pages are touched).
+// A grid too large for the machine is refused before it is allocated, with the memory it needs
+// (not std::bad_alloc, nor a run the kernel stops once its pages are touched): 10^5 x 10^5 cells
+// at the floor of bytes a cell each solver and projection need (ib.cpp: 170 plain with the
+// multigrid, 150 with fft, which builds no multigrid, 250 weighted).
 TEST(IbBackend, AGridTooLargeForTheMachineIsRefused) {
-  try {
-    fish::backend::Instance ib(ib_plugin(), {{"cells", {100000, 100000}}, {"cell_size", 1e-3}}, ball(2, 0.2));
-    FAIL() << "accepted 1e10 cells";
-  } catch (const fish::backend::BackendError& e) {
-    EXPECT_NE(std::string(e.what()).find("cells: 100000 x 100000 cells need at least 2.3 TiB of memory"), std::string::npos) << e.what();
+  for (const auto& [config, need] : std::vector<std::pair<nlohmann::json, std::string>>{
+           {nlohmann::json::object(), "1.5 TiB of memory (about 170 bytes a cell)"},
+           {{{"pressure_solver", "fft"}}, "1.4 TiB of memory (about 150 bytes a cell)"},
+           {{{"projection", "weighted"}}, "2.3 TiB of memory (about 250 bytes a cell)"}}) {
+    nlohmann::json c = {{"cells", {100000, 100000}}, {"cell_size", 1e-3}};
+    c.update(config);
+    try {
+      fish::backend::Instance ib(ib_plugin(), c, ball(2, 0.2));
+      FAIL() << "accepted 1e10 cells with " << config.dump();
+    } catch (const fish::backend::BackendError& e) {
+      EXPECT_NE(std::string(e.what()).find("cells: 100000 x 100000 cells need at least " + need), std::string::npos) << e.what();
+    }
   }
 }
 
