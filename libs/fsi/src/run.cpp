@@ -25,15 +25,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// What a run writes into its folder (checkpoint.cpp names checkpoint/).
+const char* const run_outputs[] = {"case.resolved.yaml", "meta.json", "series.csv", "checkpoint", "fields", "fields.pvd", "surfaces", "surfaces.pvd"};
+
 void prepare_folder(const fs::path& dir, bool force) {
   if (fs::exists(dir) && !fs::is_directory(dir)) throw FolderError("'" + dir.string() + "' exists and is not a folder");
+  if (!fs::exists(dir)) {
+    fs::create_directories(dir);
+    return;
+  }
   // fishmesh writes mesh/ first (the pipeline shares the folder); anything else is an earlier run.
-  if (fs::exists(dir) && !force)
+  if (!force)
     for (const auto& entry : fs::directory_iterator(dir))
       if (entry.path().filename() != "mesh")
         throw FolderError("the run folder '" + dir.string() + "' already holds " + entry.path().filename().string() +
                           " (use --force to write into it)");
-  fs::create_directories(dir);
+  // With force, an earlier run's outputs go first: its frame files would otherwise count as this
+  // run's first frame (the new files of a frame are those the folder did not hold) and its
+  // checkpoints would be what --resume takes up. Everything else (mesh/, post/) stays.
+  for (const char* name : run_outputs) fs::remove_all(dir / name);
+  std::vector<fs::path> torn;  // an atomic write's leftovers (*.tmp)
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == ".tmp") torn.push_back(entry.path());
+  for (const fs::path& p : torn) fs::remove(p);
 }
 
 // Added-mass stabilisation: M_a (the backend's estimate, body frame) sits in the multibody
