@@ -169,6 +169,9 @@ TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   EXPECT_NEAR(r.speed, 0.25, 1e-12);
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("less than one period"), std::string::npos);
+  // The table names no cycle it did not average.
+  const std::string table = markdown({r});
+  EXPECT_NE(table.find("| cycles averaged | none: the whole run |"), std::string::npos) << table;
   SummarySetup none = two_bodies();
   none.period = 0;
   EXPECT_NE(summarise(none, s).warnings[0].find("no period"), std::string::npos);

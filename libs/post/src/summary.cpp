@@ -332,7 +332,7 @@ std::vector<Row> rows_of(const std::vector<Summary>& runs) {
     return s.cycles_to_quasi_steady ? std::to_string(*s.cycles_to_quasi_steady) : std::string("not reached");
   });
   add("cycles averaged", [](const Summary& s) {
-    return std::to_string(s.window_first + 1) + "-" + std::to_string(s.window_last + 1);
+    return s.partial ? std::string("none: the whole run") : std::to_string(s.window_first + 1) + "-" + std::to_string(s.window_last + 1);
   });
   add("mean speed U (m/s)", [](const Summary& s) { return number(s.speed); });
   add("mean speed U (BL/s)", [](const Summary& s) { return number(s.speed / s.setup.length, "%.4g"); });
