@@ -25,12 +25,14 @@ FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedE
   const std::ptrdiff_t cells = static_cast<std::ptrdiff_t>(g.cells());
   std::ptrdiff_t below = 1;  // the samples of the axes below (the dense layout's stride)
   const std::lock_guard<std::mutex> lock(planner());
+  tridiagonal_ = !periodic[D - 1];
   for (int d = 0; d < D; ++d) {
     if (periodic[d] && (fixed[d][0] || fixed[d][1])) throw std::invalid_argument("FftPoisson: a periodic axis has no fixed end");
     singular_ = singular_ && !fixed[d][0] && !fixed[d][1];
     Axis& a = axes_[static_cast<std::size_t>(d)];
     const int n = g.n[d];
     a.n = n;
+    if (d == D - 1 && tridiagonal_) break;  // swept, not transformed: factored below
     // Axis 0's lines are the rows (n apart); another axis's lines are the samples of the axes
     // below it (stride 1 apart, in groups of that many per coordinate of the axes above).
     a.stride = below;
@@ -69,6 +71,62 @@ FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedE
         throw std::runtime_error("FftPoisson: FFTW could not plan a transform of " + std::to_string(n) + " samples");
     below *= n;
   }
+  if (!tridiagonal_) return;
+  // The last axis: for each mode m of the others (eigenvalue lambda_m, over h^2) the system
+  // p_(j-1) + (delta_j + h^2 lambda_m) p_j + p_(j+1) = h^2 b_j, delta_j = -2 but at an end, where the
+  // ghost adds +1 (zero gradient: ghost = p) or -1 (p = 0 on the end face: ghost = -p). Thomas's
+  // pivots beta'_0 = beta_0, beta'_j = beta_j - 1 / beta'_(j-1) (diagonally dominant but for the
+  // singular problem's constant mode: kept as 1 / beta'_j). That mode (lambda_m = 0 with zero
+  // gradient at both ends) is singular: its last sample is pinned to 0 (1 / beta' = 0 there) and
+  // the rest solved from the others, which b less its mean makes consistent.
+  const int n = g.n[D - 1];
+  const std::ptrdiff_t plane = cells / n;
+  pivot_.assign(g.cells(), 0.0);
+  const double h2 = g.h * g.h;
+  for (std::ptrdiff_t m = 0; m < plane; ++m) {
+    double lambda = axes_[0].lambda[static_cast<std::size_t>(m % g.n[0])];
+    if constexpr (D == 3) lambda += axes_[1].lambda[static_cast<std::size_t>(m / g.n[0])];
+    const bool pinned = singular_ && lambda == 0;
+    double previous = 0;
+    for (int j = 0; j < n; ++j) {
+      if (pinned && j == n - 1) break;  // 1 / beta' stays 0
+      double beta = -2 + h2 * lambda;
+      if (j == 0) beta += fixed[D - 1][0] ? -1 : 1;
+      if (j == n - 1) beta += fixed[D - 1][1] ? -1 : 1;
+      if (j > 0) beta -= previous;
+      previous = 1 / beta;
+      pivot_[static_cast<std::size_t>(j * plane + m)] = previous;
+    }
+  }
+}
+
+template <int D>
+void FftPoisson<D>::sweep() {
+  const int n = g_.n[D - 1];
+  const std::ptrdiff_t plane = static_cast<std::ptrdiff_t>(g_.cells()) / n;
+  constexpr std::ptrdiff_t chunk = 512;  // modes a task sweeps (each mode's arithmetic is its own)
+  const std::ptrdiff_t tasks = (plane + chunk - 1) / chunk;
+  double* w = w_.data();
+  const double* r = pivot_.data();
+#pragma omp parallel for schedule(static) if (w_.size() >= parallel_min_cells)
+  for (std::ptrdiff_t t = 0; t < tasks; ++t) {
+    const std::ptrdiff_t lo = t * chunk, hi = std::min(plane, lo + chunk);
+    for (int j = 1; j < n; ++j) {  // down: y_j = g_j - y_(j-1) / beta'_(j-1)
+      double* y = w + j * plane;
+      const double *above = y - plane, *ra = r + (j - 1) * plane;
+      for (std::ptrdiff_t m = lo; m < hi; ++m) y[m] -= above[m] * ra[m];
+    }
+    {
+      double* x = w + (n - 1) * plane;
+      const double* rx = r + (n - 1) * plane;
+      for (std::ptrdiff_t m = lo; m < hi; ++m) x[m] *= rx[m];
+    }
+    for (int j = n - 2; j >= 0; --j) {  // up: x_j = (y_j - x_(j+1)) / beta'_j
+      double* x = w + j * plane;
+      const double *below = x + plane, *rx = r + j * plane;
+      for (std::ptrdiff_t m = lo; m < hi; ++m) x[m] = (x[m] - below[m]) * rx[m];
+    }
+  }
 }
 
 template <int D>
@@ -104,22 +162,41 @@ int FftPoisson<D>::solve(Field& p, const Field& b) {
   const bool parallel = g.cells() >= parallel_min_cells;
 #pragma omp parallel for schedule(static) if (parallel)
   for (int r = 0; r < rows; ++r) std::copy_n(b.data() + g.row_start(r), n0, w_.data() + static_cast<std::ptrdiff_t>(r) * n0);
-  for (Axis& a : axes_) transform(a, true);
-  // Divide each mode by its eigenvalue (and the transforms' scale); the constant mode of a
-  // singular problem (eigenvalue 0: b's mean, which has no solution) to 0.
+  const int transformed = tridiagonal_ ? D - 1 : D;
+  for (int d = 0; d < transformed; ++d) transform(axes_[static_cast<std::size_t>(d)], true);
   const double inv_norm = 1 / norm_;
-  const std::vector<double>& l0 = axes_[0].lambda;
+  if (tridiagonal_) {
+    // Each mode's system along the last axis, its right-hand side h^2 b (the transforms' scale
+    // taken out); the singular mode's made consistent (its mean over the axis, b's, left out).
+    const double scale = g.h * g.h * inv_norm;
+    const int n = g.n[D - 1];
+    const std::ptrdiff_t plane = static_cast<std::ptrdiff_t>(g.cells()) / n;
+    double singular_mean = 0;
+    if (singular_) {
+      for (int j = 0; j < n; ++j) singular_mean += w_[static_cast<std::size_t>(j * plane)];
+      singular_mean /= n;
+    }
 #pragma omp parallel for schedule(static) if (parallel)
-  for (int r = 0; r < rows; ++r) {
-    double rest = axes_[1].lambda[static_cast<std::size_t>(r % g.n[1])];
-    if constexpr (D == 3) rest += axes_[2].lambda[static_cast<std::size_t>(r / g.n[1])];
-    double* row = w_.data() + static_cast<std::ptrdiff_t>(r) * n0;
-    for (int i = 0; i < n0; ++i) {
-      const double lambda = l0[static_cast<std::size_t>(i)] + rest;
-      row[i] = lambda != 0 ? row[i] * inv_norm / lambda : 0.0;
+    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(w_.size()); ++k) w_[static_cast<std::size_t>(k)] *= scale;
+    if (singular_)
+      for (int j = 0; j < n; ++j) w_[static_cast<std::size_t>(j * plane)] -= singular_mean * scale;
+    sweep();
+  } else {
+    // Divide each mode by its eigenvalue (and the transforms' scale); the constant mode of a
+    // singular problem (eigenvalue 0: b's mean, which has no solution) to 0.
+    const std::vector<double>& l0 = axes_[0].lambda;
+#pragma omp parallel for schedule(static) if (parallel)
+    for (int r = 0; r < rows; ++r) {
+      double rest = axes_[1].lambda[static_cast<std::size_t>(r % g.n[1])];
+      if constexpr (D == 3) rest += axes_[2].lambda[static_cast<std::size_t>(r / g.n[1])];
+      double* row = w_.data() + static_cast<std::ptrdiff_t>(r) * n0;
+      for (int i = 0; i < n0; ++i) {
+        const double lambda = l0[static_cast<std::size_t>(i)] + rest;
+        row[i] = lambda != 0 ? row[i] * inv_norm / lambda : 0.0;
+      }
     }
   }
-  for (Axis& a : axes_) transform(a, false);
+  for (int d = 0; d < transformed; ++d) transform(axes_[static_cast<std::size_t>(d)], false);
 #pragma omp parallel for schedule(static) if (parallel)
   for (int r = 0; r < rows; ++r) std::copy_n(w_.data() + static_cast<std::ptrdiff_t>(r) * n0, n0, p.data() + g.row_start(r));
   const double cells = static_cast<double>(g.cells());

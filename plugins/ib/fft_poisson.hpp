@@ -11,8 +11,11 @@
 //
 // so p = T^-1 [ h^2 T b / sum_d lambda_d ], T the transforms of every axis; with no fixed end the
 // all-constant mode (lambda = 0, b's mean) is set to 0, so p has zero mean, as the multigrid's.
-// One solve costs two transforms of the grid, O(N log N), whatever the right-hand side: no first
-// guess, no tolerance. It needs constant coefficients (the plain projection). Each line's
+// The last axis, unless periodic, is not transformed: each mode of the others is a tridiagonal
+// system along it (Hockney, J. ACM 12 (1965) 95: Fourier analysis across, the tridiagonal solve
+// along; here by Thomas's algorithm), factored once at create, so a solve transforms D - 1 axes
+// and sweeps the last one down and up. One solve costs O(N log N) whatever the right-hand side: no first guess, no
+// tolerance. It needs constant coefficients (the plain projection). Each line's
 // transform is planned once (FFTW_ESTIMATE, no measuring: the plan, hence the answer, does not
 // depend on timings) and the lines are shared among OpenMP threads in blocks of fixed size, so
 // the answer is the same bits for any number of threads.
@@ -57,9 +60,15 @@ class FftPoisson {
   static constexpr std::ptrdiff_t block = 16;  // lines per transform call (fixed: thread-independent)
   void transform(Axis& a, bool forward);
 
+  // The last axis's tridiagonal systems, one per mode of the transformed axes (a plane of the
+  // dense layout): solved in place in w_ from the factors in pivot_ (per sample, 1 / the pivot).
+  void sweep();
+
   Grid<D> g_;
   bool singular_ = true;
+  bool tridiagonal_ = false;  // the last axis is swept, not transformed (it is not periodic)
   std::array<Axis, D> axes_;
+  std::vector<double> pivot_;
   std::vector<Mirror> mirrors_;
   std::vector<double> w_;  // the dense interior (x fastest), transformed in place
   double norm_ = 1;        // the product of the transforms' scale factors

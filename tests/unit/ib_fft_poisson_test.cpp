@@ -89,7 +89,7 @@ TEST(FftPoisson, InvertsTheOperatorIn3D) {
   const Grid<3> g({20, 15, 14}, 0.05);
   for (const Ends& x : {every_kind[0], every_kind[3]})
     for (const Ends& y : {every_kind[1], every_kind[4]})
-      for (const Ends& z : {every_kind[0], every_kind[2]}) {
+      for (const Ends& z : {every_kind[0], every_kind[1], every_kind[2]}) {
         const std::array<bool, 3> periodic{x.periodic, y.periodic, z.periodic};
         const FixedEnds<3> fixed{{{x.low, x.high}, {y.low, y.high}, {z.low, z.high}}};
         const Problem<3> pr = rough<3>(g, periodic, fixed);
@@ -104,19 +104,23 @@ TEST(FftPoisson, InvertsTheOperatorIn3D) {
 
 // A right-hand side with a mean (no solution where the problem is singular): the mean is left
 // out, as the multigrid leaves it out, and the answer has zero mean.
+// Both ways of solving: y periodic (transformed: the constant mode set to 0) and y with zero
+// gradient at both ends (swept: the constant mode's system pinned and made consistent).
 TEST(FftPoisson, LeavesOutTheMeanOfASingularProblem) {
   const Grid<2> g({32, 24}, 1.0 / 32);
-  Problem<2> pr = rough<2>(g, {false, true}, {});
-  Field b = pr.b;
-  for_each_cell(g, [&](const Cell<2>&, std::size_t k) { b[k] += 3.0; });
-  FftPoisson<2> fft(g, {false, true});
-  Field p(g.size, 0.0);
-  fft.solve(p, b);
-  EXPECT_LT(max_difference<2>(g, p, pr.q), 1e-11 * pr.max_q);
-  double mean = 0;
-  for_each_cell(g, [&](const Cell<2>&, std::size_t k) { mean += p[k]; });
-  EXPECT_LT(std::abs(mean) / static_cast<double>(g.cells()), 1e-15);
-  EXPECT_LT(fft.last_relative_residual(), 1e-12);  // judged against b less its mean
+  for (const bool y_periodic : {true, false}) {
+    Problem<2> pr = rough<2>(g, {false, y_periodic}, {});
+    Field b = pr.b;
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) { b[k] += 3.0; });
+    FftPoisson<2> fft(g, {false, y_periodic});
+    Field p(g.size, 0.0);
+    fft.solve(p, b);
+    EXPECT_LT(max_difference<2>(g, p, pr.q), 1e-11 * pr.max_q) << y_periodic;
+    double mean = 0;
+    for_each_cell(g, [&](const Cell<2>&, std::size_t k) { mean += p[k]; });
+    EXPECT_LT(std::abs(mean) / static_cast<double>(g.cells()), 1e-15) << y_periodic;
+    EXPECT_LT(fft.last_relative_residual(), 1e-12) << y_periodic;  // judged against b less its mean
+  }
 }
 
 // Where both apply (a grid that halves) the multigrid solved to 1e-12 of max|b| and the
@@ -149,13 +153,20 @@ Field solved_on(int threads, const Grid<D>& g, std::array<bool, D> periodic, Fix
 }
 
 // Grids large enough for the parallel loops (at least parallel_min_cells), line counts not a
-// multiple of the block of 16: the same bits on 1, 2 and 3 threads.
+// multiple of the block of 16 nor mode counts of the sweep's 512: the same bits on 1, 2 and 3
+// threads, with the last axis transformed (periodic) and swept.
 TEST(FftPoisson, TheSameAnswerOnAnyThreadCount) {
   const Grid<2> g({250, 131}, 0.01);
   const FixedEnds<2> fixed{{{true, false}, {false, false}}};
-  const Field one = solved_on<2>(1, g, {false, true}, fixed);
-  EXPECT_EQ(one, solved_on<2>(2, g, {false, true}, fixed));
-  EXPECT_EQ(one, solved_on<2>(3, g, {false, true}, fixed));
+  for (const bool y_periodic : {true, false}) {
+    const Field one = solved_on<2>(1, g, {false, y_periodic}, fixed);
+    EXPECT_EQ(one, solved_on<2>(2, g, {false, y_periodic}, fixed)) << y_periodic;
+    EXPECT_EQ(one, solved_on<2>(3, g, {false, y_periodic}, fixed)) << y_periodic;
+  }
+  const Grid<2> wide({1100, 40}, 0.01);  // three sweep tasks, the last one short
+  const Field one_wide = solved_on<2>(1, wide, {false, false}, fixed);
+  EXPECT_EQ(one_wide, solved_on<2>(2, wide, {false, false}, fixed));
+  EXPECT_EQ(one_wide, solved_on<2>(3, wide, {false, false}, fixed));
   const Grid<3> g3({34, 30, 26}, 0.01);
   const Field one3 = solved_on<3>(1, g3, {true, false, false}, {});
   EXPECT_EQ(one3, solved_on<3>(2, g3, {true, false, false}, {}));
