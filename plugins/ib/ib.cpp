@@ -35,9 +35,9 @@ namespace {
 // resident size of a short run on two grids, less the smaller grid's, per added sample (the DFG
 // channel 704 x 128 and 1408 x 256 in 2D, the sphere 72 x 56 x 56 and 144 x 112 x 112 in 3D;
 // measured 2026-12-23, bytes 2D / 3D): the weighted projection 273 / 278 (its coefficients and
-// solid fractions), the plain one with the multigrid 177 / 214, with fft 154 / 190 (no multigrid
-// levels; one dense copy of the cells). Each floor is under both of its figures, so a grid that
-// fits is never refused.
+// solid fractions), the plain one with the multigrid 177 / 214, with fft 162 / 197 (no multigrid
+// levels; a dense copy of the cells and the last axis's factors). Each floor is under both of
+// its figures, so a grid that fits is never refused.
 double bytes_per_cell(bool weighted, bool fft) { return weighted ? 250 : fft ? 150 : 170; }
 
 // The memory this process may use: the machine's, or its control group's limit if lower.
