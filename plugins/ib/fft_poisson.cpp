@@ -101,7 +101,7 @@ FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedE
 }
 
 template <int D>
-void FftPoisson<D>::sweep() {
+void FftPoisson<D>::sweep(double scale) {
   const int n = g_.n[D - 1];
   const std::ptrdiff_t plane = static_cast<std::ptrdiff_t>(g_.cells()) / n;
   constexpr std::ptrdiff_t chunk = 512;  // modes a task sweeps (each mode's arithmetic is its own)
@@ -111,10 +111,11 @@ void FftPoisson<D>::sweep() {
 #pragma omp parallel for schedule(static) if (w_.size() >= parallel_min_cells)
   for (std::ptrdiff_t t = 0; t < tasks; ++t) {
     const std::ptrdiff_t lo = t * chunk, hi = std::min(plane, lo + chunk);
-    for (int j = 1; j < n; ++j) {  // down: y_j = g_j - y_(j-1) / beta'_(j-1)
+    for (std::ptrdiff_t m = lo; m < hi; ++m) w[m] *= scale;
+    for (int j = 1; j < n; ++j) {  // down: y_j = scale g_j - y_(j-1) / beta'_(j-1)
       double* y = w + j * plane;
       const double *above = y - plane, *ra = r + (j - 1) * plane;
-      for (std::ptrdiff_t m = lo; m < hi; ++m) y[m] -= above[m] * ra[m];
+      for (std::ptrdiff_t m = lo; m < hi; ++m) y[m] = y[m] * scale - above[m] * ra[m];
     }
     {
       double* x = w + (n - 1) * plane;
@@ -171,16 +172,13 @@ int FftPoisson<D>::solve(Field& p, const Field& b) {
     const double scale = g.h * g.h * inv_norm;
     const int n = g.n[D - 1];
     const std::ptrdiff_t plane = static_cast<std::ptrdiff_t>(g.cells()) / n;
-    double singular_mean = 0;
     if (singular_) {
-      for (int j = 0; j < n; ++j) singular_mean += w_[static_cast<std::size_t>(j * plane)];
-      singular_mean /= n;
+      double mean = 0;
+      for (int j = 0; j < n; ++j) mean += w_[static_cast<std::size_t>(j * plane)];
+      mean /= n;
+      for (int j = 0; j < n; ++j) w_[static_cast<std::size_t>(j * plane)] -= mean;
     }
-#pragma omp parallel for schedule(static) if (parallel)
-    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(w_.size()); ++k) w_[static_cast<std::size_t>(k)] *= scale;
-    if (singular_)
-      for (int j = 0; j < n; ++j) w_[static_cast<std::size_t>(j * plane)] -= singular_mean * scale;
-    sweep();
+    sweep(scale);
   } else {
     // Divide each mode by its eigenvalue (and the transforms' scale); the constant mode of a
     // singular problem (eigenvalue 0: b's mean, which has no solution) to 0.

@@ -61,8 +61,9 @@ class FftPoisson {
   void transform(Axis& a, bool forward);
 
   // The last axis's tridiagonal systems, one per mode of the transformed axes (a plane of the
-  // dense layout): solved in place in w_ from the factors in pivot_ (per sample, 1 / the pivot).
-  void sweep();
+  // dense layout): solved in place in w_, the right-hand side w_ x scale, from the factors in
+  // pivot_ (per sample, 1 / the pivot).
+  void sweep(double scale);
 
   Grid<D> g_;
   bool singular_ = true;
