@@ -3,6 +3,8 @@
 // with the multigrid where both apply; and its answer is the same bits on any thread count.
 #include "fft_poisson.hpp"
 
+#include "ib_poisson_fixture.hpp"
+
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -47,20 +49,11 @@ Problem<D> rough(const Grid<D>& g, const std::array<bool, D>& periodic, const Fi
     pr.max_q = std::max(pr.max_q, std::abs(pr.q[k]));
   });
   for (const Mirror& m : ghost_mirrors<D>(g, periodic, fixed)) pr.q[m.ghost] = m.sign * pr.q[m.source];
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
-    double lap = -2 * D * pr.q[k];
-    for (int d = 0; d < D; ++d) lap += pr.q[k + g.stride[d]] + pr.q[k - g.stride[d]];
-    pr.b[k] = lap / (g.h * g.h);
-  });
+  pr.b = test::laplacian<D>(g, pr.q);
   return pr;
 }
 
-template <int D>
-double max_difference(const Grid<D>& g, const Field& a, const Field& b) {
-  double e = 0;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { e = std::max(e, std::abs(a[k] - b[k])); });
-  return e;
-}
+using test::max_difference;
 
 // Every pair of kinds on a 2D grid of odd and uneven counts (45 x 38: the multigrid cannot halve
 // it once): the rough field back to 1e-11 of its size, the residual the solver reports below

@@ -2,6 +2,8 @@
 // cells (ghosts by the boundary rule), so the discrete solution is p itself (less its mean).
 #include "poisson.hpp"
 
+#include "ib_poisson_fixture.hpp"
+
 #include "body.hpp"
 
 #include <gtest/gtest.h>
@@ -17,7 +19,7 @@ namespace {
 
 template <int D, class F>
 std::pair<Field, Field> manufactured(const Grid<D>& g, const Multigrid<D>& mg, F&& f) {
-  Field p(g.size, 0.0), b(g.size, 0.0);
+  Field p(g.size, 0.0);
   double mean = 0;
   for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
     std::array<double, D> x;
@@ -28,20 +30,10 @@ std::pair<Field, Field> manufactured(const Grid<D>& g, const Multigrid<D>& mg, F
   mean /= static_cast<double>(g.cells());
   for_each_cell(g, [&](const Cell<D>&, std::size_t k) { p[k] -= mean; });
   mg.fill_ghosts(g, p);
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) {
-    double lap = -2 * D * p[k];
-    for (int d = 0; d < D; ++d) lap += p[k + g.stride[d]] + p[k - g.stride[d]];
-    b[k] = lap / (g.h * g.h);
-  });
-  return {p, b};
+  return {p, test::laplacian<D>(g, p)};
 }
 
-template <int D>
-double max_error(const Grid<D>& g, const Field& a, const Field& b) {
-  double e = 0;
-  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { e = std::max(e, std::abs(a[k] - b[k])); });
-  return e;
-}
+using test::max_difference;
 
 // Periodic: p = sin x cos 2y on [0, 2 pi]^2. The V-cycles needed do not grow with the grid.
 TEST(Multigrid, PeriodicSolutionInCyclesIndependentOfTheGrid) {
@@ -52,7 +44,7 @@ TEST(Multigrid, PeriodicSolutionInCyclesIndependentOfTheGrid) {
     auto [exact, b] = manufactured<2>(g, mg, [](const std::array<double, 2>& x) { return std::sin(x[0]) * std::cos(2 * x[1]); });
     Field p(g.size, 0.0);
     cycles.push_back(mg.solve(p, b, 1e-10, 50));
-    EXPECT_LT(max_error(g, p, exact), 1e-8) << n;
+    EXPECT_LT(max_difference(g, p, exact), 1e-8) << n;
     EXPECT_LT(mg.last_residual(), 1e-10 * 5.0);  // the stop rule: tolerance x max|b|, max|b| <= 5 (eigenvalue 1 + 2^2)
   }
   for (int c : cycles) EXPECT_LE(c, 12);
@@ -67,7 +59,7 @@ TEST(Multigrid, NeumannAndThreeDimensions) {
   auto [exact, b] = manufactured<2>(g, mg, [](const std::array<double, 2>& x) { return std::cos(x[0]) * std::cos(x[1]); });
   Field p(g.size, 0.0);
   EXPECT_LE(mg.solve(p, b, 1e-10, 50), 15);
-  EXPECT_LT(max_error(g, p, exact), 1e-8);
+  EXPECT_LT(max_difference(g, p, exact), 1e-8);
 
   const Grid<3> g3({32, 16, 16}, M_PI / 16);
   Multigrid<3> mg3(g3, {true, false, false});
@@ -76,7 +68,7 @@ TEST(Multigrid, NeumannAndThreeDimensions) {
   });
   Field p3(g3.size, 0.0);
   EXPECT_LE(mg3.solve(p3, b3, 1e-10, 50), 15);
-  EXPECT_LT(max_error(g3, p3, e3), 1e-8);
+  EXPECT_LT(max_difference(g3, p3, e3), 1e-8);
 }
 
 // The fractions chi_at(x, h) gives on each face (x from the grid's centre), one ghost layer.
@@ -268,8 +260,8 @@ TEST(Multigrid, AFixedEndHoldsZeroAtSecondOrder) {
     EXPECT_LE(cycles, 14) << D << "D n = " << n;
     EXPECT_TRUE(mg.last_converged());
     (D == 2 ? cycles2 : cycles3).push_back(cycles);
-    std::printf("%dD n = %d: %d V-cycles, max error %.3e\n", D, n, cycles, max_error(g, p, exact));
-    return max_error(g, p, exact);
+    std::printf("%dD n = %d: %d V-cycles, max error %.3e\n", D, n, cycles, max_difference(g, p, exact));
+    return max_difference(g, p, exact);
   };
   const double pi2 = M_PI * M_PI;
   std::vector<double> errors;
