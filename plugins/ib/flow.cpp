@@ -40,7 +40,7 @@ void combine_all(Staggered<D>& u, const Staggered<D>& u0, const Staggered<D>& r,
 template <int D>
 Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> boundaries, double pressure_tolerance, PressureSolver solver)
     : grid_(g), nu_(viscosity), tolerance_(pressure_tolerance), boundaries_(boundaries), u_(g), u0_(g), r_(g), p_(g), div_(g),
-      phi_predictor_(g), phi_(g), p_before_(g), periodic_(periodic_axes<D>(boundaries)), fixed_ends_(pressure_ends<D>(boundaries)) {
+      phi_predictor_(g), phi_(g), p_before_(g) {
   for (int a = 0; a < D; ++a) {
     const Boundary<D>& b = boundaries_[a];
     if ((b.low.type == Side::periodic) != (b.high.type == Side::periodic))
@@ -71,8 +71,10 @@ Flow<D>::Flow(const Grid<D>& g, double viscosity, std::array<Boundary<D>, D> bou
       }
     }
   }
-  if (solver == PressureSolver::fft) fft_ = std::make_unique<FftPoisson<D>>(g, periodic_, fixed_ends_);
-  else poisson_ = std::make_unique<Multigrid<D>>(g, periodic_, fixed_ends_);
+  const std::array<bool, D> periodic = periodic_axes<D>(boundaries);
+  const FixedEnds<D> fixed = pressure_ends<D>(boundaries);
+  if (solver == PressureSolver::fft) fft_ = std::make_unique<FftPoisson<D>>(g, periodic, fixed);
+  else poisson_ = std::make_unique<Multigrid<D>>(g, periodic, fixed);
 }
 
 // The ghosts (and the boundary faces) of every component, axis by axis (corners take the later

@@ -196,8 +196,6 @@ class Flow {
   // potentials' buffers what rewind() restores.
   Scalar<D> p_before_;
   std::array<std::array<std::vector<double>, 2>, D> outlets_before_;
-  std::array<bool, D> periodic_;
-  FixedEnds<D> fixed_ends_;
   std::unique_ptr<Multigrid<D>> poisson_;  // the one of these two the constructor chose; the other null
   std::unique_ptr<FftPoisson<D>> fft_;
   const std::array<Field, D>* solid_ = nullptr;
