@@ -66,7 +66,7 @@ struct DistanceField::Impl {
         const double angle = std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0));
         if (std::isfinite(angle)) vertex_normal[i] += angle * normal;
         const auto key = std::make_pair(std::min(i, j), std::max(i, j));
-        edge_sum[key] += normal;
+        edge_sum.try_emplace(key, Point::Zero()).first->second += normal;  // an Eigen vector is not zeroed by default
         edge_faces[key]++;
       }
     }
