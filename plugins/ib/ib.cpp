@@ -141,7 +141,7 @@ std::string coarsening_warning(const Cell<D>& n) {
   return "cells " + counts(n, " x ") + ": the pressure multigrid coarsens only to " + counts(coarsest, " x ") +
          " (it halves every axis while all are even and at least 4), and its serial solve there will take most of the run; cells that "
          "halve further, e.g. [" + counts(better, ", ") + "], coarsen to " + counts(coarsest_cells<D>(better), " x ") +
-         "; or, with projection: plain, pressure_solver: fft, which takes any counts (man fishkit-ib)\n";
+         "; or, with projection: plain, pressure_solver: auto or fft (the transforms), which take any counts (man fishkit-ib)\n";
 }
 
 // The checkpoint's format (its first line's number): 2 since the flow's state holds each
@@ -241,11 +241,15 @@ class Instance final : public Solver {
     const std::string projection = c.value("projection", std::string("plain"));
     if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
     weighted_ = projection == "weighted";
-    const std::string solver = c.value("pressure_solver", std::string("multigrid"));
-    if (solver != "multigrid" && solver != "fft") throw std::invalid_argument("pressure_solver: multigrid or fft, not " + solver);
-    const bool fft = solver == "fft";
+    // auto: the transforms where they apply (the plain projection: exact, and on the benchmarks
+    // 1.5 times faster than the multigrid in 2D, as fast in 3D, on any cell counts), the
+    // multigrid for the weighted projection's variable coefficients (man fishkit-ib).
+    const std::string solver = c.value("pressure_solver", std::string("auto"));
+    if (solver != "auto" && solver != "multigrid" && solver != "fft")
+      throw std::invalid_argument("pressure_solver: auto, multigrid or fft, not " + solver);
+    const bool fft = solver == "fft" || (solver == "auto" && !weighted_);
     if (fft && weighted_)
-      throw std::invalid_argument("pressure_solver: fft solves the plain projection's equation (constant coefficients); projection: weighted needs pressure_solver: multigrid");
+      throw std::invalid_argument("pressure_solver: fft solves the plain projection's equation (constant coefficients); projection: weighted needs pressure_solver: multigrid (or auto, which chooses it)");
     // A grid that cannot fit is refused before it is allocated (the kernel would otherwise let
     // the allocations through and stop the run once it touched more memory than there is).
     double samples = 1;
@@ -707,7 +711,7 @@ const char* warnings(fish_backend* self) { return self->solver->take_warnings().
 
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "ib", "0.1.0",
-    "Cartesian immersed-boundary incompressible Navier-Stokes (2D and 3D, staggered grid, multigrid, BDIM bodies)",
+    "Cartesian immersed-boundary incompressible Navier-Stokes (2D and 3D, staggered grid, multigrid or FFT pressure, BDIM bodies)",
     fishkit_plugin_config_schema, create, solve, accept, write_fields, save, load, added_mass, max_dt,
     fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, warnings,
 };

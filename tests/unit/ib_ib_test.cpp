@@ -308,12 +308,15 @@ TEST(IbBackend, ABadGridIsRefusedWithItsReason) {
 // A grid too large for the machine is refused before it is allocated, with the memory it needs
 // (not std::bad_alloc, nor a run the kernel stops once its pages are touched): 10^5 x 10^5 cells
 // at the floor of bytes a cell each solver and projection need (ib.cpp: 170 plain with the
-// multigrid, 150 with fft, which builds no multigrid, 250 weighted).
+// multigrid, 150 with fft, which builds no multigrid, 250 weighted). The default (auto) is fft
+// with the plain projection and the multigrid with the weighted one.
 TEST(IbBackend, AGridTooLargeForTheMachineIsRefused) {
   for (const auto& [config, need] : std::vector<std::pair<nlohmann::json, std::string>>{
-           {nlohmann::json::object(), "1.5 TiB of memory (about 170 bytes a cell)"},
+           {nlohmann::json::object(), "1.4 TiB of memory (about 150 bytes a cell)"},
+           {{{"pressure_solver", "multigrid"}}, "1.5 TiB of memory (about 170 bytes a cell)"},
            {{{"pressure_solver", "fft"}}, "1.4 TiB of memory (about 150 bytes a cell)"},
-           {{{"projection", "weighted"}}, "2.3 TiB of memory (about 250 bytes a cell)"}}) {
+           {{{"projection", "weighted"}}, "2.3 TiB of memory (about 250 bytes a cell)"},
+           {{{"projection", "weighted"}, {"pressure_solver", "multigrid"}}, "2.3 TiB of memory (about 250 bytes a cell)"}}) {
     nlohmann::json c = {{"cells", {100000, 100000}}, {"cell_size", 1e-3}};
     c.update(config);
     try {
@@ -613,15 +616,26 @@ TEST(IbBackend, ABodyAWallCutsIsWarnedOfOnce) {
 // warning names counts that halve further. 96 x 96 (coarsest 3 x 3) and 100 x 100 (25 x 25,
 // 15,625 against 40,000) are not warned of.
 TEST(IbBackend, AGridTheMultigridCoarsensPoorlyIsWarnedOf) {
-  fish::backend::Instance odd(ib_plugin(), config(90, 1.0 / 90), ball(2, 0.1));
-  EXPECT_EQ(odd.warnings(), (std::vector<std::string>{
+  const auto multigrid = [](int n) {
+    auto c = config(n, 1.0 / n);
+    c["pressure_solver"] = "multigrid";
+    return c;
+  };
+  fish::backend::Instance odd(ib_plugin(), multigrid(90), ball(2, 0.1));
+  const std::vector<std::string> said = odd.warnings();
+  EXPECT_EQ(said, (std::vector<std::string>{
                                 "backend 'ib': cells 90 x 90: the pressure multigrid coarsens only to 45 x 45 (it halves every axis while all "
                                 "are even and at least 4), and its serial solve there will take most of the run; cells that halve further, "
-                                "e.g. [96, 96], coarsen to 3 x 3; or, with projection: plain, pressure_solver: fft, which takes any "
-                                "counts (man fishkit-ib)"}));
-  for (int n : {96, 100}) EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(n, 1.0 / n), ball(2, 0.1)).warnings().empty()) << n;
-  // The transforms take any counts: nothing to warn of.
+                                "e.g. [96, 96], coarsen to 3 x 3; or, with projection: plain, pressure_solver: auto or fft (the transforms), "
+                                "which take any counts (man fishkit-ib)"}));
+  for (int n : {96, 100}) EXPECT_TRUE(fish::backend::Instance(ib_plugin(), multigrid(n), ball(2, 0.1)).warnings().empty()) << n;
+  // The weighted projection's default (auto) is the multigrid: warned of too.
+  auto weighted = config(90, 1.0 / 90);
+  weighted["projection"] = "weighted";
+  EXPECT_EQ(fish::backend::Instance(ib_plugin(), weighted, ball(2, 0.1)).warnings(), said);
+  // The transforms take any counts: nothing to warn of, chosen or by default (auto, plain).
   auto fft = config(90, 1.0 / 90);
+  EXPECT_TRUE(fish::backend::Instance(ib_plugin(), fft, ball(2, 0.1)).warnings().empty());
   fft["pressure_solver"] = "fft";
   EXPECT_TRUE(fish::backend::Instance(ib_plugin(), fft, ball(2, 0.1)).warnings().empty());
 }
