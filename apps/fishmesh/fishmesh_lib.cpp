@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "fish/case/run_files.hpp"
 #include "fish/fsi/series.hpp"
 #include "fish/geometry/case_shapes.hpp"
 #include "fish/geometry/check.hpp"
@@ -65,7 +66,7 @@ int mesh_case(const std::string& case_file, const std::string& output_dir, bool 
   const backend::Registry registry = cli::discover_plugins(common);
   const cases::Case c = cli::load_case(case_file, common, registry);
   const std::vector<geometry::BodyGeometry> geometry = geometry::case_geometry(c);
-  const fs::path dir = fs::path(output_dir) / "mesh";
+  const fs::path dir = fs::path(output_dir) / run_files::mesh;
   if (fs::exists(dir) && !fs::is_empty(dir) && !force) {
     log.error("'" + dir.string() + "' is not empty (use --force to write into it)");
     return cli::exit_usage;

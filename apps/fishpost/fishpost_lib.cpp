@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "cli.hpp"
+#include "fish/case/run_files.hpp"
 #include "fish/fsi/files.hpp"
 #include "fish/post/convergence.hpp"
 #include "fish/post/plot.hpp"
@@ -45,7 +46,7 @@ struct Runs {
 cases::Case load_run_case(const fs::path& run, const cli::CommonOptions& common, const backend::Registry& registry) {
   if (!fs::is_directory(run))
     throw cases::InputError({run.string(), 0, 0}, "", "not a folder (expected a run folder of fishrun)");
-  const fs::path file = run / "case.resolved.yaml";
+  const fs::path file = run / run_files::resolved_case;
   if (!fs::exists(file))
     throw cases::InputError({run.string(), 0, 0}, "", "not a run folder: it has no case.resolved.yaml");
   return cli::load_case(file.string(), common, registry);
@@ -74,7 +75,7 @@ double refined_value(const cases::Case& c, const std::string& key, const fs::pat
   }
   const cases::Json::json_pointer at(pointer);
   if (!c.document.root.contains(at) || !c.document.root.at(at).is_number())
-    throw cases::InputError({(run / "case.resolved.yaml").string(), 0, 0}, key, "a number (--by: the case value the runs were refined in)");
+    throw cases::InputError({(run / run_files::resolved_case).string(), 0, 0}, key, "a number (--by: the case value the runs were refined in)");
   return c.document.root.at(at).get<double>();
 }
 
@@ -83,7 +84,7 @@ double refined_value(const cases::Case& c, const std::string& key, const fs::pat
 // steps and end_time; landing on a time.end that is not a whole number of dt takes that number
 // rounded up, which adds none) say so.
 std::string shorter_steps(const fs::path& run, double dt) {
-  std::ifstream in(run / "meta.json");
+  std::ifstream in(run / run_files::meta);
   const cases::Json meta = cases::Json::parse(in, nullptr, false);
   if (meta.is_discarded() || !meta.is_object() || !meta.contains("steps") || !meta["steps"].is_number() ||
       !meta.contains("end_time") || !meta["end_time"].is_number() || !(dt > 0))
@@ -204,7 +205,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
     const auto summarise_all = [&] {
       for (const auto& r : runs.all()) {
         const cases::Case& c = run_cases.emplace_back(load_run_case(r, common, registry));
-        series.push_back(post::read_series(fs::path(r) / "series.csv"));
+        series.push_back(post::read_series(fs::path(r) / run_files::series));
         if (series.back().incomplete_last_row) log.warning(r + ": series.csv ends in an incomplete row (a run in progress?): left out");
         summaries.push_back(post::summarise(post::summary_setup(c, so), series.back(), post::read_power_frames(r)));
         summaries.back().run = run_label(r);
@@ -216,7 +217,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
     if (*summary) {
       summarise_all();
       for (std::size_t i = 0; i < summaries.size(); ++i) {
-        const fs::path dir = fs::path(runs.all()[i]) / "post";
+        const fs::path dir = fs::path(runs.all()[i]) / run_files::post;
         fs::create_directories(dir);
         fsi::write_file_atomically(dir / "summary.json", post::to_json(summaries[i]).dump(2) + "\n");
         fsi::write_file_atomically(dir / "summary.csv", post::summary_csv({summaries[i]}));
@@ -241,7 +242,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
           key = "backends." + c.backend + ".cell_size";
         }
         if (c.name != summaries.front().setup.name)
-          throw cases::InputError({(fs::path(r) / "case.resolved.yaml").string(), 0, 0}, "name",
+          throw cases::InputError({(fs::path(r) / run_files::resolved_case).string(), 0, 0}, "name",
                                   "the case of the first run, '" + summaries.front().setup.name + "' (got '" + c.name + "')");
         h.push_back(refined_value(c, key, r));
         labels.push_back(run_label(r));
@@ -279,7 +280,7 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
     const fs::path run = runs.all().front();
     const cases::Case c = load_run_case(run, common, registry);
     const post::VorticityResult r = post::render_vorticity(run, c.time.period, vo, [&](const std::string& m) { log.info(m); });
-    log.info("wrote " + std::to_string(r.images.size()) + " images to " + (run / "post" / "vorticity").string() +
+    log.info("wrote " + std::to_string(r.images.size()) + " images to " + (run / run_files::post / "vorticity").string() +
              " (range " + std::to_string(r.range[0]) + " to " + std::to_string(r.range[1]) + ")");
     return cli::exit_ok;
   });

@@ -5,6 +5,7 @@
 #include <iomanip>
 
 #include "cli.hpp"
+#include "fish/case/run_files.hpp"
 #include "fish/fsi/model.hpp"
 #include "fish/fsi/run.hpp"
 #include "fish/fsi/series.hpp"
@@ -131,7 +132,7 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
         log.error("--resume runs the case of its run folder as it started: " + clash + " cannot go with it");
         return cli::exit_usage;
       }
-      case_file = (std::filesystem::path(resume_dir) / "case.resolved.yaml").string();
+      case_file = (std::filesystem::path(resume_dir) / run_files::resolved_case).string();
       output_dir = resume_dir;
       if (!std::filesystem::exists(case_file)) {
         log.error("'" + resume_dir + "' is not a run folder (it has no case.resolved.yaml)");
@@ -203,7 +204,7 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
                " sub-iterations per step on average");
     log.info("done: " + std::to_string(summary.steps) + " steps to t = " + fsi::format_number(summary.time) +
              " s in " + fsi::format_number(std::round(summary.wall_seconds * 1000) / 1000) + " s; series in " +
-             (std::filesystem::path(output_dir) / "series.csv").string());
+             (std::filesystem::path(output_dir) / run_files::series).string());
     return cli::exit_ok;
   });
 }

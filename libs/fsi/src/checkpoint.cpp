@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fish/case/run_files.hpp"
 #include "fish/fsi/files.hpp"
 
 namespace fish::fsi {
@@ -124,7 +125,7 @@ std::uint64_t text_hash(const std::string& text) {
 
 void write_checkpoint(const fs::path& run_folder, const Checkpoint& checkpoint,
                       const std::function<void(const fs::path&)>& save_backend) {
-  const fs::path dir = run_folder / "checkpoint";
+  const fs::path dir = run_folder / run_files::checkpoint;
   fs::create_directories(dir);
   const std::string name = stem(checkpoint.step);
   const fs::path backend_tmp = dir / (name + ".backend.tmp");
@@ -139,7 +140,7 @@ void write_checkpoint(const fs::path& run_folder, const Checkpoint& checkpoint,
 }
 
 std::optional<StoredCheckpoint> latest_checkpoint(const fs::path& run_folder) {
-  const fs::path dir = run_folder / "checkpoint";
+  const fs::path dir = run_folder / run_files::checkpoint;
   if (!fs::is_directory(dir)) return std::nullopt;
   static const std::regex pattern("step-([0-9]+)\\.json");
   std::optional<long> newest;

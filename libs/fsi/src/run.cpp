@@ -8,7 +8,9 @@
 
 #include <ctime>
 #include <set>
+#include <tuple>
 
+#include "fish/case/run_files.hpp"
 #include "fish/fsi/checkpoint.hpp"
 #include "fish/fsi/coupling.hpp"
 #include "fish/fsi/files.hpp"
@@ -25,9 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// What a run writes into its folder (checkpoint.cpp names checkpoint/).
-const char* const run_outputs[] = {"case.resolved.yaml", "meta.json", "series.csv", "checkpoint", "fields", "fields.pvd", "surfaces", "surfaces.pvd"};
-
 void prepare_folder(const fs::path& dir, bool force) {
   if (fs::exists(dir) && !fs::is_directory(dir)) throw FolderError("'" + dir.string() + "' exists and is not a folder");
   if (!fs::exists(dir)) {
@@ -37,13 +36,13 @@ void prepare_folder(const fs::path& dir, bool force) {
   // fishmesh writes mesh/ first (the pipeline shares the folder); anything else is an earlier run.
   if (!force)
     for (const auto& entry : fs::directory_iterator(dir))
-      if (entry.path().filename() != "mesh")
+      if (entry.path().filename() != run_files::mesh)
         throw FolderError("the run folder '" + dir.string() + "' already holds " + entry.path().filename().string() +
                           " (use --force to write into it)");
   // With force, an earlier run's outputs go first: its frame files would otherwise count as this
   // run's first frame (the new files of a frame are those the folder did not hold) and its
   // checkpoints would be what --resume takes up. Everything else (mesh/, post/) stays.
-  for (const char* name : run_outputs) fs::remove_all(dir / name);
+  for (const char* name : run_files::run_outputs) fs::remove_all(dir / name);
   std::vector<fs::path> torn;  // an atomic write's leftovers (*.tmp)
   for (const auto& entry : fs::directory_iterator(dir))
     if (entry.path().extension() == ".tmp") torn.push_back(entry.path());
@@ -235,18 +234,19 @@ std::set<std::string> files_in(const fs::path& dir) {
 // Resuming: series.csv cut back to the checkpoint's length, and the frame files written after it
 // (or torn by a kill) removed, so that the resumed run writes them again exactly.
 void rewind_folder(const fs::path& dir, const Checkpoint& cp) {
-  const fs::path series = dir / "series.csv";
+  const fs::path series = dir / run_files::series;
   if (!fs::exists(series) || fs::file_size(series) < cp.series_bytes)
     throw FolderError("'" + series.string() + "' is shorter than at the checkpoint of step " + std::to_string(cp.step) +
                       ": the run folder was changed, it cannot be resumed");
   fs::resize_file(series, cp.series_bytes);
-  for (const auto& [sub, frames] : {std::pair{"surfaces", &cp.surfaces}, std::pair{"fields", &cp.fields}}) {
+  for (const auto& [sub, listing, frames] :
+       {std::tuple{run_files::surfaces, run_files::surfaces_pvd, &cp.surfaces}, std::tuple{run_files::fields, run_files::fields_pvd, &cp.fields}}) {
     std::set<std::string> keep;
     for (const Frame& f : *frames)
       for (const auto& file : f.files) keep.insert(fs::path(file).filename().string());
     for (const auto& name : files_in(dir / sub))
       if (!keep.count(name)) fs::remove(dir / sub / name);
-    const fs::path pvd = dir / (std::string(sub) + ".pvd");
+    const fs::path pvd = dir / listing;
     if (!frames->empty()) write_file_atomically(pvd, pvd_text(*frames));
     else fs::remove(pvd);
   }
@@ -274,7 +274,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   // (a resumed run's backend warns again of what it warned of at create); those before meta.json
   // is read or begun wait in early_warnings.
   nlohmann::json meta = options.meta;
-  auto write_meta = [&] { write_file_atomically(dir / "meta.json", meta.dump(2) + "\n"); };
+  auto write_meta = [&] { write_file_atomically(dir / run_files::meta, meta.dump(2) + "\n"); };
   bool meta_begun = false;
   std::vector<std::string> early_warnings;
   auto keep = [&](const std::string& line) {
@@ -322,7 +322,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   std::ofstream series_file;
   if (stored) {
     cp = std::move(stored->checkpoint);
-    std::ifstream case_in(dir / "case.resolved.yaml", std::ios::binary);
+    std::ifstream case_in(dir / run_files::resolved_case, std::ios::binary);
     const std::string case_text((std::istreambuf_iterator<char>(case_in)), std::istreambuf_iterator<char>());
     if (cp.case_hash != text_hash(case_text))
       throw FolderError("the case in '" + dir.string() + "' is not the one the checkpoint of step " + std::to_string(cp.step) +
@@ -336,7 +336,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     backend.load(stored->backend_file);
     if (added.on) added.last = cp.added_last;
     rewind_folder(dir, cp);
-    std::ifstream in(dir / "meta.json");
+    std::ifstream in(dir / run_files::meta);
     meta = nlohmann::json::parse(in, nullptr, false);
     if (meta.is_discarded() || !meta.is_object()) meta = options.meta;
     meta["resumed"].push_back({{"command_line", options.meta.value("command_line", std::string())},
@@ -344,9 +344,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     meta["status"] = "running";
     if (options.until) cp.end = std::min(c.time.end, *options.until);
     if (options.steps) cp.max_steps = options.steps;
-    series_file.open(dir / "series.csv", std::ios::binary | std::ios::app);
+    series_file.open(dir / run_files::series, std::ios::binary | std::ios::app);
   } else {
-    write_file_atomically(dir / "case.resolved.yaml", resolved);
+    write_file_atomically(dir / run_files::resolved_case, resolved);
     meta["case"] = c.name;
     meta["backend"] = {{"name", c.backend}, {"version", plugin.api().version}};
     meta["dt"] = c.time.dt;
@@ -358,7 +358,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     cp.max_steps = options.steps;
     cp.case_hash = text_hash(resolved);
     cp.build = build;
-    series_file.open(dir / "series.csv", std::ios::binary | std::ios::trunc);
+    series_file.open(dir / run_files::series, std::ios::binary | std::ios::trunc);
   }
   // Wall time: the sum over the invocations that ended by themselves (a kill -9 records none).
   const double previous_wall = stored ? meta.value("wall_seconds", 0.0) : 0.0;
@@ -366,7 +366,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   for (const std::string& w : early_warnings) keep(w);
   meta_begun = true;
   write_meta();
-  if (!series_file) throw std::runtime_error("cannot write " + (dir / "series.csv").string());
+  if (!series_file) throw std::runtime_error("cannot write " + (dir / run_files::series).string());
   SeriesWriter series(series_file, model, c.dimension, !stored);
   int last_iterations = 0;   // of the step just taken, for its series row
   double last_residual = 0;
@@ -380,13 +380,13 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     const auto clock = std::chrono::steady_clock::now();
     if (!now && clock - last_collections < std::chrono::seconds(1)) return;
     last_collections = clock;
-    if (cp.surfaces.size() != listed_surfaces) write_file_atomically(dir / "surfaces.pvd", pvd_text(cp.surfaces));
-    if (cp.fields.size() != listed_fields) write_file_atomically(dir / "fields.pvd", pvd_text(cp.fields));
+    if (cp.surfaces.size() != listed_surfaces) write_file_atomically(dir / run_files::surfaces_pvd, pvd_text(cp.surfaces));
+    if (cp.fields.size() != listed_fields) write_file_atomically(dir / run_files::fields_pvd, pvd_text(cp.fields));
     listed_surfaces = cp.surfaces.size(), listed_fields = cp.fields.size();
   };
   // Output at the step just taken (or at t = 0).
   auto surfaces_frame = [&] {
-    fs::create_directories(dir / "surfaces");
+    fs::create_directories(dir / run_files::surfaces);
     char name[64];
     std::snprintf(name, sizeof name, "surfaces/surfaces_%06zu.vtp", cp.surfaces.size());
     mbd::forward_kinematics(model, data, cp.state, cp.time);
@@ -398,7 +398,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   std::set<std::string> known_fields;
   for (const Frame& f : cp.fields) known_fields.insert(f.files.begin(), f.files.end());
   auto fields_frame = [&] {
-    const fs::path fields = dir / "fields";
+    const fs::path fields = dir / run_files::fields;
     fs::create_directories(fields);
     backend.write_fields(fields, static_cast<int64_t>(cp.fields.size()));
     Frame frame{cp.time, {}};
@@ -419,7 +419,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   long checkpoint_step = stored ? cp.step : -1;
   auto checkpoint = [&] {
     series_file.flush();
-    if (!series_file) throw std::runtime_error("cannot write " + (dir / "series.csv").string());
+    if (!series_file) throw std::runtime_error("cannot write " + (dir / run_files::series).string());
     cp.series_bytes = static_cast<std::uintmax_t>(series_file.tellp());
     if (added.on) cp.added_last = added.last;
     collections(true);
@@ -560,7 +560,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     throw fail(std::string(e.what()) + kept());
   }
   series_file.close();
-  if (!series_file) throw std::runtime_error("cannot write " + (dir / "series.csv").string());
+  if (!series_file) throw std::runtime_error("cannot write " + (dir / run_files::series).string());
 
   RunSummary summary;
   summary.steps = cp.step;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "fish/case/diagnostic.hpp"
+#include "fish/case/run_files.hpp"
 #include "fish/fsi/model.hpp"
 #include "fish/fsi/run.hpp"
 #include "fish/mbd/case_model.hpp"
@@ -170,7 +171,7 @@ Evaluation Evaluator::evaluate(const std::vector<double>& x, long id, int start,
     so.last_cycles = study_.average;
     so.axis = study_.heading_axis ? post::Axis::heading : post::Axis::earth_x;
     const post::Summary s =
-        post::summarise(post::summary_setup(*c, so), post::read_series(dir / "series.csv"), post::read_power_frames(dir));
+        post::summarise(post::summary_setup(*c, so), post::read_series(dir / run_files::series), post::read_power_frames(dir));
     e.metrics = metrics_of(s, mbd::total_mass(mbd::build_model(*c)));
     // An unknown metric name throws cases::InputError out of here: the study is wrong, not the point.
     try {

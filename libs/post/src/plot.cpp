@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "fish/case/diagnostic.hpp"
+#include "fish/case/run_files.hpp"
 
 extern char** environ;
 
@@ -112,7 +113,7 @@ void run_gnuplot(const fs::path& script, const fs::path& log) {
 }  // namespace
 
 fs::path default_plot_file(const fs::path& run, const std::vector<std::string>& what) {
-  return run / "post" / ("plot-" + join(what, "+") + ".png");
+  return run / run_files::post / ("plot-" + join(what, "+") + ".png");
 }
 
 void plot(const std::vector<Summary>& summaries, const std::vector<Series>& series, const PlotOptions& o,

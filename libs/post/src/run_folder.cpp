@@ -7,6 +7,7 @@
 #include <pugixml.hpp>
 
 #include "fish/case/diagnostic.hpp"
+#include "fish/case/run_files.hpp"
 
 namespace fish::post {
 
@@ -26,7 +27,7 @@ std::vector<Frame> read_collection(const std::filesystem::path& pvd) {
 
 std::vector<PowerFrame> read_power_frames(const std::filesystem::path& run) {
   std::vector<PowerFrame> out;
-  for (const Frame& f : read_collection(run / "fields.pvd")) {
+  for (const Frame& f : read_collection(run / run_files::fields_pvd)) {
     if (f.file.extension() != ".csv") continue;
     std::ifstream in(f.file);
     std::string line;
@@ -54,7 +55,7 @@ std::vector<PowerFrame> read_power_frames(const std::filesystem::path& run) {
 }
 
 std::vector<std::string> read_run_warnings(const std::filesystem::path& run) {
-  const std::filesystem::path file = run / "meta.json";
+  const std::filesystem::path file = run / run_files::meta;
   std::vector<std::string> out;
   std::ifstream in(file);
   if (!in) return out;

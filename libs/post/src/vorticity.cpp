@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fish/case/diagnostic.hpp"
+#include "fish/case/run_files.hpp"
 #include "fish/post/field_ops.hpp"
 #include "fish/post/plot.hpp"
 #include "fish/post/run_folder.hpp"
@@ -326,7 +327,7 @@ void draw_frame(const Slice& value, const Slice& mask, const std::array<double, 
 
 VorticityResult render_vorticity(const fs::path& run, std::optional<double> period, const VorticityOptions& o,
                                  const std::function<void(const std::string&)>& progress) {
-  const fs::path pvd = run / "fields.pvd";
+  const fs::path pvd = run / run_files::fields_pvd;
   std::vector<Frame> frames;  // the images; a drawn one is numbered by its place among them
   const std::vector<Frame> all = read_collection(pvd);
   for (const Frame& f : all)
@@ -355,7 +356,7 @@ VorticityResult render_vorticity(const fs::path& run, std::optional<double> peri
   VorticityResult result;
   result.range = o.range ? *o.range : std::array<double, 2>{-largest, largest};
   if (!(result.range[1] > result.range[0])) result.range = {-1, 1};  // a field of zeros
-  const fs::path dir = run / "post" / "vorticity";
+  const fs::path dir = run / run_files::post / "vorticity";
   fs::create_directories(dir);
   const std::string stem = o.quantity == "q" ? "q" : "vorticity";
   std::optional<GifWriter> gif;
