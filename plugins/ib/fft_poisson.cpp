@@ -166,22 +166,31 @@ int FftPoisson<D>::solve(Field& p, const Field& b) {
   const int transformed = tridiagonal_ ? D - 1 : D;
   for (int d = 0; d < transformed; ++d) transform(axes_[static_cast<std::size_t>(d)], true);
   const double inv_norm = 1 / norm_;
+  // Where the problem is singular (no fixed end), b's mean has no solution and is left out, and
+  // the answer's mean is made zero, as the multigrid's: both in the transformed axes' constant
+  // mode, which holds their mean (times norm_ before the scaling) at each sample of the rest.
+  double b_mean = 0;
   if (tridiagonal_) {
     // Each mode's system along the last axis, its right-hand side h^2 b (the transforms' scale
     // taken out); the singular mode's made consistent (its mean over the axis, b's, left out).
     const double scale = g.h * g.h * inv_norm;
     const int n = g.n[D - 1];
     const std::ptrdiff_t plane = static_cast<std::ptrdiff_t>(g.cells()) / n;
-    if (singular_) {
+    const auto remove_mean = [&] {  // of the constant mode along the last axis; returns it
       double mean = 0;
       for (int j = 0; j < n; ++j) mean += w_[static_cast<std::size_t>(j * plane)];
       mean /= n;
       for (int j = 0; j < n; ++j) w_[static_cast<std::size_t>(j * plane)] -= mean;
-    }
+      return mean;
+    };
+    if (singular_) b_mean = remove_mean() * inv_norm;
     sweep(scale);
+    if (singular_) remove_mean();  // the pinned end's solution less its mean: the answer's is 0
   } else {
     // Divide each mode by its eigenvalue (and the transforms' scale); the constant mode of a
-    // singular problem (eigenvalue 0: b's mean, which has no solution) to 0.
+    // singular problem (eigenvalue 0: b's mean, which has no solution) to 0, which is also the
+    // answer's mean.
+    if (singular_) b_mean = w_[0] * inv_norm;
     const std::vector<double>& l0 = axes_[0].lambda;
 #pragma omp parallel for schedule(static) if (parallel)
     for (int r = 0; r < rows; ++r) {
@@ -197,22 +206,29 @@ int FftPoisson<D>::solve(Field& p, const Field& b) {
   for (int d = 0; d < transformed; ++d) transform(axes_[static_cast<std::size_t>(d)], false);
 #pragma omp parallel for schedule(static) if (parallel)
   for (int r = 0; r < rows; ++r) std::copy_n(w_.data() + static_cast<std::ptrdiff_t>(r) * n0, n0, p.data() + g.row_start(r));
-  const double cells = static_cast<double>(g.cells());
-  double b_mean = 0;
-  if (singular_) {
-    const double p_mean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return p[k]; }) / cells;
-    parallel_cells(g, [&](const Cell<D>&, std::size_t k) { p[k] -= p_mean; });
-    b_mean = parallel_sum(g, [&](const Cell<D>&, std::size_t k) { return b[k]; }) / cells;
-  }
   for (const Mirror& m : mirrors_) p[m.ghost] = m.sign * p[m.source];
-  // The residual of the answer, as the multigrid judges its own.
+  // The residual of the answer, as the multigrid judges its own, and what it is judged against,
+  // max|b - b's mean|, in one pass: each row's two maxima (exact in any order, so the same bits
+  // on any thread count), then the rows'.
   const double inv_h2 = 1 / (g.h * g.h);
-  const double residual = parallel_max(g, [&](const Cell<D>&, std::size_t k) {
-    double lap = -2.0 * D * p[k];
-    for (int d = 0; d < D; ++d) lap += p[k + static_cast<std::size_t>(g.stride[d])] + p[k - static_cast<std::size_t>(g.stride[d])];
-    return std::abs(b[k] - b_mean - lap * inv_h2);
-  });
-  const double scale = parallel_max(g, [&](const Cell<D>&, std::size_t k) { return std::abs(b[k] - b_mean); });
+  const auto larger = [](double a, double v) { return a > v ? a : v; };
+  std::vector<double> worst(static_cast<std::size_t>(rows), 0.0), largest(static_cast<std::size_t>(rows), 0.0);
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int r = 0; r < rows; ++r) {
+    const std::size_t start = g.row_start(r);
+    double residual = 0, scale = 0;
+    for (int i = 0; i < n0; ++i) {
+      const std::size_t k = start + static_cast<std::size_t>(i);
+      double lap = -2.0 * D * p[k];
+      for (int d = 0; d < D; ++d) lap += p[k + static_cast<std::size_t>(g.stride[d])] + p[k - static_cast<std::size_t>(g.stride[d])];
+      const double rhs = b[k] - b_mean;
+      residual = larger(residual, std::abs(rhs - lap * inv_h2));
+      scale = larger(scale, std::abs(rhs));
+    }
+    worst[static_cast<std::size_t>(r)] = residual, largest[static_cast<std::size_t>(r)] = scale;
+  }
+  double residual = 0, scale = 0;
+  for (int r = 0; r < rows; ++r) residual = larger(residual, worst[static_cast<std::size_t>(r)]), scale = larger(scale, largest[static_cast<std::size_t>(r)]);
   relative_ = scale > 0 ? residual / scale : 0;
   return 1;
 }

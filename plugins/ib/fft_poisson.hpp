@@ -14,7 +14,8 @@
 // The last axis, unless periodic, is not transformed: each mode of the others is a tridiagonal
 // system along it (Hockney, J. ACM 12 (1965) 95: Fourier analysis across, the tridiagonal solve
 // along; here by Thomas's algorithm), factored once at create, so a solve transforms D - 1 axes
-// and sweeps the last one down and up. One solve costs O(N log N) whatever the right-hand side: no first guess, no
+// and sweeps the last one down and up; with no fixed end the constant mode's system (singular)
+// is pinned at one end, and its solution then less its mean along the axis: p's mean, again 0. One solve costs O(N log N) whatever the right-hand side: no first guess, no
 // tolerance. It needs constant coefficients (the plain projection). Each line's
 // transform is planned once (FFTW_ESTIMATE, no measuring: the plan, hence the answer, does not
 // depend on timings) and the lines are shared among OpenMP threads in blocks of fixed size, so

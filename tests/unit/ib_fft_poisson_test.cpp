@@ -114,6 +114,22 @@ TEST(FftPoisson, LeavesOutTheMeanOfASingularProblem) {
     EXPECT_LT(std::abs(mean) / static_cast<double>(g.cells()), 1e-15) << y_periodic;
     EXPECT_LT(fft.last_relative_residual(), 1e-12) << y_periodic;  // judged against b less its mean
   }
+  // The same in 3D, z periodic and swept (the mean taken from, and made zero in, the constant
+  // mode of the two transformed axes).
+  const Grid<3> g3({12, 10, 9}, 0.1);
+  for (const bool z_periodic : {true, false}) {
+    Problem<3> pr = rough<3>(g3, {true, false, z_periodic}, {});
+    Field b = pr.b;
+    for_each_cell(g3, [&](const Cell<3>&, std::size_t k) { b[k] -= 2.0; });
+    FftPoisson<3> fft(g3, {true, false, z_periodic});
+    Field p(g3.size, 0.0);
+    fft.solve(p, b);
+    EXPECT_LT(max_difference<3>(g3, p, pr.q), 1e-11 * pr.max_q) << z_periodic;
+    double mean = 0;
+    for_each_cell(g3, [&](const Cell<3>&, std::size_t k) { mean += p[k]; });
+    EXPECT_LT(std::abs(mean) / static_cast<double>(g3.cells()), 1e-15) << z_periodic;
+    EXPECT_LT(fft.last_relative_residual(), 1e-12) << z_periodic;
+  }
 }
 
 // Where both apply (a grid that halves) the multigrid solved to 1e-12 of max|b| and the
