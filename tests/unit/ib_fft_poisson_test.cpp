@@ -96,39 +96,31 @@ TEST(FftPoisson, InvertsTheOperatorIn3D) {
 }
 
 // A right-hand side with a mean (no solution where the problem is singular): the mean is left
-// out, as the multigrid leaves it out, and the answer has zero mean.
-// Both ways of solving: y periodic (transformed: the constant mode set to 0) and y with zero
-// gradient at both ends (swept: the constant mode's system pinned and made consistent).
+// out, as the multigrid leaves it out, and the answer has zero mean. The rough field plus shift
+// solved with the given periodic axes (no fixed end).
+template <int D>
+void expect_mean_left_out(const Grid<D>& g, const std::array<bool, D>& periodic, double shift) {
+  const Problem<D> pr = rough<D>(g, periodic, {});
+  Field b = pr.b;
+  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { b[k] += shift; });
+  FftPoisson<D> fft(g, periodic);
+  Field p(g.size, 0.0);
+  fft.solve(p, b);
+  EXPECT_LT(max_difference<D>(g, p, pr.q), 1e-11 * pr.max_q);
+  double mean = 0;
+  for_each_cell(g, [&](const Cell<D>&, std::size_t k) { mean += p[k]; });
+  EXPECT_LT(std::abs(mean) / static_cast<double>(g.cells()), 1e-15);
+  EXPECT_LT(fft.last_relative_residual(), 1e-12);  // judged against b less its mean
+}
+
+// Both ways of solving: the last axis periodic (transformed: the constant mode set to 0) and with
+// zero gradient at both ends (swept: the constant mode's system pinned and made consistent, its
+// solution less its mean), in 2D and 3D (there the constant mode of the two transformed axes).
 TEST(FftPoisson, LeavesOutTheMeanOfASingularProblem) {
-  const Grid<2> g({32, 24}, 1.0 / 32);
-  for (const bool y_periodic : {true, false}) {
-    Problem<2> pr = rough<2>(g, {false, y_periodic}, {});
-    Field b = pr.b;
-    for_each_cell(g, [&](const Cell<2>&, std::size_t k) { b[k] += 3.0; });
-    FftPoisson<2> fft(g, {false, y_periodic});
-    Field p(g.size, 0.0);
-    fft.solve(p, b);
-    EXPECT_LT(max_difference<2>(g, p, pr.q), 1e-11 * pr.max_q) << y_periodic;
-    double mean = 0;
-    for_each_cell(g, [&](const Cell<2>&, std::size_t k) { mean += p[k]; });
-    EXPECT_LT(std::abs(mean) / static_cast<double>(g.cells()), 1e-15) << y_periodic;
-    EXPECT_LT(fft.last_relative_residual(), 1e-12) << y_periodic;  // judged against b less its mean
-  }
-  // The same in 3D, z periodic and swept (the mean taken from, and made zero in, the constant
-  // mode of the two transformed axes).
-  const Grid<3> g3({12, 10, 9}, 0.1);
-  for (const bool z_periodic : {true, false}) {
-    Problem<3> pr = rough<3>(g3, {true, false, z_periodic}, {});
-    Field b = pr.b;
-    for_each_cell(g3, [&](const Cell<3>&, std::size_t k) { b[k] -= 2.0; });
-    FftPoisson<3> fft(g3, {true, false, z_periodic});
-    Field p(g3.size, 0.0);
-    fft.solve(p, b);
-    EXPECT_LT(max_difference<3>(g3, p, pr.q), 1e-11 * pr.max_q) << z_periodic;
-    double mean = 0;
-    for_each_cell(g3, [&](const Cell<3>&, std::size_t k) { mean += p[k]; });
-    EXPECT_LT(std::abs(mean) / static_cast<double>(g3.cells()), 1e-15) << z_periodic;
-    EXPECT_LT(fft.last_relative_residual(), 1e-12) << z_periodic;
+  for (const bool last_periodic : {true, false}) {
+    SCOPED_TRACE(last_periodic ? "last axis periodic" : "last axis swept");
+    expect_mean_left_out<2>(Grid<2>({32, 24}, 1.0 / 32), {false, last_periodic}, 3.0);
+    expect_mean_left_out<3>(Grid<3>({12, 10, 9}, 0.1), {true, false, last_periodic}, -2.0);
   }
 }
 
