@@ -1,7 +1,7 @@
 # The ib backend: the solver core (staggered grid, multigrid Poisson, Navier-Stokes step, bodies)
 # as a static library the unit tests and validation cases use, and the plugin around it.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-add_library(fishkit_ib_core STATIC poisson.cpp fft_poisson.cpp flow.cpp)
+add_library(fishkit_ib_core STATIC poisson.cpp fft_poisson.cpp line_transform.cpp flow.cpp)
 target_include_directories(fishkit_ib_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fishkit_ib_core PUBLIC OpenMP::OpenMP_CXX)
 # FFTW (double precision; its lines transformed on our own OpenMP threads): the direct Poisson

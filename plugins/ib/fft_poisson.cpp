@@ -1,30 +1,34 @@
 #include "fft_poisson.hpp"
 
 #include <fftw3.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
+#include <new>
 #include <stdexcept>
 #include <string>
 
 namespace fish::ib {
 
 namespace {
-// FFTW's planner is not thread-safe (its execute is): plans are made and destroyed under this.
-std::mutex& planner() {
-  static std::mutex m;
-  return m;
-}
 constexpr double pi = 3.14159265358979323846;
 }  // namespace
+
+template <int D>
+FftPoisson<D>::Scratch::Scratch(std::size_t doubles) : p(fftw_alloc_real(std::max<std::size_t>(doubles, 1))) {
+  if (!p) throw std::bad_alloc();
+}
+template <int D>
+FftPoisson<D>::Scratch::~Scratch() {
+  fftw_free(p);
+}
 
 template <int D>
 FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedEnds<D> fixed)
     : g_(g), mirrors_(ghost_mirrors<D>(g, periodic, fixed)), w_(g.cells(), 0.0) {
   const std::ptrdiff_t cells = static_cast<std::ptrdiff_t>(g.cells());
   std::ptrdiff_t below = 1;  // the samples of the axes below (the dense layout's stride)
-  const std::lock_guard<std::mutex> lock(planner());
   tridiagonal_ = !periodic[D - 1];
   for (int d = 0; d < D; ++d) {
     if (periodic[d] && (fixed[d][0] || fixed[d][1])) throw std::invalid_argument("FftPoisson: a periodic axis has no fixed end");
@@ -40,7 +44,7 @@ FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedE
     const std::ptrdiff_t dist = a.dist;
     a.lines = d == 0 ? cells / n : below;
     a.outer = d == 0 ? 1 : cells / (below * n);
-    fftw_r2r_kind fwd, bwd;
+    LineKind fwd, bwd;
     double scale = 2.0 * n;
     a.lambda.resize(static_cast<std::size_t>(n));
     const double inv_h2 = 1 / (g.h * g.h);
@@ -51,24 +55,20 @@ FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedE
       else theta = pi * (k + 0.5) / n;
       a.lambda[static_cast<std::size_t>(k)] = (2 * std::cos(theta) - 2) * inv_h2;
     }
-    if (periodic[d]) fwd = FFTW_R2HC, bwd = FFTW_HC2R, scale = n;
-    else if (!fixed[d][0] && !fixed[d][1]) fwd = FFTW_REDFT10, bwd = FFTW_REDFT01;
-    else if (fixed[d][0] && fixed[d][1]) fwd = FFTW_RODFT10, bwd = FFTW_RODFT01;
-    else if (fixed[d][1]) fwd = bwd = FFTW_REDFT11;  // zero gradient low, p = 0 high
-    else fwd = bwd = FFTW_RODFT11;
+    if (periodic[d]) fwd = LineKind::r2hc, bwd = LineKind::hc2r, scale = n;
+    else if (!fixed[d][0] && !fixed[d][1]) fwd = LineKind::dct2, bwd = LineKind::dct3;
+    else if (fixed[d][0] && fixed[d][1]) fwd = LineKind::dst2, bwd = LineKind::dst3;
+    else if (fixed[d][1]) fwd = bwd = LineKind::dct4;  // zero gradient low, p = 0 high
+    else fwd = bwd = LineKind::dst4;
     norm_ *= scale;
-    const auto plan = [&](std::ptrdiff_t count, fftw_r2r_kind kind) -> void* {
-      if (count <= 0) return nullptr;
-      int len = n;
-      return fftw_plan_many_r2r(1, &len, static_cast<int>(count), w_.data(), nullptr, static_cast<int>(a.stride), static_cast<int>(dist),
-                                w_.data(), nullptr, static_cast<int>(a.stride), static_cast<int>(dist), &kind, FFTW_ESTIMATE | FFTW_UNALIGNED);
-    };
     const std::ptrdiff_t whole = a.lines >= block ? block : 0, rest = a.lines % block;
-    a.forward = {plan(whole, fwd), plan(rest, fwd)};
-    a.backward = {plan(whole, bwd), plan(rest, bwd)};
-    for (int i = 0; i < 2; ++i)
-      if ((i == 0 ? whole : rest) > 0 && (!a.forward[static_cast<std::size_t>(i)] || !a.backward[static_cast<std::size_t>(i)]))
-        throw std::runtime_error("FftPoisson: FFTW could not plan a transform of " + std::to_string(n) + " samples");
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::ptrdiff_t count = i == 0 ? whole : rest;
+      if (count == 0) continue;
+      a.forward[i] = std::make_unique<LineTransform>(fwd, n, a.stride, dist, count);
+      a.backward[i] = std::make_unique<LineTransform>(bwd, n, a.stride, dist, count);
+      scratch_size_ = std::max({scratch_size_, a.forward[i]->scratch_size(), a.backward[i]->scratch_size()});
+    }
     below *= n;
   }
   if (!tridiagonal_) return;
@@ -131,25 +131,26 @@ void FftPoisson<D>::sweep(double scale) {
 }
 
 template <int D>
-FftPoisson<D>::~FftPoisson() {
-  const std::lock_guard<std::mutex> lock(planner());
-  for (Axis& a : axes_)
-    for (void* p : {a.forward[0], a.forward[1], a.backward[0], a.backward[1]})
-      if (p) fftw_destroy_plan(static_cast<fftw_plan>(p));
-}
+FftPoisson<D>::~FftPoisson() = default;
 
 template <int D>
 void FftPoisson<D>::transform(Axis& a, bool forward) {
   const std::ptrdiff_t blocks = (a.lines + block - 1) / block, tasks = a.outer * blocks;
   const std::ptrdiff_t dist = a.dist, outer_step = a.stride * a.n;
-  const std::array<void*, 2>& plans = forward ? a.forward : a.backward;
+  const std::array<std::unique_ptr<LineTransform>, 2>& plans = forward ? a.forward : a.backward;
   double* w = w_.data();
-#pragma omp parallel for schedule(static) if (w_.size() >= parallel_min_cells)
-  for (std::ptrdiff_t t = 0; t < tasks; ++t) {
-    const std::ptrdiff_t o = t / blocks, b = t % blocks;
-    const bool whole = (b + 1) * block <= a.lines;
-    double* start = w + o * outer_step + b * block * dist;
-    fftw_execute_r2r(static_cast<fftw_plan>(plans[whole ? 0 : 1]), start, start);
+  const bool parallel = w_.size() >= parallel_min_cells;
+  const std::size_t threads = parallel ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
+  while (scratch_.size() < threads) scratch_.push_back(std::make_unique<Scratch>(scratch_size_));
+#pragma omp parallel if (parallel)
+  {
+    double* scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())]->p;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t t = 0; t < tasks; ++t) {
+      const std::ptrdiff_t o = t / blocks, b = t % blocks;
+      const bool whole = (b + 1) * block <= a.lines;
+      (*plans[whole ? 0 : 1])(w + o * outer_step + b * block * dist, scratch);
+    }
   }
 }
 

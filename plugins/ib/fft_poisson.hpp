@@ -15,11 +15,12 @@
 // system along it (Hockney, J. ACM 12 (1965) 95: Fourier analysis across, the tridiagonal solve
 // along; here by Thomas's algorithm), factored once at create, so a solve transforms D - 1 axes
 // and sweeps the last one down and up; with no fixed end the constant mode's system (singular)
-// is pinned at one end, and its solution then less its mean along the axis: p's mean, again 0. One solve costs O(N log N) whatever the right-hand side: no first guess, no
-// tolerance. It needs constant coefficients (the plain projection). Each line's
-// transform is planned once (FFTW_ESTIMATE, no measuring: the plan, hence the answer, does not
-// depend on timings) and the lines are shared among OpenMP threads in blocks of fixed size, so
-// the answer is the same bits for any number of threads.
+// is pinned at one end, and its solution then less its mean along the axis: p's mean, again 0.
+// One solve costs O(N log N) whatever the right-hand side: no first guess, no tolerance. It needs
+// constant coefficients (the plain projection). The transforms are line_transform.hpp's (the
+// DCTs and DSTs through FFTW's SIMD DFTs), each planned once (FFTW_ESTIMATE, no measuring: the
+// plan, hence the answer, does not depend on timings), and the lines are shared among OpenMP
+// threads in blocks of fixed size, so the answer is the same bits for any number of threads.
 #pragma once
 
 #include <array>
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "grid.hpp"
+#include "line_transform.hpp"
 #include "poisson.hpp"
 
 namespace fish::ib {
@@ -47,7 +49,7 @@ class FftPoisson {
   double last_relative_residual() const { return relative_; }
 
  private:
-  // One axis: the forward and backward plans of a block of lines (and of the last, shorter
+  // One axis: the forward and backward transforms of a block of lines (and of the last, shorter
   // block), the lines' stride, and the eigenvalue of each wavenumber over h^2.
   struct Axis {
     int n = 0;
@@ -55,11 +57,21 @@ class FftPoisson {
     std::ptrdiff_t dist = 1;                       // between neighbouring lines of a block
     std::ptrdiff_t lines = 1;                      // lines per group (axis 0: the rows; else the axes below)
     std::ptrdiff_t outer = 1;                      // groups (the axes above; axis 0: one)
-    std::array<void*, 2> forward{}, backward{};    // fftw_plan: [0] a whole block, [1] the rest
+    std::array<std::unique_ptr<LineTransform>, 2> forward, backward;  // [0] a whole block, [1] the rest
     std::vector<double> lambda;
   };
   static constexpr std::ptrdiff_t block = 16;  // lines per transform call (fixed: thread-independent)
   void transform(Axis& a, bool forward);
+  // A thread's scratch for the line transforms (fftw_malloc'd, the largest any axis needs).
+  struct Scratch {
+    double* p = nullptr;
+    explicit Scratch(std::size_t doubles);
+    ~Scratch();
+    Scratch(const Scratch&) = delete;
+    Scratch& operator=(const Scratch&) = delete;
+  };
+  std::size_t scratch_size_ = 0;
+  std::vector<std::unique_ptr<Scratch>> scratch_;  // one per thread, grown to the thread count
 
   // The last axis's tridiagonal systems, one per mode of the transformed axes (a plane of the
   // dense layout): solved in place in w_, the right-hand side w_ x scale, from the factors in

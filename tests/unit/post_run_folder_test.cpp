@@ -17,8 +17,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+fs::path folder(const std::string& name) { return fs::temp_directory_path() / ("fishkit_run_folder_" + name + "_" + std::to_string(::getpid())); }
+
 fs::path folder_with_meta(const std::string& name, const std::string& meta) {
-  const fs::path dir = fs::temp_directory_path() / ("fishkit_run_folder_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir = folder(name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   if (!meta.empty()) std::ofstream(dir / "meta.json") << meta;
@@ -29,8 +31,9 @@ TEST(RunFolder, TheRunsWarningsComeFromItsMeta) {
   const fs::path dir = folder_with_meta("warned", R"({"status": "finished", "warnings": ["step 1: backend 'ib': one", "two"]})");
   EXPECT_EQ(fish::post::read_run_warnings(dir), (std::vector<std::string>{"step 1: backend 'ib': one", "two"}));
   // A folder without meta.json, or a run from before fishrun kept its warnings: none.
-  EXPECT_TRUE(fish::post::read_run_warnings(folder_with_meta("none", "")).empty());
-  EXPECT_TRUE(fish::post::read_run_warnings(folder_with_meta("older", R"({"status": "finished"})")).empty());
+  const fs::path none = folder_with_meta("none", ""), older = folder_with_meta("older", R"({"status": "finished"})");
+  EXPECT_TRUE(fish::post::read_run_warnings(none).empty());
+  EXPECT_TRUE(fish::post::read_run_warnings(older).empty());
   // A meta.json that is not what fishrun writes is an error naming the file.
   for (const std::string& bad : {std::string("{\"warnings\": \"one\"}"), std::string("{\"warnings\": [1]}"), std::string("[1, 2]"), std::string("{")}) {
     const fs::path broken = folder_with_meta("broken", bad);
@@ -41,7 +44,7 @@ TEST(RunFolder, TheRunsWarningsComeFromItsMeta) {
       EXPECT_NE(std::string(e.what()).find((broken / "meta.json").string()), std::string::npos) << e.what();
     }
   }
-  fs::remove_all(dir);
+  for (const fs::path& d : {dir, none, older, folder("broken")}) fs::remove_all(d);
 }
 
 }  // namespace
