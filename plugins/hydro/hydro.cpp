@@ -245,7 +245,7 @@ int added_mass(fish_backend* self, int32_t body, double out[36]) {
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "hydro", "1.0.0",
     "reduced-order hydrodynamics: ellipsoid, slender-body (Lighthill) and blade-element models", fishkit_plugin_config_schema,
-    create, solve, accept, write_fields, save, load, added_mass, nullptr, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr,
+    create, solve, accept, write_fields, save, load, added_mass, nullptr, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, nullptr,
 };
 
 }  // namespace

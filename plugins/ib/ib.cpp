@@ -80,10 +80,13 @@ struct Solver {
     warnings_.clear();
     return given_;
   }
+  // What it chose and runs with (the settings entry): a JSON object's text.
+  const std::string& settings() const { return settings_; }
 
  protected:
   std::string warnings_;  // a line each, not yet taken
   std::string given_;     // the last taken
+  std::string settings_ = "{}";
 };
 
 // What a deforming surface warrants a warning of on a grid of cells h with the smoothing half
@@ -262,6 +265,7 @@ class Instance final : public Solver {
                                   " this machine allows; use fewer or larger cells");
     }
     if (!fft) warnings_ += coarsening_warning<D>(n);
+    settings_ = nlohmann::json{{"pressure_solver", fft ? "fft" : "multigrid"}, {"threads", omp_get_max_threads()}}.dump();
     const Grid<D> g(n, h, origin);
     flow_ = std::make_unique<Flow<D>>(g, model->fluid_viscosity, bounds, c.value("pressure_tolerance", 1e-6),
                                       fft ? PressureSolver::fft : PressureSolver::multigrid);
@@ -708,12 +712,13 @@ int max_dt(fish_backend* self, double* dt) {
   return guarded(self, [&] { *dt = self->solver->max_dt(); });
 }
 const char* warnings(fish_backend* self) { return self->solver->take_warnings().c_str(); }
+const char* settings(fish_backend* self) { return self->solver->settings().c_str(); }
 
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "ib", "0.1.0",
     "Cartesian immersed-boundary incompressible Navier-Stokes (2D and 3D, staggered grid, multigrid or FFT pressure, BDIM bodies)",
     fishkit_plugin_config_schema, create, solve, accept, write_fields, save, load, added_mass, max_dt,
-    fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, warnings,
+    fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, warnings, settings,
 };
 
 }  // namespace

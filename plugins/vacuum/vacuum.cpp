@@ -92,6 +92,7 @@ const fish_backend_api api = {
     fish::plugin::last_error<fish_backend>,
     fish::plugin::destroy<fish_backend>,
     nullptr,
+    nullptr,
 };
 
 }  // namespace

@@ -6,7 +6,7 @@ const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION + 1,  // deliberately wrong
     sizeof(fish_backend_api),
     "abi_mismatch", "0.0.0", "test plugin with a mismatched ABI version", "{}",
-    nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
+    nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
 };
 }  // namespace
 

@@ -17,7 +17,43 @@ ModelDescription two_bodies() {
   m.bodies[1].parent = 0;
   return m;
 }
+
+// A backend table built here (no library behind it) whose settings entry returns `settings_text`.
+const char* settings_text = nullptr;
+fish_backend* fake_create(const char*, const fish_model_desc*, char*, size_t) {
+  static int instance;
+  return reinterpret_cast<fish_backend*>(&instance);
+}
+void fake_destroy(fish_backend*) {}
+const char* fake_settings(fish_backend*) { return settings_text; }
 }  // namespace
+
+// The settings entry reaches the loop as a JSON object: none (NULL, "" or no entry at all) is
+// an empty one, and text that is not an object is the backend's error, quoted.
+TEST(Loader, TheBackendsSettingsAreOneJsonObject) {
+  fish_backend_api api{};
+  api.abi_version = FISH_BACKEND_ABI_VERSION, api.struct_size = sizeof api, api.name = "fake", api.version = "0", api.description = "";
+  api.config_schema = "{}", api.create = fake_create, api.destroy = fake_destroy, api.settings = fake_settings;
+  const Plugin plugin("fishkit_fake.so", nullptr, &api);
+  Instance backend(plugin, nlohmann::json::object(), two_bodies());
+  settings_text = R"({"pressure_solver": "fft", "threads": 2})";
+  EXPECT_EQ(backend.settings(), (nlohmann::json{{"pressure_solver", "fft"}, {"threads", 2}}));
+  for (const char* none : {static_cast<const char*>(nullptr), ""}) {
+    settings_text = none;
+    EXPECT_EQ(backend.settings(), nlohmann::json::object());
+  }
+  for (const char* bad : {"[1, 2]", "{\"a\": ", "fft"}) {
+    settings_text = bad;
+    try {
+      backend.settings();
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const BackendError& e) {
+      EXPECT_EQ(std::string(e.what()), std::string("backend 'fake': its settings are not a JSON object: ") + bad);
+    }
+  }
+  api.settings = nullptr;
+  EXPECT_EQ(backend.settings(), nlohmann::json::object());
+}
 
 TEST(Loader, FindsTheVacuumPlugin) {
   const Registry r = Registry::discover(plugin_search_path({}));

@@ -1,6 +1,8 @@
 // fishrun through its library entry point (the binary is a thin main over it).
 #include "fishrun_lib.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -73,6 +75,11 @@ TEST(Fishrun, RunWritesTheRunFolder) {
   int lines = 0;
   for (std::string line; std::getline(series, line);) ++lines;
   EXPECT_EQ(lines, 2 + 11);  // names, units, t = 0 and 10 steps
+  // meta.json names the backend and keeps what it chose (ib's settings entry).
+  std::ifstream meta_file(dir / "meta.json");
+  const nlohmann::json meta = nlohmann::json::parse(meta_file);
+  EXPECT_EQ(meta.at("backend").at("name"), "ib");
+  EXPECT_EQ(meta.at("backend").at("settings").at("pressure_solver"), "fft");  // auto, projection plain
   // Again into the same folder: refused without --force (exit 2), accepted with it.
   EXPECT_EQ(run({three_link, "-q", "-o", dir.string(), "--steps", "1"}).code, 2);
   EXPECT_EQ(run({three_link, "-q", "-o", dir.string(), "--steps", "1", "--force"}).code, 0);

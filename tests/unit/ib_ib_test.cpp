@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 
 #include "fish/backend/loader.hpp"
 #include "fish/post/image_data.hpp"
@@ -615,6 +616,24 @@ TEST(IbBackend, ABodyAWallCutsIsWarnedOfOnce) {
 // whose solve (about 2,025 cells x 45 a V-cycle) exceeds 4 times the 8,100 finest cells; the
 // warning names counts that halve further. 96 x 96 (coarsest 3 x 3) and 100 x 100 (25 x 25,
 // 15,625 against 40,000) are not warned of.
+// What the backend chose, in its settings (meta.json's backend.settings): auto's pressure
+// solver (the transforms for the plain projection, the multigrid for the weighted one), or the
+// one named; and the threads it runs on.
+TEST(IbBackend, ItsSettingsNameThePressureSolverItChose) {
+  const auto chosen = [](const char* projection, const char* solver) {
+    auto c = config(32, 1.0 / 32);
+    c["projection"] = projection;
+    if (solver) c["pressure_solver"] = solver;
+    return fish::backend::Instance(ib_plugin(), c, ball(2, 0.1)).settings();
+  };
+  EXPECT_EQ(chosen("plain", nullptr).at("pressure_solver"), "fft");
+  EXPECT_EQ(chosen("weighted", nullptr).at("pressure_solver"), "multigrid");
+  EXPECT_EQ(chosen("plain", "multigrid").at("pressure_solver"), "multigrid");
+  EXPECT_EQ(chosen("weighted", "multigrid").at("pressure_solver"), "multigrid");
+  EXPECT_EQ(chosen("plain", "fft").at("pressure_solver"), "fft");
+  EXPECT_EQ(chosen("plain", nullptr).at("threads"), omp_get_max_threads());
+}
+
 TEST(IbBackend, AGridTheMultigridCoarsensPoorlyIsWarnedOf) {
   const auto multigrid = [](int n) {
     auto c = config(n, 1.0 / n);

@@ -197,6 +197,15 @@ Instance::Instance(const Plugin& plugin, const nlohmann::json& config, const Mod
                        FISH_ERROR);
 }
 
+nlohmann::json Instance::settings() {
+  const char* text = plugin_.api().settings ? plugin_.api().settings(self_) : nullptr;
+  if (!text || !*text) return nlohmann::json::object();
+  nlohmann::json out = nlohmann::json::parse(text, nullptr, false);
+  if (out.is_discarded() || !out.is_object())
+    throw BackendError("backend '" + plugin_.name() + "': its settings are not a JSON object: " + text, FISH_ERROR);
+  return out;
+}
+
 std::vector<std::string> Instance::warnings() {
   std::vector<std::string> out;
   const char* text = plugin_.api().warnings ? plugin_.api().warnings(self_) : nullptr;

@@ -349,6 +349,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     write_file_atomically(dir / run_files::resolved_case, resolved);
     meta["case"] = c.name;
     meta["backend"] = {{"name", c.backend}, {"version", plugin.api().version}};
+    if (nlohmann::json settings = backend.settings(); !settings.empty()) meta["backend"]["settings"] = std::move(settings);
     meta["dt"] = c.time.dt;
     meta["started"] = utc_now();
     meta["status"] = "running";

@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-#define FISH_BACKEND_ABI_VERSION 3u  /* 2: warnings; 3: warnings during the run */
+#define FISH_BACKEND_ABI_VERSION 4u  /* 2: warnings; 3: warnings during the run; 4: settings */
 
 /* Return codes of the table's functions. */
 #define FISH_OK 0
@@ -121,6 +121,11 @@ typedef struct fish_backend_api {
    * run folder's meta.json; the run goes on. The text stays valid until the next call. A backend
    * that meets the same condition step after step should say so once, not every step. */
   const char* (*warnings)(fish_backend* self);
+  /* Optional (may be NULL): what the instance chose where its config left the choice to it (e.g.
+   * a solver picked by "auto") and what it runs with (e.g. its thread count), as the text of one
+   * JSON object (NULL or "" when none). The loop calls it after create and keeps it in the run
+   * folder's meta.json as backend.settings. The text stays valid until the next call. */
+  const char* (*settings)(fish_backend* self);
 } fish_backend_api;
 
 /* The one symbol a plugin exports. */

@@ -127,6 +127,9 @@ class Instance {
   // What the backend warned of since the previous call (the first: since create), a line each,
   // prefixed with its name (none: empty).
   std::vector<std::string> warnings();
+  // What the backend chose and runs with (its settings entry), a JSON object (none: empty);
+  // throws BackendError if the text is not one.
+  nlohmann::json settings();
 
  private:
   void check(int code, const char* what) const;
