@@ -17,6 +17,10 @@ std::mutex& planner() {
   return m;
 }
 constexpr double pi = 3.14159265358979323846;
+// The real DFT's own r2r codelets are as fast as the real-to-complex DFT below this many samples
+// (measured 2026-12-23, 16 lines: 64 and 128 samples 1.2 and 1.5 ns a sample either way, before
+// the copies; 256 to 1024 samples 2.0 to 2.8 through r2r, 1.15 to 1.25 through r2c with them).
+constexpr int dft_route_from = 256;
 constexpr std::size_t align = 8;  // doubles: the complex part starts 64 bytes aligned, as planned
 std::size_t aligned(std::size_t doubles) { return (doubles + align - 1) / align * align; }
 fftw_r2r_kind r2r_kind(LineKind k) {
@@ -38,7 +42,8 @@ LineTransform::LineTransform(LineKind kind, int n, std::ptrdiff_t stride, std::p
     : kind_(kind), n_(n), stride_(stride), dist_(dist), count_(count) {
   if (n < 1 || count < 1) throw std::invalid_argument("LineTransform: needs at least one line of one sample");
   const bool quarter = kind == LineKind::dct4 || kind == LineKind::dst4;
-  direct_ = kind == LineKind::r2hc || kind == LineKind::hc2r || (quarter && n % 2 != 0) || n < 4;
+  const bool dft = kind == LineKind::r2hc || kind == LineKind::hc2r;
+  direct_ = (dft && n < dft_route_from) || (quarter && n % 2 != 0) || n < 4;
   const int lines = static_cast<int>(count);
   const std::lock_guard<std::mutex> lock(planner());
   if (direct_) {
@@ -61,7 +66,7 @@ LineTransform::LineTransform(LineKind kind, int n, std::ptrdiff_t stride, std::p
     auto* co = reinterpret_cast<fftw_complex*>(s + complex_);
     const int rs = static_cast<int>(step_), rd = static_cast<int>(line_), cs = static_cast<int>(cstep_), cd = static_cast<int>(cline_);
     if (quarter) plan_ = fftw_plan_many_dft(1, &m, lines, co, nullptr, cs, cd, co, nullptr, cs, cd, FFTW_FORWARD, FFTW_ESTIMATE);
-    else if (kind == LineKind::dct2 || kind == LineKind::dst2) plan_ = fftw_plan_many_dft_r2c(1, &n, lines, re, nullptr, rs, rd, co, nullptr, cs, cd, FFTW_ESTIMATE);
+    else if (kind == LineKind::dct2 || kind == LineKind::dst2 || kind == LineKind::r2hc) plan_ = fftw_plan_many_dft_r2c(1, &n, lines, re, nullptr, rs, rd, co, nullptr, cs, cd, FFTW_ESTIMATE);
     else plan_ = fftw_plan_many_dft_c2r(1, &n, lines, co, nullptr, cs, cd, re, nullptr, rs, rd, FFTW_ESTIMATE);
     fftw_free(s);
     // Twiddles: (cos, sin) of pi k / 2n for k = 0 .. n/2 (DCT-II/III); for DCT-IV, of
@@ -93,7 +98,8 @@ void LineTransform::operator()(double* x, double* scratch) const {
     case LineKind::dst2: return run<LineKind::dst2>(x, scratch);
     case LineKind::dst3: return run<LineKind::dst3>(x, scratch);
     case LineKind::dst4: return run<LineKind::dst4>(x, scratch);
-    default: return run<LineKind::r2hc>(x, scratch);  // direct either way
+    case LineKind::r2hc: return run<LineKind::r2hc>(x, scratch);
+    case LineKind::hc2r: return run<LineKind::hc2r>(x, scratch);
   }
 }
 
@@ -130,7 +136,26 @@ void LineTransform::run(double* x, double* scratch) const {
   const double* t = twiddle_.data();
   const auto real_at = [&](std::ptrdiff_t l, int k) -> double& { return re[l * line_ + k * step_]; };
   const auto complex_at = [&](std::ptrdiff_t l, int k) { return co + 2 * (l * cline_ + k * cstep_); };
-  if constexpr (K == LineKind::dct2 || K == LineKind::dst2) {
+  if constexpr (K == LineKind::r2hc) {
+    // The line as it is; the DFT's V_k put in halfcomplex order: Re V_k at k, Im V_k at n - k.
+    each(n, [&](std::ptrdiff_t l, int k) { real_at(l, k) = x[l * dist + k * stride]; });
+    fftw_execute_dft_r2c(static_cast<fftw_plan>(plan_), re, reinterpret_cast<fftw_complex*>(co));
+    each(n / 2 + 1, [&](std::ptrdiff_t l, int k) {
+      const double* v = complex_at(l, k);
+      double* line = x + l * dist;
+      line[k * stride] = v[0];
+      if (k > 0 && k < n - k) line[(n - k) * stride] = v[1];
+    });
+  } else if constexpr (K == LineKind::hc2r) {
+    // Halfcomplex back to V_k (the imaginary parts of V_0 and of V_(n/2), n even, are 0).
+    each(n / 2 + 1, [&](std::ptrdiff_t l, int k) {
+      const double* line = x + l * dist;
+      double* v = complex_at(l, k);
+      v[0] = line[k * stride], v[1] = k > 0 && k < n - k ? line[(n - k) * stride] : 0.0;
+    });
+    fftw_execute_dft_c2r(static_cast<fftw_plan>(plan_), reinterpret_cast<fftw_complex*>(co), re);
+    each(n, [&](std::ptrdiff_t l, int k) { x[l * dist + k * stride] = real_at(l, k); });
+  } else if constexpr (K == LineKind::dct2 || K == LineKind::dst2) {
     // v_k = x_(2k), v_(n-1-k) = x_(2k+1); V = DFT(v); X_k = 2 (c_k a + s_k b), X_(n-k) = 2 (s_k a - c_k b).
     each((n + 1) / 2, [&](std::ptrdiff_t l, int k) { real_at(l, k) = in(x + l * dist, 2 * k); });
     each(n / 2, [&](std::ptrdiff_t l, int k) { real_at(l, n - 1 - k) = in(x + l * dist, 2 * k + 1); });

@@ -14,9 +14,11 @@
 //   DST-II, -III, -IV  the DCTs of the line with every other sample negated or reversed:
 //                      DST-II(x)_k = DCT-II((-1)^j x_j)_(n-1-k), DST-III(X)_j = (-1)^j
 //                      DCT-III(X_(n-1-k))_j, DST-IV(x)_k = (-1)^k DCT-IV(x_(n-1-j))_k
+//   real DFT (R2HC)    n >= 256: a real-to-complex DFT, put in halfcomplex order (r_k, then
+//   and back (HC2R)    i_(n-k)), and back through a complex-to-real one
 //
-// The real DFT (halfcomplex, periodic axes) and DCT-IV/DST-IV of odd n stay FFTW's r2r (there
-// the DFT route measured no faster, or has no half-length form). The reordered samples sit in a
+// The real DFT of fewer than 256 samples (its r2r codelets measured as fast), the DCT-IV and
+// DST-IV of odd n (no half-length form) and lines under 4 samples stay FFTW's r2r. The samples sit in a
 // scratch block of the caller's (one per thread, scratch_size() doubles, from fftw_malloc:
 // FFTW's SIMD needs the alignment its plan was made for), laid out line after line when the
 // lines are rows, sample after sample (the lines side by side) when they are the fast direction.

@@ -33,8 +33,9 @@ struct Scratch {
 // count lines of n samples inside a buffer with room either side (the transform must not write
 // outside its lines), laid out as rows (stride 1, dist n + 3) or as the fast direction (stride
 // count + 2, dist 1). The reference: FFTW's r2r of each line alone, copied out. Tolerance 1e-13
-// of the largest output: both are round-off apart (measured at most 5.3e-16 of it), a
-// wrong twiddle, order or sign would miss by order 1.
+// of the largest output: both are round-off apart (measured at most 6.1e-16 of it), a
+// wrong twiddle, order or sign would miss by order 1. From 256 samples the real DFT takes the
+// DFT route too.
 void check(const Kind& k, int n, std::ptrdiff_t count, bool rows) {
   const std::ptrdiff_t stride = rows ? 1 : count + 2, dist = rows ? n + 3 : 1, pad = 5;
   const std::size_t size = static_cast<std::size_t>(pad + (count - 1) * dist + (n - 1) * stride + 1 + pad);
@@ -77,15 +78,16 @@ void check(const Kind& k, int n, std::ptrdiff_t count, bool rows) {
 
 TEST(LineTransform, EveryKindIsFftwsR2rTransform) {
   for (const Kind& k : every_kind)
-    for (int n : {1, 2, 3, 4, 5, 8, 15, 16, 38, 45, 64, 96, 127})
+    for (int n : {1, 2, 3, 4, 5, 8, 15, 16, 38, 45, 64, 96, 127, 256, 257, 300})
       for (std::ptrdiff_t count : {1, 3, 16})
         for (bool rows : {true, false}) check(k, n, count, rows);
 }
 
-// Only the DFT route asks for scratch; FFTW's r2r (the real DFT, the quarter-wave kinds of odd
-// length, the shortest lines) works in place.
+// Only the DFT route asks for scratch; FFTW's r2r (the real DFT under 256 samples, the
+// quarter-wave kinds of odd length, the shortest lines) works in place.
 TEST(LineTransform, ScratchOnlyWhereTheDftRouteIsTaken) {
-  EXPECT_EQ(LineTransform(LineKind::r2hc, 64, 1, 64, 16).scratch_size(), 0u);
+  EXPECT_EQ(LineTransform(LineKind::r2hc, 255, 1, 255, 16).scratch_size(), 0u);
+  EXPECT_GT(LineTransform(LineKind::hc2r, 256, 1, 256, 16).scratch_size(), 0u);
   EXPECT_EQ(LineTransform(LineKind::dct4, 45, 1, 45, 16).scratch_size(), 0u);
   EXPECT_GT(LineTransform(LineKind::dct4, 64, 1, 64, 16).scratch_size(), 0u);
   EXPECT_GT(LineTransform(LineKind::dct2, 45, 1, 45, 16).scratch_size(), 0u);

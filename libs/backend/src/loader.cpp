@@ -142,12 +142,16 @@ const Plugin* Registry::find(std::string_view name) const {
   return it == plugins_.end() ? nullptr : it->second.get();
 }
 
+const Registry::Refused* Registry::refusal(std::string_view name) const {
+  for (const auto& x : refused_)
+    if (x.path.filename().string() == plugin_file_name(name)) return &x;
+  return nullptr;
+}
+
 const Plugin& Registry::get(std::string_view name) const {
   if (const Plugin* p = find(name)) return *p;
-  for (const auto& x : refused_)
-    if (x.path.stem().string() == "fishkit_" + std::string(name))
-      throw PluginError("backend '" + std::string(name) + "' (" + x.path.string() +
-                        ") was refused: " + x.reason);
+  if (const Refused* x = refusal(name))
+    throw PluginError("backend '" + std::string(name) + "' (" + x->path.string() + ") was refused: " + x->reason);
   const auto valid = names();
   throw PluginError("unknown backend '" + std::string(name) + "'; available: " +
                     (valid.empty() ? std::string("(none found)") : join(valid, ", ")));

@@ -76,6 +76,8 @@ class Registry {
   // Throws PluginError: refused (with the reason) or unknown (with the sorted valid names).
   const Plugin& get(std::string_view name) const;
   const std::vector<Refused>& refused() const { return refused_; }
+  // The plugin of that name that was refused, if one was (else nullptr).
+  const Refused* refusal(std::string_view name) const;
   std::map<std::string, nlohmann::json> config_schemas() const;
 
  private:
