@@ -4,7 +4,7 @@
 // codelets use SIMD (FFTW's r2r DCTs and DSTs have none: about 3 ns a sample here, against 1.5
 // to 2 this way, measured 2026-12-23 on 16 lines of 64 to 512 samples):
 //
-//   DCT-II (REDFT10)   Makhoul's even-odd reordering (IEEE Trans. ASSP 28 (1980) 27, eq. 20),
+//   DCT-II (REDFT10)   Makhoul's even-odd reordering (IEEE Trans. ASSP 28 (1980) 27), then
 //                      a real-to-complex DFT of n, and X_k = 2 Re(e^(-i pi k / 2n) V_k)
 //   DCT-III (REDFT01)  the same backwards: V_k = e^(i pi k / 2n) (X_k - i X_(n-k)), X_n = 0,
 //                      a complex-to-real DFT, the samples put back in their order
