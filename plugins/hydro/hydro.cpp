@@ -26,6 +26,7 @@ struct fish_backend {
   std::vector<PointForce> points;              // of the last trial, when panel_forces
   std::vector<PointForce> accepted_points;
   std::vector<std::array<double, 2>> power, accepted_power;  // per body: into the fluid, by deformation
+  std::string settings;  // the settings entry: each body's model, "auto" resolved
   std::string error;
 };
 
@@ -107,6 +108,7 @@ fish_backend* create(const char* config_json, const fish_model_desc* model, char
       for (int k = 0; k < model->body_count; ++k) found = found || it.key() == model->bodies[k].name;
       if (!found) throw std::invalid_argument("bodies." + it.key() + ": the model has no body of that name");
     }
+    nlohmann::json chosen = nlohmann::json::object();
     for (int k = 0; k < model->body_count; ++k) {
       const BodyGeometry g = geometry(model, k);
       const nlohmann::json own = bodies.value(g.name, nlohmann::json::object());
@@ -116,11 +118,13 @@ fish_backend* create(const char* config_json, const fish_model_desc* model, char
       if (kind == "slender" && g.dimension == 2)
         throw std::invalid_argument("bodies." + g.name + ".model: the slender model is 3D (a 2D body uses the ellipse)");
       self->names.push_back(g.name);
+      chosen[g.name] = kind;
       if (kind == "ellipsoid") self->models.push_back(make_ellipsoid(g, model->fluid_density, c));
       else if (kind == "slender") self->models.push_back(make_slender(g, model->fluid_density, c, stations));
       else if (kind == "blade") self->models.push_back(make_blade(g, model->fluid_density, c));
       else self->models.push_back(nullptr);
     }
+    self->settings = nlohmann::json{{"models", chosen}}.dump();
     return self.release();
   } catch (const std::exception& e) {
     std::snprintf(error, error_size, "%s", e.what());
@@ -145,6 +149,8 @@ int solve(fish_backend* self, double, double dt, const fish_body_motion* motion,
     return FISH_ERROR;
   }
 }
+
+const char* settings(fish_backend* self) { return self->settings.c_str(); }
 
 int accept(fish_backend* self) {
   for (auto& m : self->models)
@@ -245,7 +251,7 @@ int added_mass(fish_backend* self, int32_t body, double out[36]) {
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "hydro", "1.0.0",
     "reduced-order hydrodynamics: ellipsoid, slender-body (Lighthill) and blade-element models", fishkit_plugin_config_schema,
-    create, solve, accept, write_fields, save, load, added_mass, nullptr, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, nullptr,
+    create, solve, accept, write_fields, save, load, added_mass, nullptr, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, settings,
 };
 
 }  // namespace

@@ -76,7 +76,7 @@ TEST(Hydro, ACurrentIsTheBodyTowedTheOtherWay) {
 }
 
 // "auto" gives the blunt body the ellipsoid, the elongated one the slender model, the fin the blade:
-// the same loads as naming the model.
+// the same loads as naming the model, and its settings (meta.json's backend.settings) say so.
 TEST(Hydro, EachShapeGetsItsModel) {
   const std::vector<std::pair<Shape, const char*>> cases = {
       {shapes()[0], "ellipsoid"}, {shapes()[1], "slender"}, {shapes()[2], "blade"}, {shapes()[3], "ellipsoid"}};
@@ -91,6 +91,8 @@ TEST(Hydro, EachShapeGetsItsModel) {
     a->solve(0, 0, {m}, la), b->solve(0, 0, {m}, lb), c->solve(0, 0, {m}, lc);
     EXPECT_EQ(fish::test::force(la[0]), fish::test::force(lb[0])) << s.what << " is " << model;
     EXPECT_NE(fish::test::force(la[0]), fish::test::force(lc[0])) << s.what;
+    EXPECT_EQ(a->settings(), (nlohmann::json{{"models", {{"B", model}}}})) << s.what;
+    EXPECT_EQ(c->settings().at("models").at("B"), std::string(model) == "blade" ? "none" : "blade") << s.what;
   }
 }
 
