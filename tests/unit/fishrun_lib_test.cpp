@@ -80,6 +80,13 @@ TEST(Fishrun, RunWritesTheRunFolder) {
   const nlohmann::json meta = nlohmann::json::parse(meta_file);
   EXPECT_EQ(meta.at("backend").at("name"), "ib");
   EXPECT_EQ(meta.at("backend").at("settings").at("pressure_solver"), "fft");  // auto, projection plain
+  // Resumed, a resumption keeps what this invocation's backend chose and runs with too.
+  const Result resumed = run({"-q", "--resume", dir.string(), "--steps", "12"});
+  EXPECT_EQ(resumed.code, 0) << resumed.err;
+  std::ifstream again_file(dir / "meta.json");
+  const nlohmann::json again = nlohmann::json::parse(again_file);
+  ASSERT_EQ(again.at("resumed").size(), 1u);
+  EXPECT_EQ(again.at("resumed").at(0).at("settings"), meta.at("backend").at("settings"));
   // Again into the same folder: refused without --force (exit 2), accepted with it.
   EXPECT_EQ(run({three_link, "-q", "-o", dir.string(), "--steps", "1"}).code, 2);
   EXPECT_EQ(run({three_link, "-q", "-o", dir.string(), "--steps", "1", "--force"}).code, 0);

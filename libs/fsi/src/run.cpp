@@ -339,8 +339,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     std::ifstream in(dir / run_files::meta);
     meta = nlohmann::json::parse(in, nullptr, false);
     if (meta.is_discarded() || !meta.is_object()) meta = options.meta;
-    meta["resumed"].push_back({{"command_line", options.meta.value("command_line", std::string())},
-                               {"from_step", cp.step}, {"at", utc_now()}});
+    nlohmann::json resumption = {{"command_line", options.meta.value("command_line", std::string())}, {"from_step", cp.step}, {"at", utc_now()}};
+    if (nlohmann::json settings = backend.settings(); !settings.empty()) resumption["settings"] = std::move(settings);  // this invocation's
+    meta["resumed"].push_back(std::move(resumption));
     meta["status"] = "running";
     if (options.until) cp.end = std::min(c.time.end, *options.until);
     if (options.steps) cp.max_steps = options.steps;
