@@ -245,7 +245,7 @@ class Instance final : public Solver {
     if (projection != "plain" && projection != "weighted") throw std::invalid_argument("projection: plain or weighted, not " + projection);
     weighted_ = projection == "weighted";
     // auto: the transforms where they apply (the plain projection: exact, and on the benchmarks
-    // 1.5 times faster than the multigrid in 2D, as fast in 3D, on any cell counts), the
+    // 1.5 to 1.9 times faster than the multigrid in 2D, 1.2 to 1.4 in 3D, on any cell counts), the
     // multigrid for the weighted projection's variable coefficients (man fishkit-ib).
     const std::string solver = c.value("pressure_solver", std::string("auto"));
     if (solver != "auto" && solver != "multigrid" && solver != "fft")

@@ -288,6 +288,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     write_meta();
   };
   for (const std::string& w : backend.warnings()) warn(w);
+  // What the backend chose and runs with: meta.json's backend.settings, or a resumption's.
+  const nlohmann::json settings = backend.settings();
   const std::string resolved = cases::resolved_yaml(c);
   const std::string build = options.meta.value("fishkit", std::string()) + " " + options.meta.value("git", std::string());
 
@@ -340,7 +342,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     meta = nlohmann::json::parse(in, nullptr, false);
     if (meta.is_discarded() || !meta.is_object()) meta = options.meta;
     nlohmann::json resumption = {{"command_line", options.meta.value("command_line", std::string())}, {"from_step", cp.step}, {"at", utc_now()}};
-    if (nlohmann::json settings = backend.settings(); !settings.empty()) resumption["settings"] = std::move(settings);  // this invocation's
+    if (!settings.empty()) resumption["settings"] = settings;  // this invocation's
     meta["resumed"].push_back(std::move(resumption));
     meta["status"] = "running";
     if (options.until) cp.end = std::min(c.time.end, *options.until);
@@ -350,7 +352,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     write_file_atomically(dir / run_files::resolved_case, resolved);
     meta["case"] = c.name;
     meta["backend"] = {{"name", c.backend}, {"version", plugin.api().version}};
-    if (nlohmann::json settings = backend.settings(); !settings.empty()) meta["backend"]["settings"] = std::move(settings);
+    if (!settings.empty()) meta["backend"]["settings"] = settings;
     meta["dt"] = c.time.dt;
     meta["started"] = utc_now();
     meta["status"] = "running";
