@@ -218,3 +218,7 @@ find_program(MANDOC mandoc REQUIRED)
 file(GLOB man_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/man/*.[157])
 add_test(NAME man.lint COMMAND sh -c "out=$(${MANDOC} -T lint \"$@\" 2>&1); if [ -n \"$out\" ]; then echo \"$out\"; exit 1; fi; echo clean: $#" sh ${man_pages})
 set_tests_properties(man.lint PROPERTIES LABELS golden)
+# The case in fishcase(5)'s EXAMPLES validates and runs (tests/man/check-case-example).
+add_test(NAME man.fishcase_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/man/check-case-example
+  ${PROJECT_SOURCE_DIR}/man/fishcase.5 $<TARGET_FILE:fishrun>)
+set_tests_properties(man.fishcase_example PROPERTIES LABELS golden)
