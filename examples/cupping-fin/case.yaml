@@ -77,3 +77,8 @@ reference:
     yaw: {prescribed: "pitch*sin(2*pi*f*t - pi/2)"}        # A_R, eq. 4.8 (a lateral pitching of the tail)
 
 backend: vacuum
+
+# fishpost: x is the tow (the carriage of Hu et al.'s experiment), so its drive's power is the
+# towing power and P_c is the heave and pitch drive's (man fishpost).
+post:
+  tow: x

@@ -272,6 +272,30 @@ TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
   fs::remove_all(dir);
 }
 
+// Frames every N steps and at the last one: 11 steps with surfaces every 4 give the frames of
+// steps 0, 4, 8 and 11, the last at time.end (the final state; and a backend's per-body power files
+// then cover the run to its end, as fishpost's deforming-body power needs).
+TEST(FsiRun, TheLastStepWritesItsFrames) {
+  const std::string text =
+      "name: frames\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.105}\n"
+      "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+      "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+      "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\noutput: {surfaces_every: 4}\n";
+  std::vector<double> times;
+  const RunResult r = run_text(text, "frames", [&](const fs::path& run) {
+    std::ifstream pvd(run / "surfaces.pvd");
+    for (std::string line; std::getline(pvd, line);) {
+      const std::size_t at = line.find("timestep=\"");
+      if (at != std::string::npos) times.push_back(std::stod(line.substr(at + 10)));
+    }
+  });
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(times.size(), 4u);
+  const double h = 0.105 / 11;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(times[k], 4 * k * h, 1e-12);
+  EXPECT_NEAR(times[3], 0.105, 1e-12);
+}
+
 TEST(FsiRun, AStepBelowTheSmallestAllowedStopsTheRun) {
   const std::string text =
       "name: adaptive\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 2.5e-3, end: 2, min_dt: 2.2e-3}\n"

@@ -30,13 +30,14 @@ TEST(FsiSeries, ColumnsOfTheIssue) {
   const auto columns = series_columns(model_with_fixed_joint(), 3);
   std::vector<std::string> names;
   for (const auto& c : columns) names.push_back(c.name);
-  for (const char* n : {"t", "ref.x", "ref.qw", "ref.vz", "ref.wz", "A.Fx", "C.Mz", "to_B.angle", "to_B.torque",
+  for (const char* n : {"t", "ref.x", "ref.qw", "ref.vz", "ref.wz", "ref.power.x", "ref.power.rotation", "A.Fx", "C.Mz", "to_B.angle", "to_B.torque",
                         "to_B.power", "sys.px", "sys.Lz", "sys.KE", "coupling.iterations", "coupling.residual"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   // A fixed joint has no angle, rate or torque columns.
   EXPECT_EQ(std::find(names.begin(), names.end(), "to_C.angle"), names.end());
-  EXPECT_EQ(columns.size(), 1u + 13 + 3 * 6 + 5 + 7 + 2);
-  EXPECT_EQ(series_columns(model_with_fixed_joint(), 2)[14].unit, "N/m");
+  EXPECT_EQ(columns.size(), 1u + 13 + 4 + 3 * 6 + 5 + 7 + 2);
+  EXPECT_EQ(series_columns(model_with_fixed_joint(), 2)[14].unit, "W/m");
+  EXPECT_EQ(series_columns(model_with_fixed_joint(), 2)[18].unit, "N/m");
 }
 
 TEST(FsiSeries, RowsMatchTheHeaderAndNumbersRoundTrip) {

@@ -108,6 +108,71 @@ TEST(MbdDynamics, RecursiveMatchesJointSpaceOnRandomTrees) {
   std::printf("recursive vs joint-space: worst relative difference %.2e\n", worst);
 }
 
+// The power balance (work-energy theorem) at an instant: the rate of change of the kinetic energy,
+// sum_k eta_k . (M_k + M_a,k) eta_k dot (the gyroscopic terms do no work), equals the loads' and
+// gravity's power, sum_k eta_k . (F_ext,k + G_k), plus the joints' torque x rate plus
+// reference_power, the drive of B0's prescribed DOFs (per earth axis of the translation and for the
+// rotation: a free or locked DOF's share zero). On random trees with random states, loads
+// and added mass: every reference kind of the joint-space test (free, some locked, all prescribed,
+// translations prescribed), with and without gravity. reference_power must be zero where no DOF
+// is prescribed. Tolerance 1e-10 of the largest term: the recursion's round-off on terms of order
+// 10 (measured 2026-12-24: 2e-15).
+TEST(MbdDynamics, TheReferenceDrivesPowerClosesTheEnergyBalance) {
+  int count = 0;
+  double worst = 0;
+  for (int bodies : {1, 2, 5, 13})
+    for (bool gravity : {false, true})
+      for (int reference : {0, 1, 2, 3}) {
+        RandomTree o;
+        o.bodies = bodies;
+        o.seed = static_cast<unsigned>(7 + 100 * bodies + 10 * gravity + reference);
+        ModelSpec spec = random_tree(o);
+        set_reference(spec, reference);
+        if (gravity) {
+          spec.gravity = Vec3(0.3, -1.0, -9.81);
+          spec.fluid_density = 1000;
+          for (auto& b : spec.bodies) b.volume = 0.5 * b.mass / 1000, b.center_of_buoyancy = Vec3(0.1, 0, 0);
+        }
+        const Model model = build_model(spec);
+        Data data(model);
+        State state = initial_state(model);
+        randomize(model, data, state, o.seed);
+        enforce_reference_motion(model, state, 0.7);
+        hybrid_dynamics(model, data, state, 0.7);
+        double kinetic_rate = 0, loads = 0, joints = 0, largest = 0;
+        for (int k = 0; k < model.size(); ++k) {
+          const Vec6& eta = data.twist[k];
+          const double inertial = eta.dot(data.inertia[k] * data.acceleration[k]);
+          const double load = eta.dot(data.external[k] + gravity_wrench(model, data, k));
+          kinetic_rate += inertial, loads += load;
+          largest = std::max({largest, std::abs(inertial), std::abs(load)});
+          if (k > 0 && model.bodies[k].joint.kind == JointKind::revolute) {
+            joints += data.torque[k] * data.rate[k];
+            largest = std::max(largest, std::abs(data.torque[k] * data.rate[k]));
+          }
+        }
+        const ReferencePower split = reference_power(model, data);
+        const double drive = split.total();
+        SCOPED_TRACE("bodies " + std::to_string(bodies) + " gravity " + std::to_string(gravity) + " reference " +
+                     std::to_string(reference));
+        const double miss = std::abs(kinetic_rate - (loads + joints + drive));
+        worst = std::max(worst, miss / largest);
+        EXPECT_LE(miss, 1e-10 * largest) << "dKE/dt " << kinetic_rate << ", loads " << loads << ", joints " << joints
+                                         << ", drive " << drive;
+        if (reference == 0 || reference == 1) EXPECT_LE(std::abs(drive), 1e-10 * largest);
+        else EXPECT_GT(std::abs(drive), 1e-3 * largest);  // the drive does work: the check above is not empty
+        // Per part: a free or locked DOF's share is zero (kind 3: translations prescribed, rotations
+        // free), and every prescribed one's part of it.
+        for (int a = 0; a < 3; ++a)
+          if (spec.reference.dofs[a].mode != DofMode::prescribed) EXPECT_LE(std::abs(split.translation[a]), 1e-10 * largest);
+        if (reference != 2) EXPECT_LE(std::abs(split.rotation), 1e-10 * largest);
+        if (reference == 2) EXPECT_GT(std::abs(split.rotation), 1e-3 * largest);
+        ++count;
+      }
+  EXPECT_EQ(count, 32);
+  std::printf("power balance: worst miss %.2e of the largest term\n", worst);
+}
+
 // Free-floating trees with actuated joints, at rest at t = 0, no loads: the total linear and angular
 // momentum stay zero and the centre of mass stays put (issue 4: <= 1e-9 relative to sum m|v| over
 // 1,000 steps; the scale is its largest value over the run, since it is zero at the start). dt = 1e-3 s against joint frequencies below 6 rad/s: the RK4 error is ~1e-12.

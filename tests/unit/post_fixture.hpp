@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <string>
@@ -30,6 +31,8 @@ inline Series make_series(double end, double dt, const std::vector<std::string>&
     for (const char* c : {".Fx", ".Fy", ".Fz", ".Mx", ".My", ".Mz"}) s.names.push_back(b + c);
   for (const auto& j : joints)
     for (const char* c : {".angle", ".rate", ".acceleration", ".torque", ".power"}) s.names.push_back(j + c);
+  for (const auto& [name, f] : signals)  // any other column the test gives (ref.power.x, ...)
+    if (std::find(s.names.begin(), s.names.end(), name) == s.names.end()) s.names.push_back(name);
   s.units.assign(s.names.size(), "-");
   s.columns.assign(s.names.size(), {});
   const long rows = std::lround(end / dt);

@@ -161,6 +161,49 @@ TEST(Summary, DeformingBodiesPowerComesFromTheBackendsFrames) {
   EXPECT_FALSE(without.warnings.empty());
 }
 
+// A towed, heaving and pitching fin (the cupping-fin case): x, y and yaw prescribed, post.tow x.
+// The drive's power per part, P_x = d0 + d1 sin(wt) (the tow), P_y = h0 + h1 sin^2(wt) (heave),
+// P_rot = q0 + q1 cos(wt) (pitch): P_c = P_joint + h0 + h1 / 2 + q0 and the towing power d0. With
+// no tow named every prescribed DOF's drive counts; a series without the columns (a run folder
+// from before they were written) leaves the drive out and says so.
+TEST(Summary, TheReferenceBodysDriveCountsInTheConsumedPowerButTheTow) {
+  const double u = 0.1, d0 = 0.003, d1 = 0.002, h0 = 0.004, h1 = 0.006, q0 = 0.001, q1 = 0.0005, pj = 0.0002;
+  const Series s = test::make_series(3, 1e-3, {"body", "fin"}, {"J"},
+                                     {{"ref.vx", [&](double) { return u; }},
+                                      {"ref.x", [&](double t) { return u * t; }},
+                                      {"J.power", [&](double) { return pj; }},
+                                      {"ref.power.x", [&](double t) { return d0 + d1 * std::sin(w * t); }},
+                                      {"ref.power.y", [&](double t) { return h0 + h1 * std::pow(std::sin(w * t), 2); }},
+                                      {"ref.power.z", [&](double) { return 0.0; }},
+                                      {"ref.power.rotation", [&](double t) { return q0 + q1 * std::cos(w * t); }}});
+  SummarySetup setup = two_bodies();
+  setup.prescribed = {true, true, false, false, false, true};
+  setup.driven_reference = true;
+  setup.tow = 0;
+  const Summary towed = summarise(setup, s);
+  EXPECT_NEAR(towed.reference_power, h0 + h1 / 2 + q0, 1e-9 * h0);
+  ASSERT_TRUE(towed.towing_power);
+  EXPECT_NEAR(*towed.towing_power, d0, 1e-9 * d0);
+  EXPECT_NEAR(towed.consumed_power, pj + h0 + h1 / 2 + q0, 1e-9 * h0);
+  EXPECT_NE(towed.consumed_power_source.find("not the tow along x"), std::string::npos) << towed.consumed_power_source;
+  EXPECT_NEAR(towed.cycles[1].reference_power, h0 + h1 / 2 + q0, 1e-9 * h0);
+  EXPECT_NEAR(towed.cycles[1].towing_power, d0, 1e-9 * d0);
+  EXPECT_NE(markdown({towed}).find("towing power"), std::string::npos);
+
+  setup.tow.reset();
+  const Summary driven = summarise(setup, s);
+  EXPECT_FALSE(driven.towing_power);
+  EXPECT_NEAR(driven.consumed_power, pj + d0 + h0 + h1 / 2 + q0, 1e-9 * h0);
+  EXPECT_EQ(markdown({driven}).find("towing power"), std::string::npos);
+
+  const Series old = test::make_series(3, 1e-3, {"body", "fin"}, {"J"},
+                                       {{"ref.vx", [&](double) { return u; }}, {"J.power", [&](double) { return pj; }}});
+  const Summary before = summarise(setup, old);
+  EXPECT_NEAR(before.consumed_power, pj, 1e-12);
+  ASSERT_FALSE(before.warnings.empty());
+  EXPECT_NE(before.warnings.back().find("no ref.power"), std::string::npos) << before.warnings.back();
+}
+
 // A run shorter than its period, or a case without one: the whole run, said in a warning.
 TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   const Series s = test::make_series(0.5, 1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", [](double t) { return t; }}});
@@ -243,6 +286,8 @@ TEST(Summary, SetupFromTheEelExample) {
   EXPECT_NEAR(s.length, 0.08, 1e-12);
   EXPECT_NEAR(s.period, *c.time.period, 0);
   EXPECT_EQ(s.actuated_joints.size(), 7u);
+  EXPECT_FALSE(s.driven_reference);  // x held through the ramp is not a prescribed motion
+  EXPECT_FALSE(s.tow);
   SummaryOptions given;
   given.length = 0.5, given.propulsors = std::vector<std::string>{"S8"};
   const SummarySetup g = summary_setup(c, given);
@@ -250,6 +295,18 @@ TEST(Summary, SetupFromTheEelExample) {
   EXPECT_EQ(g.propulsors, std::vector<std::string>{"S8"});
   given.propulsors = std::vector<std::string>{"tail"};
   EXPECT_THROW(summary_setup(c, given), cases::InputError);
+}
+
+// The cupping fin's peduncle: towed along x (post.tow), heave and pitch prescribed.
+TEST(Summary, SetupFromTheCuppingFinExample) {
+  cases::LoadOptions o;
+  o.backend_schemas = backend::Registry::discover(backend::plugin_search_path({})).config_schemas();
+  const cases::Case c = cases::load_case(std::string(FISHKIT_SOURCE_DIR) + "/examples/cupping-fin/case.yaml", o);
+  const SummarySetup s = summary_setup(c, {});
+  EXPECT_TRUE(s.driven_reference);
+  EXPECT_EQ(s.prescribed, (std::array<bool, 6>{true, true, false, false, false, true}));
+  ASSERT_TRUE(s.tow);
+  EXPECT_EQ(*s.tow, 0);
 }
 
 }  // namespace

@@ -232,12 +232,24 @@ std::set<std::string> files_in(const fs::path& dir) {
 }
 
 // Resuming: series.csv cut back to the checkpoint's length, and the frame files written after it
-// (or torn by a kill) removed, so that the resumed run writes them again exactly.
-void rewind_folder(const fs::path& dir, const Checkpoint& cp) {
+// (or torn by a kill) removed, so that the resumed run writes them again exactly. header: the
+// column names this fishkit writes, which the series' first line must be for the rows appended
+// to fit (a folder from a fishkit whose series had other columns, as before ref.power.* came on
+// 2026-12-24, cannot go on).
+void rewind_folder(const fs::path& dir, const Checkpoint& cp, const std::string& header) {
   const fs::path series = dir / run_files::series;
   if (!fs::exists(series) || fs::file_size(series) < cp.series_bytes)
     throw FolderError("'" + series.string() + "' is shorter than at the checkpoint of step " + std::to_string(cp.step) +
                       ": the run folder was changed, it cannot be resumed");
+  {
+    std::ifstream in(series, std::ios::binary);
+    std::string first;
+    std::getline(in, first);
+    if (first != header)
+      throw FolderError("the columns of '" + series.string() +
+                        "' are not the ones this fishkit writes (a run folder from another version of fishkit): it "
+                        "cannot be resumed; run the case again");
+  }
   fs::resize_file(series, cp.series_bytes);
   for (const auto& [sub, listing, frames] :
        {std::tuple{run_files::surfaces, run_files::surfaces_pvd, &cp.surfaces}, std::tuple{run_files::fields, run_files::fields_pvd, &cp.fields}}) {
@@ -335,9 +347,11 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     if (cp.build != build)
       warn("the checkpoint was written by fishkit " + cp.build + ", this is " + build +
            ": the resumed run is not guaranteed to match an uninterrupted one bit for bit");
+    std::string header;
+    for (const Column& column : series_columns(model, c.dimension)) header += (header.empty() ? "" : ",") + column.name;
     backend.load(stored->backend_file);
     if (added.on) added.last = cp.added_last;
-    rewind_folder(dir, cp);
+    rewind_folder(dir, cp, header);
     std::ifstream in(dir / run_files::meta);
     meta = nlohmann::json::parse(in, nullptr, false);
     if (meta.is_discarded() || !meta.is_object()) meta = options.meta;
@@ -417,8 +431,11 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       mbd::hybrid_dynamics(model, data, cp.state, cp.time);
       series.write(cp.time, model, data, cp.state, cp.loads, last_iterations, last_residual);
     }
-    if (c.output.surfaces_every > 0 && cp.step % c.output.surfaces_every == 0) surfaces_frame();
-    if (c.output.fields_every > 0 && cp.step % c.output.fields_every == 0) fields_frame();
+    // Frames every N steps, and at the run's last step (as the series' last row): the final state,
+    // and the backend's per-body power files covering the run to its end (fishpost summary's
+    // deforming-body power needs frames up to the end of the cycles it averages).
+    if (c.output.surfaces_every > 0 && (cp.step % c.output.surfaces_every == 0 || last)) surfaces_frame();
+    if (c.output.fields_every > 0 && (cp.step % c.output.fields_every == 0 || last)) fields_frame();
   };
   long checkpoint_step = stored ? cp.step : -1;
   auto checkpoint = [&] {

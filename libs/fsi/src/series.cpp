@@ -22,6 +22,9 @@ std::vector<Column> series_columns(const mbd::Model& model, int dimension) {
   for (const char* a : {"qw", "qx", "qy", "qz"}) c.push_back({std::string("ref.") + a, "-"});
   for (const char* a : {"vx", "vy", "vz"}) c.push_back({std::string("ref.") + a, "m/s"});
   for (const char* a : {"wx", "wy", "wz"}) c.push_back({std::string("ref.") + a, "rad/s"});
+  // What the drive of the reference body's prescribed DOFs puts in, per earth axis and for the
+  // rotation (a heaving foil, the cupping fin's peduncle and its tow; mbd::reference_power).
+  for (const char* a : {"x", "y", "z", "rotation"}) c.push_back({std::string("ref.power.") + a, unit("W", "W/m")});
   for (const mbd::Body& b : model.bodies) {
     for (const char* a : {"Fx", "Fy", "Fz"}) c.push_back({b.name + "." + a, unit("N", "N/m")});
     for (const char* a : {"Mx", "My", "Mz"}) c.push_back({b.name + "." + a, unit("N m", "N")});
@@ -61,6 +64,8 @@ void SeriesWriter::write(double t, const mbd::Model& model, const mbd::Data& dat
   row.insert(row.end(), {q.w(), q.x(), q.y(), q.z()});
   const mbd::Vec6 v = mbd::earth_twist(data, 0);
   for (int i = 0; i < 6; ++i) row.push_back(v[i]);
+  const mbd::ReferencePower drive = mbd::reference_power(model, data);
+  row.insert(row.end(), {drive.translation[0], drive.translation[1], drive.translation[2], drive.rotation});
   if (loads.size() != model.bodies.size()) throw std::invalid_argument("series: one load per body expected");
   for (const fish_wrench& w : loads) {
     row.insert(row.end(), w.force, w.force + 3);

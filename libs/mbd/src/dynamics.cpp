@@ -243,6 +243,18 @@ Vec3 center_of_mass(const Model& model, const Data& data) {
   return c / total_mass(model);
 }
 
+ReferencePower reference_power(const Model& model, const Data& data) {
+  check_sizes(model, data);
+  // Both in B0's frame, (linear, angular); to the earth frame to split the translation by axis.
+  const Mat3& R = data.pose[0].rotation;
+  const Vec3 force = R * linear(data.reference_constraint), moment = R * angular(data.reference_constraint);
+  const Vec6 v = earth_twist(data, 0);
+  ReferencePower p;
+  p.translation = force.cwiseProduct(linear(v));
+  p.rotation = moment.dot(angular(v));
+  return p;
+}
+
 Vec6 earth_twist(const Data& data, int k) {
   const Mat3& R = data.pose[k].rotation;
   return stack(R * linear(data.twist[k]), R * angular(data.twist[k]));

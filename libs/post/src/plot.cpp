@@ -71,6 +71,7 @@ Panel panel_of(const std::string& what, const std::vector<Summary>& summaries, c
     } else if (what == "power") {
       p.ylabel = "P (" + pu + ")";
       add("P_c (joints)", g.joint_power);
+      if (s.setup.driven_reference) add("P_c (reference drive)", g.reference_power);
       add("P_out = F_P U", g.output_power);
     } else if (series[i].has(what)) {
       p.ylabel = what + " (" + series[i].unit(what) + ")";

@@ -58,6 +58,11 @@ SummarySetup summary_setup(const cases::Case& c, const SummaryOptions& o) {
   }
   for (const auto& j : c.joints)
     if (j.type == cases::JointType::revolute && j.drive == cases::JointDrive::actuated) s.actuated_joints.push_back(j.name);
+  for (int k = 0; k < 6; ++k) {
+    s.prescribed[k] = c.reference.dofs[k].mode == cases::DofMode::prescribed;
+    s.driven_reference = s.driven_reference || s.prescribed[k];
+  }
+  s.tow = c.post.tow;
   if (o.propulsors) s.propulsors = *o.propulsors;
   else if (c.post.propulsors_given) s.propulsors = c.post.propulsors;
   else
@@ -93,6 +98,7 @@ Signals signals(const SummarySetup& setup, const Series& series) {
   }
   g.speed = along(series, g.axis, "ref.", "vx", "vy", "vz");
   g.total_force.assign(rows, 0.0), g.propulsive_force.assign(rows, 0.0), g.joint_power.assign(rows, 0.0);
+  g.reference_power.assign(rows, 0.0), g.towing_power.assign(rows, 0.0);
   g.output_power.assign(rows, 0.0);
   for (const auto& b : setup.bodies) {
     g.body_force.push_back(along(series, g.axis, b + ".", "Fx", "Fy", "Fz"));
@@ -106,6 +112,15 @@ Signals signals(const SummarySetup& setup, const Series& series) {
     const Column& p = series.column(j + ".power");
     for (std::size_t r = 0; r < rows; ++r) g.joint_power[r] += p[r];
   }
+  if (setup.driven_reference) {
+    static const char* parts[] = {"ref.power.x", "ref.power.y", "ref.power.z", "ref.power.rotation"};
+    g.reference_power_written = series.has(parts[0]);
+    for (int k = 0; k < 4 && g.reference_power_written; ++k) {
+      Column& into = setup.tow && *setup.tow == k ? g.towing_power : g.reference_power;
+      const Column& part = series.column(parts[k]);
+      for (std::size_t r = 0; r < rows; ++r) into[r] += part[r];
+    }
+  }
   for (std::size_t r = 0; r < rows; ++r) g.output_power[r] = g.propulsive_force[r] * g.speed[r];  // P_out = F_P U
   return g;
 }
@@ -115,7 +130,7 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   out.setup = setup;
   const Signals g = signals(setup, series);
   const Column &t = g.t, &speed = g.speed, &total = g.total_force, &propulsive = g.propulsive_force,
-               &joints = g.joint_power, &output = g.output_power;
+               &joints = g.joint_power, &drive = g.reference_power, &tow = g.towing_power, &output = g.output_power;
   const auto& body_force = g.body_force;
   const auto& axis = g.axis;
   const std::size_t rows = series.rows();
@@ -147,6 +162,8 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
     m.total_force = time_mean(t, total, m.start, m.end);
     m.propulsive_force = time_mean(t, propulsive, m.start, m.end);
     m.consumed_power = time_mean(t, joints, m.start, m.end);
+    m.reference_power = time_mean(t, drive, m.start, m.end);
+    m.towing_power = time_mean(t, tow, m.start, m.end);
     m.output_power = time_mean(t, output, m.start, m.end);
     m.propulsive_force_rms = rms(t, propulsive, m.start, m.end);
     m.total_force_rms = rms(t, total, m.start, m.end);
@@ -181,7 +198,18 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   out.propulsive_force = time_mean(t, propulsive, w0, w1);
   out.joint_power = time_mean(t, joints, w0, w1);
   out.output_power = time_mean(t, output, w0, w1);
-  out.consumed_power_source = setup.actuated_joints.empty() ? "none" : "joints (sum of torque x rate)";
+  out.reference_power = time_mean(t, drive, w0, w1);
+  if (setup.tow) out.towing_power = time_mean(t, tow, w0, w1);
+  std::vector<std::string> sources;
+  if (!setup.actuated_joints.empty()) sources.push_back("joints (sum of torque x rate)");
+  if (setup.driven_reference) {
+    if (!g.reference_power_written)
+      out.warnings.push_back("the reference body's motion is prescribed but the run's series.csv has no ref.power.* "
+                             "columns (fishrun writes them since 2026-12-24): P_c leaves the power of that drive out");
+    else if (std::count(setup.prescribed.begin(), setup.prescribed.end(), true) > (setup.tow ? 1 : 0))
+      sources.push_back(std::string("the reference body's prescribed motion (ref.power.*") +
+                        (setup.tow ? std::string(", not the tow along ") + "xyz"[*setup.tow] : std::string()) + ")");
+  }
 
   // Deforming bodies: the power their deformation puts into the fluid, from the backend's files.
   if (!setup.deforming_bodies.empty()) {
@@ -193,16 +221,17 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
     }
     if (times.size() >= 2 && times.front() <= w0 + 1e-9 * T && times.back() >= w1 - 1e-9 * T) {
       out.deformation_power = time_mean(times, values, w0, w1);
-      out.consumed_power_source = std::string(setup.actuated_joints.empty() ? "" : "joints + ") +
-                                  "deforming bodies' surface power from the backend (" + std::to_string(times.size()) +
-                                  " frames)";
+      sources.push_back("deforming bodies' surface power from the backend (" + std::to_string(times.size()) +
+                        " frames)");
     } else {
       out.warnings.push_back("the deforming bodies' power is not in the run (fields with the backend's per-body power, "
                              "which ib writes with every field frame and hydro with panel_forces, covering the averaged "
                              "cycles: output.fields_every): P_c leaves it out");
     }
   }
-  out.consumed_power = out.joint_power + out.deformation_power;
+  for (const auto& part : sources) out.consumed_power_source += (out.consumed_power_source.empty() ? "" : " + ") + part;
+  if (sources.empty()) out.consumed_power_source = "none";
+  out.consumed_power = out.joint_power + out.reference_power + out.deformation_power;
   // Over part of a cycle the consumed power also goes into (or comes back from) the kinetic
   // energy of the body's and the fluid's periodic motion, so the ratio is not an efficiency (a
   // run of a tenth of a period can give thousands of per cent): only whole cycles get one (the
@@ -262,7 +291,9 @@ nlohmann::json to_json(const Summary& s) {
     for (std::size_t b = 0; b < s.setup.bodies.size(); ++b) per_body[s.setup.bodies[b]] = c.body_force[b];
     cycles.push_back({{"cycle", c.index + 1}, {"start", c.start}, {"end", c.end}, {"speed", c.speed},
                       {"total_force", c.total_force}, {"propulsive_force", c.propulsive_force},
-                      {"joint_power", c.consumed_power}, {"output_power", c.output_power}, {"body_force", per_body},
+                      {"joint_power", c.consumed_power}, {"reference_power", c.reference_power},
+                      {"towing_power", c.towing_power},
+                      {"output_power", c.output_power}, {"body_force", per_body},
                       {"force_steady", c.force_steady}, {"speed_steady", c.speed_steady}});
   }
   const double T = s.setup.period > 0 ? s.setup.period : std::nan("");
@@ -289,6 +320,8 @@ nlohmann::json to_json(const Summary& s) {
       {"body_force", bodies},
       {"consumed_power", s.consumed_power},
       {"joint_power", s.joint_power},
+      {"reference_power", s.reference_power},
+      {"towing_power", opt(s.towing_power)},
       {"deformation_power", s.deformation_power},
       {"consumed_power_source", s.consumed_power_source},
       {"output_power", s.output_power},
@@ -340,6 +373,8 @@ std::vector<Row> rows_of(const std::vector<Summary>& runs) {
   add("mean F_T (" + fu + ")", [](const Summary& s) { return number(s.total_force); });
   add("mean F_P (" + fu + ")", [](const Summary& s) { return number(s.propulsive_force); });
   add("consumed power P_c (" + pu + ")", [](const Summary& s) { return number(s.consumed_power); });
+  if (std::any_of(runs.begin(), runs.end(), [](const Summary& s) { return s.towing_power.has_value(); }))
+    add("towing power (" + pu + ")", [](const Summary& s) { return s.towing_power ? number(*s.towing_power) : "-"; });
   add("output power P_out (" + pu + ")", [](const Summary& s) { return number(s.output_power); });
   add("Froude efficiency (%)", [](const Summary& s) { return s.efficiency ? number(100 * *s.efficiency, "%.3g") : "-"; });
   add("Re", [](const Summary& s) { return number(s.reynolds, "%.4g"); });
@@ -403,14 +438,15 @@ std::string summary_csv(const std::vector<Summary>& runs) {
 std::string cycles_csv(const Summary& s) {
   std::ostringstream out;
   const std::string fu = force_unit(s.setup.dimension), pu = power_unit(s.setup.dimension);
-  out << "cycle,start,end,U,F_T,F_P,P_joints,P_out";
+  out << "cycle,start,end,U,F_T,F_P,P_joints,P_reference,P_out";
   for (const auto& b : s.setup.bodies) out << ',' << b << ".F";
-  out << ",force_steady,speed_steady\n# -,s,s,m/s," << fu << ',' << fu << ',' << pu << ',' << pu;
+  out << ",force_steady,speed_steady\n# -,s,s,m/s," << fu << ',' << fu << ',' << pu << ',' << pu << ',' << pu;
   for (std::size_t b = 0; b < s.setup.bodies.size(); ++b) out << ',' << fu;
   out << ",-,-\n";
   for (const auto& c : s.cycles) {
     out << c.index + 1;
-    for (double v : {c.start, c.end, c.speed, c.total_force, c.propulsive_force, c.consumed_power, c.output_power})
+    for (double v : {c.start, c.end, c.speed, c.total_force, c.propulsive_force, c.consumed_power, c.reference_power,
+                     c.output_power})
       out << ',' << number(v, "%.10g");
     for (double f : c.body_force) out << ',' << number(f, "%.10g");
     out << ',' << c.force_steady << ',' << c.speed_steady << '\n';

@@ -139,6 +139,7 @@ struct Post {
   std::optional<double> amplitude;      // peak-to-peak lateral excursion A for St = f A / U, m
   std::optional<double> force_tolerance;  // quasi-steady: |cycle-mean F_T| <= this x cycle RMS of F_P
   std::optional<double> speed_tolerance;  // quasi-steady: cycle-mean speed changes by <= this x itself
+  std::optional<int> tow;  // the prescribed translation (0 x, 1 y, 2 z) that is a tow: out of P_c
 };
 
 struct Case {

@@ -17,9 +17,11 @@ struct Column {
 };
 
 // t; ref.x ref.y ref.z; ref.qw ref.qx ref.qy ref.qz; ref.vx ref.vy ref.vz; ref.wx ref.wy ref.wz
-// (earth frame); per body B.Fx B.Fy B.Fz B.Mx B.My B.Mz (hydrodynamic load, earth frame, moment
-// about the body origin); per revolute joint J.angle J.rate J.acceleration J.torque J.power; sys.px sys.py
-// sys.pz sys.Lx sys.Ly sys.Lz sys.KE; coupling.iterations coupling.residual.
+// (earth frame); ref.power.x ref.power.y ref.power.z ref.power.rotation (the drive of its
+// prescribed DOFs, mbd::reference_power); per body B.Fx B.Fy B.Fz B.Mx B.My B.Mz (hydrodynamic
+// load, earth frame, moment about the body origin); per revolute joint J.angle J.rate
+// J.acceleration J.torque J.power; sys.px sys.py sys.pz sys.Lx sys.Ly sys.Lz sys.KE;
+// coupling.iterations coupling.residual.
 std::vector<Column> series_columns(const mbd::Model& model, int dimension);
 
 class SeriesWriter {

@@ -36,6 +36,19 @@ double kinetic_energy(const Model& model, const Data& data);   // J
 double spring_energy(const Model& model, const Data& data);    // 1/2 K theta^2 of passive joints
 double total_mass(const Model& model);
 Vec3 center_of_mass(const Model& model, const Data& data);     // earth frame
+// The power of data.reference_constraint, the wrench that holds the reference body's locked and
+// prescribed DOFs (after hybrid_dynamics): what the drive of a prescribed motion puts into the
+// system, per earth axis of the translation (the constraint's force component times the velocity
+// component) and for the rotation (its moment about the origin dotted with the angular velocity).
+// Zero where the DOFs are free or locked (a locked DOF does not move, a free one feels no such
+// wrench). With the joints' torque x rate and the loads' power the total makes up the rate of
+// change of the kinetic energy (mbd_dynamics_test).
+struct ReferencePower {
+  Vec3 translation = Vec3::Zero();  // x, y, z, W
+  double rotation = 0;              // W
+  double total() const { return translation.sum() + rotation; }
+};
+ReferencePower reference_power(const Model& model, const Data& data);
 // The earth-frame twist of a body: velocity of its origin and angular velocity.
 Vec6 earth_twist(const Data& data, int body);
 // A wrench given in the earth frame (moment about the body origin) in the body frame.

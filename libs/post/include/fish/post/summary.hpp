@@ -5,6 +5,7 @@
 // current) the times its speed crosses zero and it is back at its start (thesis Ch. 6).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ struct SummarySetup {
   std::optional<double> amplitude;  // m, for St
   std::string reference;  // the reference body
   std::vector<std::string> bodies, propulsors, actuated_joints, deforming_bodies;
+  std::array<bool, 6> prescribed{};  // the reference body's DOFs (x, y, z, roll, pitch, yaw) that are
+  bool driven_reference = false;     // some of them is
+  std::optional<int> tow;         // post.tow: the prescribed translation (0 x, 1 y, 2 z) that is a tow
   double force_tolerance = 0.05, speed_tolerance = 0.01;
   std::optional<int> last_cycles;  // average over the last N cycles instead of the quasi-steady ones
   Axis axis = Axis::earth_x;
@@ -52,9 +56,14 @@ SummarySetup summary_setup(const cases::Case& c, const SummaryOptions& options);
 double swimmer_length(const cases::Case& c);
 
 // The run's signals row by row along the swimming direction: the reference body's speed U, every
-// body's force, F_T (all bodies), F_P (the propulsors), the actuated joints' power and P_out = F_P U.
+// body's force, F_T (all bodies), F_P (the propulsors), the actuated joints' power, the power of
+// the drive of the reference body's prescribed DOFs but the tow (series.csv ref.power.*), the tow's
+// (both zero where nothing is prescribed or a run folder from before 2026-12-24 lacks the columns)
+// and P_out = F_P U.
 struct Signals {
-  std::vector<double> t, speed, total_force, propulsive_force, joint_power, output_power;
+  std::vector<double> t, speed, total_force, propulsive_force, joint_power, reference_power, towing_power,
+      output_power;
+  bool reference_power_written = true;  // the series has the ref.power.* columns
   std::vector<std::vector<double>> body_force;  // per body of setup.bodies
   std::vector<std::array<double, 3>> axis;       // the direction at each row
 };
@@ -64,6 +73,7 @@ struct CycleMeans {
   int index = 0;  // 0-based
   double start = 0, end = 0;
   double speed = 0, total_force = 0, propulsive_force = 0, consumed_power = 0, output_power = 0;
+  double reference_power = 0, towing_power = 0;  // consumed_power is the joints'; these the drive's
   double propulsive_force_rms = 0, total_force_rms = 0;
   std::vector<double> body_force;  // along the axis, per body
   bool force_steady = false, speed_steady = false;
@@ -79,6 +89,8 @@ struct Summary {
   int window_first = 0, window_last = 0;      // cycles averaged (0-based, inclusive)
   double speed = 0, speed_min = 0, speed_max = 0, fluctuation_percent = 0;
   double total_force = 0, propulsive_force = 0, consumed_power = 0, joint_power = 0, deformation_power = 0;
+  double reference_power = 0;  // the drive of the reference body's prescribed DOFs but the tow
+  std::optional<double> towing_power;  // with post.tow
   double output_power = 0;
   std::optional<double> efficiency, strouhal;
   double reynolds = 0;
