@@ -156,6 +156,13 @@ TEST(Summary, DeformingBodiesPowerComesFromTheBackendsFrames) {
   EXPECT_NEAR(with.deformation_power, 0.00125, 1e-12);
   EXPECT_NEAR(with.consumed_power, 0.00325, 1e-12);
   EXPECT_NE(with.consumed_power_source.find("backend"), std::string::npos);
+  EXPECT_TRUE(with.warnings.empty());  // 10 frames a period
+  std::vector<PowerFrame> sparse;
+  for (int k = 0; k <= 12; ++k) sparse.push_back({k * 0.25, {"body", "fin"}, {0, 0.5}, {0, 0.001}});
+  const Summary coarse = summarise(setup, s, sparse);
+  EXPECT_NEAR(coarse.deformation_power, 0.001, 1e-12);
+  ASSERT_EQ(coarse.warnings.size(), 1u);
+  EXPECT_NE(coarse.warnings[0].find("sampled 4 times a period"), std::string::npos) << coarse.warnings[0];
   const Summary without = summarise(setup, s);
   EXPECT_NEAR(without.consumed_power, 0.002, 1e-12);
   EXPECT_FALSE(without.warnings.empty());

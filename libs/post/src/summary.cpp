@@ -223,6 +223,17 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
       out.deformation_power = time_mean(times, values, w0, w1);
       sources.push_back("deforming bodies' surface power from the backend (" + std::to_string(times.size()) +
                         " frames)");
+      // The trapezoidal rule over a period's N equally spaced samples is exact for the harmonics
+      // below N and aliases the rest: a fin's power, at twice its stroke frequency and above, needs
+      // about 8 (the cupping fin on ib: 5 frames a cycle gave -0.09 mW, 50 gave -0.04).
+      const double inside = static_cast<double>(std::count_if(times.begin(), times.end(), [&](double x) {
+        return x >= w0 - 1e-9 * T && x <= w1 + 1e-9 * T;
+      }));
+      const double per_period = setup.period > 0 && w1 > w0 ? (inside - 1) * setup.period / (w1 - w0) : inside;
+      if (per_period < 8)
+        out.warnings.push_back("the deforming bodies' power is sampled " + number(per_period, "%.3g") +
+                               " times a period (at the field frames): its mean is only as good as that; a smaller "
+                               "output.fields_every samples it more densely");
     } else {
       out.warnings.push_back("the deforming bodies' power is not in the run (fields with the backend's per-body power, "
                              "which ib writes with every field frame and hydro with panel_forces, covering the averaged "
