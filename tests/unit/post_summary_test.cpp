@@ -211,6 +211,29 @@ TEST(Summary, TheReferenceBodysDriveCountsInTheConsumedPowerButTheTow) {
   EXPECT_NE(before.warnings.back().find("no ref.power"), std::string::npos) << before.warnings.back();
 }
 
+// A foil held in a stream (post.current [-0.2, 0, 0]: the water comes at it from ahead): its speed
+// through the water U is 0.2 though it does not move, P_out = F_P U = 0.2 b, Re = 0.2 L / nu. The
+// pushed-back times stay over the ground: a held foil is not pushed back.
+TEST(Summary, ABodyHeldInAStreamSwimsAtTheStreamsSpeed) {
+  const double b = 0.03, c = 0.01, p0 = 0.02;
+  const Series s = test::make_series(4, 1e-3, {"body", "fin"}, {"J"},
+                                     {{"fin.Fx", [&](double t) { return b + c * std::sin(w * t); }},
+                                      {"body.Fx", [&](double t) { return -b - c * std::sin(w * t); }},
+                                      {"J.power", [&](double) { return p0; }}});
+  SummarySetup setup = two_bodies();
+  setup.current = {-0.2, 0, 0};
+  const Summary r = summarise(setup, s);
+  EXPECT_NEAR(r.speed, 0.2, 1e-12);
+  EXPECT_NEAR(r.output_power, 0.2 * b, 1e-9 * b);
+  ASSERT_TRUE(r.efficiency);
+  EXPECT_NEAR(*r.efficiency, 0.2 * b / p0, 1e-9);
+  EXPECT_NEAR(r.reynolds, 0.2 * 0.1 / 1e-6, 1e-6);
+  EXPECT_FALSE(r.zero_crossing_time);
+  EXPECT_EQ(to_json(r)["current"], nlohmann::json({-0.2, 0, 0}));
+  setup.current = {0, 0, 0};
+  EXPECT_NEAR(summarise(setup, s).speed, 0, 1e-15);  // over the ground, as the thesis has it
+}
+
 // A run shorter than its period, or a case without one: the whole run, said in a warning.
 TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   const Series s = test::make_series(0.5, 1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", [](double t) { return t; }}});

@@ -436,6 +436,7 @@ void convert(Case& c, const ParamTable& params) {
   if (cv.has("/post/amplitude")) c.post.amplitude = cv.number("/post/amplitude");
   if (cv.has("/post/force_tolerance")) c.post.force_tolerance = cv.number("/post/force_tolerance");
   if (cv.has("/post/speed_tolerance")) c.post.speed_tolerance = cv.number("/post/speed_tolerance");
+  if (cv.has("/post/current")) c.post.current = cv.vec3("/post/current");
   if (cv.has("/post/tow")) {
     const std::string axis = cv.at("/post/tow").get<std::string>();
     const int k = axis == "x" ? 0 : axis == "y" ? 1 : 2;

@@ -63,8 +63,11 @@ SummarySetup summary_setup(const cases::Case& c, const SummaryOptions& o) {
     s.driven_reference = s.driven_reference || s.prescribed[k];
   }
   s.tow = c.post.tow;
+  s.current = c.post.current;
   if (o.propulsors) s.propulsors = *o.propulsors;
   else if (c.post.propulsors_given) s.propulsors = c.post.propulsors;
+  else if (c.bodies.size() == 1)
+    s.propulsors = {c.bodies.front().name};  // a lone body (a foil, a cylinder) propels itself
   else
     for (const auto& b : c.bodies)
       if (b.name != c.reference.body) s.propulsors.push_back(b.name);
@@ -97,6 +100,8 @@ Signals signals(const SummarySetup& setup, const Series& series) {
     for (std::size_t r = 0; r < rows; ++r) g.axis[r] = heading_of(qw[r], qx[r], qy[r], qz[r]);
   }
   g.speed = along(series, g.axis, "ref.", "vx", "vy", "vz");
+  // Relative to the water far away (post.current): a foil held in a stream moves through it.
+  for (std::size_t r = 0; r < rows; ++r) g.speed[r] -= dot(g.axis[r], setup.current[0], setup.current[1], setup.current[2]);
   g.total_force.assign(rows, 0.0), g.propulsive_force.assign(rows, 0.0), g.joint_power.assign(rows, 0.0);
   g.reference_power.assign(rows, 0.0), g.towing_power.assign(rows, 0.0);
   g.output_power.assign(rows, 0.0);
@@ -257,16 +262,19 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   // Pushed back (a current, thesis Ch. 6): when the swimmer's displacement along the axis falls
   // below -1 % of its length, the speed crosses zero where the displacement is least (the upward
   // crossing of U nearest before it) and the swimmer is back at its start when the displacement
-  // is back at zero.
+  // is back at zero. Both over the ground: U here is the earth-frame speed, whatever post.current.
   {
     const Column &x = series.column("ref.x"), &y = series.column("ref.y"), &z = series.column("ref.z");
-    Column travelled(rows);
-    for (std::size_t r = 0; r < rows; ++r) travelled[r] = dot(axis.front(), x[r] - x[0], y[r] - y[0], z[r] - z[0]);
+    Column travelled(rows), ground(rows);
+    for (std::size_t r = 0; r < rows; ++r) {
+      travelled[r] = dot(axis.front(), x[r] - x[0], y[r] - y[0], z[r] - z[0]);
+      ground[r] = speed[r] + dot(axis[r], setup.current[0], setup.current[1], setup.current[2]);
+    }
     const std::size_t least = std::min_element(travelled.begin(), travelled.end()) - travelled.begin();
     if (travelled[least] < -0.01 * setup.length) {
       for (std::size_t r = std::min(least + 1, rows - 1); r > 0; --r)
-        if (speed[r - 1] < 0 && speed[r] >= 0) {
-          out.zero_crossing_time = t[r - 1] + (t[r] - t[r - 1]) * (-speed[r - 1]) / (speed[r] - speed[r - 1]);
+        if (ground[r - 1] < 0 && ground[r] >= 0) {
+          out.zero_crossing_time = t[r - 1] + (t[r] - t[r - 1]) * (-ground[r - 1]) / (ground[r] - ground[r - 1]);
           break;
         }
       for (std::size_t r = least + 1; r < rows; ++r)
@@ -314,6 +322,7 @@ nlohmann::json to_json(const Summary& s) {
       {"case", s.setup.name},
       {"dimension", d},
       {"axis", s.setup.axis == Axis::heading ? "heading" : "x"},
+      {"current", s.setup.current},
       {"period", s.setup.period > 0 ? json(T) : json(nullptr)},
       {"length", s.setup.length},
       {"propulsors", s.setup.propulsors},

@@ -134,12 +134,13 @@ struct Output {
 // How fishpost reads the run (the `post` section; every key optional).
 struct Post {
   std::vector<std::string> propulsors;  // bodies whose force is the propulsive force F_P
-  bool propulsors_given = false;        // else: every body but the reference body (the fins)
+  bool propulsors_given = false;        // else: every body but the reference body (the fins), or a lone body
   std::optional<double> length;         // body length L for BL/s and Re, m
   std::optional<double> amplitude;      // peak-to-peak lateral excursion A for St = f A / U, m
   std::optional<double> force_tolerance;  // quasi-steady: |cycle-mean F_T| <= this x cycle RMS of F_P
   std::optional<double> speed_tolerance;  // quasi-steady: cycle-mean speed changes by <= this x itself
   std::optional<int> tow;  // the prescribed translation (0 x, 1 y, 2 z) that is a tow: out of P_c
+  Vec3 current{0, 0, 0};   // the far water's velocity, earth frame, m/s: U is relative to it
 };
 
 struct Case {
