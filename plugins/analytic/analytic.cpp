@@ -195,7 +195,7 @@ int added_mass(fish_backend* self, int32_t body, double out[36]) {
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "analytic", "1.0.0",
     "test fluid with known answers: equivalent-ellipsoid added mass and drag", fishkit_plugin_config_schema,
-    create, solve, accept, write_fields, save, load, added_mass, max_dt, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, nullptr,
+    create, solve, accept, write_fields, save, load, added_mass, max_dt, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, nullptr, nullptr,
 };
 
 }  // namespace

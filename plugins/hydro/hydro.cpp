@@ -248,10 +248,15 @@ int added_mass(fish_backend* self, int32_t body, double out[36]) {
   return FISH_OK;
 }
 
+int power(fish_backend* self, double* out) {
+  for (const auto& p : self->accepted_power) *out++ = p[0], *out++ = p[1];
+  return FISH_OK;
+}
+
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "hydro", "1.0.0",
     "reduced-order hydrodynamics: ellipsoid, slender-body (Lighthill) and blade-element models", fishkit_plugin_config_schema,
-    create, solve, accept, write_fields, save, load, added_mass, nullptr, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, settings,
+    create, solve, accept, write_fields, save, load, added_mass, nullptr, fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, settings, power,
 };
 
 }  // namespace

@@ -74,6 +74,8 @@ struct Solver {
   virtual void load(const char* path) = 0;
   virtual void added_mass(int body, double out[36]) const = 0;
   virtual double max_dt() const = 0;
+  // Each body's power into the fluid and its deformation's part at the accepted step.
+  virtual const std::vector<std::array<double, 2>>& power() const = 0;
   // What the instance warned of since the last call, a line each (valid until the next call).
   const std::string& take_warnings() {
     given_ = std::move(warnings_);
@@ -436,9 +438,12 @@ class Instance final : public Solver {
     write_power(dir, frame);
   }
 
+  const std::vector<std::array<double, 2>>& power() const override { return accepted_power_; }
+
   // ib_NNNNNN.csv beside each field frame: each body's power into the fluid and the part through
-  // its deformation at the accepted step (W; 2D: W/m), the per-body power files fishpost's summary
-  // takes a deforming body's consumed power from (the header hydro's files have).
+  // its deformation at the accepted step (W; 2D: W/m), the per-body power files (the header hydro's
+  // files have) fishpost's summary takes a deforming body's consumed power from where the series
+  // has no B.deformation_power (a run folder from before the power entry, 2026-12-24).
   void write_power(const char* dir, std::int64_t frame) const {
     const std::string path = fish::plugin::frame_file(dir, "ib", frame, "csv");
     if (!fish::plugin::write_power_csv(path, names_, accepted_power_)) throw std::runtime_error("cannot write " + path);
@@ -713,12 +718,17 @@ int max_dt(fish_backend* self, double* dt) {
 }
 const char* warnings(fish_backend* self) { return self->solver->take_warnings().c_str(); }
 const char* settings(fish_backend* self) { return self->solver->settings().c_str(); }
+int power(fish_backend* self, double* out) {
+  return guarded(self, [&] {
+    for (const auto& p : self->solver->power()) *out++ = p[0], *out++ = p[1];
+  });
+}
 
 const fish_backend_api api = {
     FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), "ib", "0.1.0",
     "Cartesian immersed-boundary incompressible Navier-Stokes (2D and 3D, staggered grid, multigrid or FFT pressure, BDIM bodies)",
     fishkit_plugin_config_schema, create, solve, accept, write_fields, save, load, added_mass, max_dt,
-    fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, warnings, settings,
+    fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, warnings, settings, power,
 };
 
 }  // namespace

@@ -93,6 +93,7 @@ const fish_backend_api api = {
     fish::plugin::destroy<fish_backend>,
     nullptr,
     nullptr,
+    nullptr,
 };
 
 }  // namespace

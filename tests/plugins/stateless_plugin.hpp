@@ -33,7 +33,7 @@ constexpr fish_backend_api table(const char* name, const char* description, cons
                                  decltype(fish_backend_api::accept) accept) {
   return {FISH_BACKEND_ABI_VERSION, sizeof(fish_backend_api), name, "1.0.0", description, schema, create, solve, accept,
           no_fields<fish_backend>, no_checkpoint<fish_backend>, no_resume<fish_backend>, nullptr, nullptr,
-          fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, nullptr};
+          fish::plugin::last_error<fish_backend>, fish::plugin::destroy<fish_backend>, nullptr, nullptr, nullptr};
 }
 
 }  // namespace fish::test_plugin

@@ -62,5 +62,37 @@ TEST(FsiSeries, RowsMatchTheHeaderAndNumbersRoundTrip) {
   EXPECT_NE(row.find("0.3333333333333333,"), std::string::npos);
 }
 
+// With the backend's per-body power (its power entry): B.power and B.deformation_power after each
+// body's load, the row as long as the header, the numbers where their names say.
+TEST(FsiSeries, TheBackendsBodyPowerFollowsEachBodysLoad) {
+  const mbd::Model model = model_with_fixed_joint();
+  const auto plain = series_columns(model, 3), with = series_columns(model, 3, true);
+  EXPECT_EQ(with.size(), plain.size() + 6);
+  std::vector<std::string> names;
+  for (const auto& c : with) names.push_back(c.name);
+  const auto at = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  EXPECT_EQ(at("A.power"), at("A.Mz") + 1);
+  EXPECT_EQ(at("A.deformation_power"), at("A.Mz") + 2);
+  EXPECT_EQ(at("B.Fx"), at("A.Mz") + 3);
+  EXPECT_EQ(with[at("C.deformation_power")].unit, "W");
+  mbd::Data data(model);
+  const mbd::State state = mbd::initial_state(model);
+  mbd::hybrid_dynamics(model, data, state, 0.25);
+  std::ostringstream out;
+  SeriesWriter writer(out, model, 3, true, true);
+  const std::vector<fish_wrench> loads(3, fish_wrench{});
+  EXPECT_THROW(writer.write(0.25, model, data, state, loads, 1, 0), std::invalid_argument);  // no power given
+  writer.write(0.25, model, data, state, loads, 1, 0, {{0.5, 0.25}, {1.5, 0.125}, {2.5, 0.0625}});
+  std::istringstream in(out.str());
+  std::string header, units, row;
+  std::getline(in, header), std::getline(in, units), std::getline(in, row);
+  std::vector<std::string> cells;
+  std::stringstream r(row);
+  for (std::string c; std::getline(r, c, ',');) cells.push_back(c);
+  ASSERT_EQ(cells.size(), with.size());
+  EXPECT_EQ(cells[at("B.power")], "1.5");
+  EXPECT_EQ(cells[at("C.deformation_power")], "0.0625");
+}
+
 }  // namespace
 }  // namespace fish::fsi

@@ -234,6 +234,25 @@ TEST(Summary, ABodyHeldInAStreamSwimsAtTheStreamsSpeed) {
   EXPECT_NEAR(summarise(setup, s).speed, 0, 1e-15);  // over the ground, as the thesis has it
 }
 
+// Where the series carries the deforming bodies' power (the backend's power entry, every row), the
+// summary takes it from there, not from the field frames: fin.deformation_power = d0 + d1 sin(wt).
+TEST(Summary, DeformingBodiesPowerComesFromTheSeriesWhereItIsThere) {
+  const double d0 = 0.0015, d1 = 0.001;
+  const Series s = test::make_series(3, 1e-3, {"body", "fin"}, {"J"},
+                                     {{"ref.vx", [](double) { return 0.1; }},
+                                      {"J.power", [](double) { return 0.002; }},
+                                      {"fin.deformation_power", [&](double t) { return d0 + d1 * std::sin(w * t); }}});
+  SummarySetup setup = two_bodies();
+  setup.deforming_bodies = {"fin"};
+  std::vector<PowerFrame> sparse;  // would give 0.004 and a warning
+  for (int k = 0; k <= 12; ++k) sparse.push_back({k * 0.25, {"body", "fin"}, {0, 0.5}, {0, 0.004}});
+  const Summary r = summarise(setup, s, sparse);
+  EXPECT_NEAR(r.deformation_power, d0, 1e-9 * d0);
+  EXPECT_NEAR(r.consumed_power, 0.002 + d0, 1e-9 * d0);
+  EXPECT_NE(r.consumed_power_source.find("series.csv"), std::string::npos) << r.consumed_power_source;
+  EXPECT_TRUE(r.warnings.empty());
+}
+
 // A run shorter than its period, or a case without one: the whole run, said in a warning.
 TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   const Series s = test::make_series(0.5, 1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", [](double t) { return t; }}});

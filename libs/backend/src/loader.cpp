@@ -222,6 +222,14 @@ nlohmann::json Instance::settings() {
   return out;
 }
 
+std::vector<std::array<double, 2>> Instance::power() {
+  std::vector<double> flat(2 * body_count_, 0.0);
+  check(plugin_.api().power(self_, flat.data()), "power");
+  std::vector<std::array<double, 2>> out(body_count_);
+  for (std::size_t k = 0; k < body_count_; ++k) out[k] = {flat[2 * k], flat[2 * k + 1]};
+  return out;
+}
+
 std::vector<std::string> Instance::warnings() {
   std::vector<std::string> out;
   const char* text = plugin_.api().warnings ? plugin_.api().warnings(self_) : nullptr;

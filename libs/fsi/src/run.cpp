@@ -122,6 +122,14 @@ std::vector<fish_wrench> solve_in_model_order(backend::Instance& backend, const 
   return ours;
 }
 
+// Each body's power as the backend reports it (its power entry), in the model's order.
+BodyPower power_in_model_order(backend::Instance& backend, const BackendOrder& order) {
+  const auto theirs = backend.power();
+  BodyPower ours(theirs.size());
+  for (std::size_t k = 0; k < ours.size(); ++k) ours[k] = theirs[static_cast<std::size_t>(order.of_model[k])];
+  return ours;
+}
+
 // The initial motion handed to the backend (contract: solve with dt = 0, then accept) and its
 // loads at t = 0; data holds the kinematics at t = 0 after it.
 std::vector<fish_wrench> start_loads(const mbd::Model& model, mbd::Data& data, const mbd::State& state, std::vector<Surface>& surfaces,
@@ -348,7 +356,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       warn("the checkpoint was written by fishkit " + cp.build + ", this is " + build +
            ": the resumed run is not guaranteed to match an uninterrupted one bit for bit");
     std::string header;
-    for (const Column& column : series_columns(model, c.dimension)) header += (header.empty() ? "" : ",") + column.name;
+    for (const Column& column : series_columns(model, c.dimension, backend.has_power()))
+      header += (header.empty() ? "" : ",") + column.name;
     backend.load(stored->backend_file);
     if (added.on) added.last = cp.added_last;
     rewind_folder(dir, cp, header);
@@ -385,7 +394,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   meta_begun = true;
   write_meta();
   if (!series_file) throw std::runtime_error("cannot write " + (dir / run_files::series).string());
-  SeriesWriter series(series_file, model, c.dimension, !stored);
+  SeriesWriter series(series_file, model, c.dimension, !stored, backend.has_power());
   int last_iterations = 0;   // of the step just taken, for its series row
   double last_residual = 0;
 
@@ -429,7 +438,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     set_loads(model, data, cp.loads, added);
     if (cp.step % c.output.series_every == 0 || last) {
       mbd::hybrid_dynamics(model, data, cp.state, cp.time);
-      series.write(cp.time, model, data, cp.state, cp.loads, last_iterations, last_residual);
+      series.write(cp.time, model, data, cp.state, cp.loads, last_iterations, last_residual,
+                   backend.has_power() ? power_in_model_order(backend, order) : BodyPower{});
     }
     // Frames every N steps, and at the run's last step (as the series' last row): the final state,
     // and the backend's per-body power files covering the run to its end (fishpost summary's

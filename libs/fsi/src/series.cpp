@@ -13,7 +13,7 @@ std::string format_number(double v) {
   return std::string(buffer, r.ptr);
 }
 
-std::vector<Column> series_columns(const mbd::Model& model, int dimension) {
+std::vector<Column> series_columns(const mbd::Model& model, int dimension, bool body_power) {
   // 2D quantities are per metre of depth: N -> N/m, N m -> N, kg m/s -> kg/s, ...
   const bool planar = dimension == 2;
   auto unit = [planar](const char* three_d, const char* two_d) { return std::string(planar ? two_d : three_d); };
@@ -28,6 +28,8 @@ std::vector<Column> series_columns(const mbd::Model& model, int dimension) {
   for (const mbd::Body& b : model.bodies) {
     for (const char* a : {"Fx", "Fy", "Fz"}) c.push_back({b.name + "." + a, unit("N", "N/m")});
     for (const char* a : {"Mx", "My", "Mz"}) c.push_back({b.name + "." + a, unit("N m", "N")});
+    if (body_power)
+      for (const char* a : {"power", "deformation_power"}) c.push_back({b.name + "." + a, unit("W", "W/m")});
   }
   for (int k = 1; k < model.size(); ++k) {
     if (model.bodies[k].joint.kind == mbd::JointKind::fixed) continue;
@@ -46,8 +48,9 @@ std::vector<Column> series_columns(const mbd::Model& model, int dimension) {
   return c;
 }
 
-SeriesWriter::SeriesWriter(std::ostream& out, const mbd::Model& model, int dimension, bool header) : out_(out) {
-  const auto columns = series_columns(model, dimension);
+SeriesWriter::SeriesWriter(std::ostream& out, const mbd::Model& model, int dimension, bool header, bool body_power)
+    : out_(out), body_power_(body_power) {
+  const auto columns = series_columns(model, dimension, body_power);
   columns_ = columns.size();
   if (!header) return;
   for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i].name;
@@ -57,7 +60,7 @@ SeriesWriter::SeriesWriter(std::ostream& out, const mbd::Model& model, int dimen
 }
 
 void SeriesWriter::write(double t, const mbd::Model& model, const mbd::Data& data, const mbd::State& state,
-                         const std::vector<fish_wrench>& loads, int iterations, double residual) {
+                         const std::vector<fish_wrench>& loads, int iterations, double residual, const BodyPower& power) {
   std::vector<double> row{t};
   for (int i = 0; i < 3; ++i) row.push_back(state.position[i]);
   const mbd::Quat q = state.orientation.normalized();
@@ -67,9 +70,12 @@ void SeriesWriter::write(double t, const mbd::Model& model, const mbd::Data& dat
   const mbd::ReferencePower drive = mbd::reference_power(model, data);
   row.insert(row.end(), {drive.translation[0], drive.translation[1], drive.translation[2], drive.rotation});
   if (loads.size() != model.bodies.size()) throw std::invalid_argument("series: one load per body expected");
-  for (const fish_wrench& w : loads) {
+  if (body_power_ && power.size() != model.bodies.size()) throw std::invalid_argument("series: one power per body expected");
+  for (std::size_t k = 0; k < loads.size(); ++k) {
+    const fish_wrench& w = loads[k];
     row.insert(row.end(), w.force, w.force + 3);
     row.insert(row.end(), w.moment, w.moment + 3);
+    if (body_power_) row.insert(row.end(), power[k].begin(), power[k].end());
   }
   for (int k = 1; k < model.size(); ++k)
     if (model.bodies[k].joint.kind != mbd::JointKind::fixed)

@@ -216,8 +216,20 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
                         (setup.tow ? std::string(", not the tow along ") + "xyz"[*setup.tow] : std::string()) + ")");
   }
 
-  // Deforming bodies: the power their deformation puts into the fluid, from the backend's files.
-  if (!setup.deforming_bodies.empty()) {
+  // Deforming bodies: the power their deformation puts into the fluid, as the backend gives it: in
+  // every series row (B.deformation_power, its power entry), else in the per-body power files of
+  // the field frames (a backend without the entry, a run folder from before it, 2026-12-24).
+  const bool in_series = std::all_of(setup.deforming_bodies.begin(), setup.deforming_bodies.end(),
+                                     [&](const std::string& b) { return series.has(b + ".deformation_power"); });
+  if (!setup.deforming_bodies.empty() && in_series) {
+    Column values(rows, 0.0);
+    for (const auto& b : setup.deforming_bodies) {
+      const Column& p = series.column(b + ".deformation_power");
+      for (std::size_t r = 0; r < rows; ++r) values[r] += p[r];
+    }
+    out.deformation_power = time_mean(t, values, w0, w1);
+    sources.push_back("deforming bodies' surface power from the backend (series.csv B.deformation_power)");
+  } else if (!setup.deforming_bodies.empty()) {
     Column times, values;
     for (const auto& f : power) {
       double sum = 0;
@@ -227,7 +239,7 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
     if (times.size() >= 2 && times.front() <= w0 + 1e-9 * T && times.back() >= w1 - 1e-9 * T) {
       out.deformation_power = time_mean(times, values, w0, w1);
       sources.push_back("deforming bodies' surface power from the backend (" + std::to_string(times.size()) +
-                        " frames)");
+                        " field frames)");
       // The trapezoidal rule over a period's N equally spaced samples is exact for the harmonics
       // below N and aliases the rest: a fin's power, at twice its stroke frequency and above, needs
       // about 8 (the cupping fin on ib: 5 frames a cycle gave -0.09 mW, 50 gave -0.04).

@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-#define FISH_BACKEND_ABI_VERSION 4u  /* 2: warnings; 3: warnings during the run; 4: settings */
+#define FISH_BACKEND_ABI_VERSION 5u  /* 2: warnings; 3: warnings during the run; 4: settings; 5: power */
 
 /* Return codes of the table's functions. */
 #define FISH_OK 0
@@ -126,6 +126,12 @@ typedef struct fish_backend_api {
    * JSON object (NULL or "" when none). The loop calls it after create and keeps it in the run
    * folder's meta.json as backend.settings. The text stays valid until the next call. */
   const char* (*settings)(fish_backend* self);
+  /* Optional (may be NULL): each body's power into the fluid at the accepted step and the part of
+   * it through the body's deformation (the surface's velocity relative to the body frame's rigid
+   * motion; 0 for a rigid body), two numbers per body in the model's order (W; 2D: W per metre of
+   * depth). The loop calls it after every accept and writes B.power and B.deformation_power into
+   * series.csv, from which fishpost takes a deforming body's consumed power. */
+  int (*power)(fish_backend* self, double* out);
 } fish_backend_api;
 
 /* The one symbol a plugin exports. */

@@ -1,6 +1,7 @@
 // Finding, loading and checking backend plugins; a RAII handle over one backend instance.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -136,6 +137,10 @@ class Instance {
   // What the backend chose and runs with (its settings entry), a JSON object (none: empty);
   // throws BackendError if the text is not one.
   nlohmann::json settings();
+  bool has_power() const { return plugin_.api().power != nullptr; }
+  // Each body's power into the fluid and its deformation's part at the accepted state, a pair per
+  // body (the power entry).
+  std::vector<std::array<double, 2>> power();
 
  private:
   void check(int code, const char* what) const;
