@@ -15,10 +15,6 @@ set:
   - bodies.dorsal.shape.resolution=8
   - bodies.anal.shape.resolution=8
   - bodies.caudal.shape.resolution=8
-  # The flexible fins' consumed power is the power their deformation puts into the fluid: hydro's
-  # per-body power files, without the panels' .vtp.
-  - backends.hydro.panel_forces=true
-  - backends.hydro.panel_vtp=false
   # For `fishopt --verify-with ib` only (hydro ignores it): the coarse Navier-Stokes grid of
   # examples/pufferfish-flexible/README.md, 96 x 48 x 48 cells of 4 mm following the fish.
   - backends.ib.cells=[96, 48, 48]
@@ -26,12 +22,11 @@ set:
   - backends.ib.origin=[-0.2, -0.096, -0.096]
   - backends.ib.follow=true
   - "backends.ib.boundaries={x: [pressure, inlet], y: [slip, slip], z: [slip, slip]}"
-  - backends.ib.fields=[mask]
 run:
   cycles: 10          # from rest; Case 2 on hydro is quasi-steady after about 12 cycles (within
   average: 3          # 1 % a cycle); its cycles 8-10 swim at 92-97 % of the quasi-steady speed
-  series_every: 5
-  fields_every: 25    # 20 power samples a period
+  series_every: 5     # 100 rows a period: the flexible fins' consumed power, the power their
+                      # deformation puts into the fluid, comes with each row (the backend's power)
   axis: heading       # speeds and forces along the fish's own axis (it turns a little)
 parameters:
   - {name: gain_dorsal, key: params.gain_dorsal, lower: 0.3, upper: 1.5, initial: 1}
