@@ -59,6 +59,34 @@ void set_reference(ModelSpec& spec, int kind) {
   spec.reference.orientation = Vec3(0.1, -0.2, 0.3);
 }
 
+// A random tree with the reference kind of set_reference (and, with gravity, gravity and buoyancy)
+// in a random state with random loads and added mass, its dynamics evaluated at t = 0.7.
+struct Evaluated {
+  ModelSpec spec;
+  Model model;
+  Data data;
+  State state;
+};
+Evaluated evaluated_random_tree(int bodies, bool gravity, int reference, unsigned seed) {
+  RandomTree o;
+  o.bodies = bodies;
+  o.seed = seed;
+  ModelSpec spec = random_tree(o);
+  set_reference(spec, reference);
+  if (gravity) {
+    spec.gravity = Vec3(0.3, -1.0, -9.81);
+    spec.fluid_density = 1000;
+    for (auto& b : spec.bodies) b.volume = 0.5 * b.mass / 1000, b.center_of_buoyancy = Vec3(0.1, 0, 0);
+  }
+  Model model = build_model(spec);
+  Data data(model);
+  State state = initial_state(model);
+  randomize(model, data, state, seed);
+  enforce_reference_motion(model, state, 0.7);
+  hybrid_dynamics(model, data, state, 0.7);
+  return {std::move(spec), std::move(model), std::move(data), std::move(state)};
+}
+
 // The recursive O(n) algorithm and the joint-space formulation M nu_dot + bias = Q agree on the
 // reference-body acceleration, passive joint accelerations and actuated torques to 1e-9 relative
 // (issue 4). The joint-space side differentiates J by 4th-order central differences with 1e-3 rad
@@ -70,22 +98,11 @@ TEST(MbdDynamics, RecursiveMatchesJointSpaceOnRandomTrees) {
   for (int bodies : {2, 3, 5, 8, 13, 20})
     for (bool gravity : {false, true})
       for (int reference : {0, 1, 2, 3}) {
-        RandomTree o;
-        o.bodies = bodies;
-        o.seed = static_cast<unsigned>(100 * bodies + 10 * gravity + reference);
-        ModelSpec spec = random_tree(o);
-        set_reference(spec, reference);
-        if (gravity) {
-          spec.gravity = Vec3(0.3, -1.0, -9.81);
-          spec.fluid_density = 1000;
-          for (auto& b : spec.bodies) b.volume = 0.5 * b.mass / 1000, b.center_of_buoyancy = Vec3(0.1, 0, 0);
-        }
-        const Model model = build_model(spec);
-        Data data(model);
-        State state = initial_state(model);
-        randomize(model, data, state, o.seed);
-        enforce_reference_motion(model, state, 0.7);
-        hybrid_dynamics(model, data, state, 0.7);
+        const unsigned seed = static_cast<unsigned>(100 * bodies + 10 * gravity + reference);
+        const Evaluated e = evaluated_random_tree(bodies, gravity, reference, seed);
+        const Model& model = e.model;
+        const Data& data = e.data;
+        const State& state = e.state;
         const ReferenceSolution ref = solve_joint_space(model, data, state, 0.7);
         SCOPED_TRACE("bodies " + std::to_string(bodies) + " gravity " + std::to_string(gravity) +
                      " reference " + std::to_string(reference));
@@ -123,22 +140,10 @@ TEST(MbdDynamics, TheReferenceDrivesPowerClosesTheEnergyBalance) {
   for (int bodies : {1, 2, 5, 13})
     for (bool gravity : {false, true})
       for (int reference : {0, 1, 2, 3}) {
-        RandomTree o;
-        o.bodies = bodies;
-        o.seed = static_cast<unsigned>(7 + 100 * bodies + 10 * gravity + reference);
-        ModelSpec spec = random_tree(o);
-        set_reference(spec, reference);
-        if (gravity) {
-          spec.gravity = Vec3(0.3, -1.0, -9.81);
-          spec.fluid_density = 1000;
-          for (auto& b : spec.bodies) b.volume = 0.5 * b.mass / 1000, b.center_of_buoyancy = Vec3(0.1, 0, 0);
-        }
-        const Model model = build_model(spec);
-        Data data(model);
-        State state = initial_state(model);
-        randomize(model, data, state, o.seed);
-        enforce_reference_motion(model, state, 0.7);
-        hybrid_dynamics(model, data, state, 0.7);
+        const Evaluated e = evaluated_random_tree(bodies, gravity, reference, static_cast<unsigned>(7 + 100 * bodies + 10 * gravity + reference));
+        const Model& model = e.model;
+        const Data& data = e.data;
+        const ModelSpec& spec = e.spec;
         double kinetic_rate = 0, loads = 0, joints = 0, largest = 0;
         for (int k = 0; k < model.size(); ++k) {
           const Vec6& eta = data.twist[k];
@@ -159,14 +164,22 @@ TEST(MbdDynamics, TheReferenceDrivesPowerClosesTheEnergyBalance) {
         worst = std::max(worst, miss / largest);
         EXPECT_LE(miss, 1e-10 * largest) << "dKE/dt " << kinetic_rate << ", loads " << loads << ", joints " << joints
                                          << ", drive " << drive;
-        if (reference == 0 || reference == 1) EXPECT_LE(std::abs(drive), 1e-10 * largest);
-        else EXPECT_GT(std::abs(drive), 1e-3 * largest);  // the drive does work: the check above is not empty
+        if (reference == 0 || reference == 1) {
+          EXPECT_LE(std::abs(drive), 1e-10 * largest);
+        } else {
+          EXPECT_GT(std::abs(drive), 1e-3 * largest);  // the drive does work: the check above is not empty
+        }
         // Per part: a free or locked DOF's share is zero (kind 3: translations prescribed, rotations
         // free), and every prescribed one's part of it.
         for (int a = 0; a < 3; ++a)
-          if (spec.reference.dofs[a].mode != DofMode::prescribed) EXPECT_LE(std::abs(split.translation[a]), 1e-10 * largest);
-        if (reference != 2) EXPECT_LE(std::abs(split.rotation), 1e-10 * largest);
-        if (reference == 2) EXPECT_GT(std::abs(split.rotation), 1e-3 * largest);
+          if (spec.reference.dofs[a].mode != DofMode::prescribed) {
+            EXPECT_LE(std::abs(split.translation[a]), 1e-10 * largest);
+          }
+        if (reference != 2) {
+          EXPECT_LE(std::abs(split.rotation), 1e-10 * largest);
+        } else {
+          EXPECT_GT(std::abs(split.rotation), 1e-3 * largest);
+        }
         ++count;
       }
   EXPECT_EQ(count, 32);

@@ -3,8 +3,8 @@
 // same double.
 #pragma once
 
-#include <ostream>
 #include <array>
+#include <ostream>
 #include <string>
 #include <vector>
 

@@ -32,10 +32,10 @@ struct SummarySetup {
   std::optional<double> amplitude;  // m, for St
   std::string reference;  // the reference body
   std::vector<std::string> bodies, propulsors, actuated_joints, deforming_bodies;
-  std::array<bool, 6> prescribed{};  // the reference body's DOFs (x, y, z, roll, pitch, yaw) that are
-  bool driven_reference = false;     // some of them is
-  std::optional<int> tow;         // post.tow: the prescribed translation (0 x, 1 y, 2 z) that is a tow
-  std::array<double, 3> current{};  // post.current: the far water's velocity (earth frame, m/s)
+  std::array<bool, 6> prescribed{};  // which of the reference body's DOFs (x, y, z, roll, pitch, yaw) are
+  bool driven_reference = false;     // any of them
+  std::optional<int> tow;            // post.tow: the prescribed translation (0 x, 1 y, 2 z) that is a tow
+  std::array<double, 3> current{};   // post.current: the far water's velocity (earth frame, m/s)
   double force_tolerance = 0.05, speed_tolerance = 0.01;
   std::optional<int> last_cycles;  // average over the last N cycles instead of the quasi-steady ones
   Axis axis = Axis::earth_x;
@@ -56,12 +56,11 @@ SummarySetup summary_setup(const cases::Case& c, const SummaryOptions& options);
 // The extent of every body's mesh along the reference body's x axis in the pose at t = 0.
 double swimmer_length(const cases::Case& c);
 
-// The run's signals row by row along the swimming direction: the reference body's speed U (relative
-// to setup.current), every
-// body's force, F_T (all bodies), F_P (the propulsors), the actuated joints' power, the power of
-// the drive of the reference body's prescribed DOFs but the tow (series.csv ref.power.*), the tow's
-// (both zero where nothing is prescribed or a run folder from before 2026-12-24 lacks the columns)
-// and P_out = F_P U.
+// The run's signals row by row along the swimming direction: the reference body's speed U
+// (relative to setup.current), every body's force, F_T (all bodies), F_P (the propulsors), the
+// actuated joints' power, the power of the drive of the reference body's prescribed DOFs but the
+// tow (series.csv ref.power.*), the tow's (both zero where nothing is prescribed or a run folder
+// from before 2026-12-24 lacks the columns) and P_out = F_P U.
 struct Signals {
   std::vector<double> t, speed, total_force, propulsive_force, joint_power, reference_power, towing_power,
       output_power;
