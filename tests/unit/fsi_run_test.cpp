@@ -27,6 +27,7 @@ struct RunResult {
   std::string err;
   std::vector<std::vector<double>> rows;
   std::vector<std::string> columns;
+  std::string meta;  // meta.json's text
   double column(std::size_t row, const std::string& name) const {
     const auto it = std::find(columns.begin(), columns.end(), name);
     return rows.at(row).at(static_cast<std::size_t>(it - columns.begin()));
@@ -55,6 +56,10 @@ RunResult run_text(const std::string& text, const std::string& name, const std::
       r.rows.push_back(row);
     }
   }
+  {
+    std::ifstream in(dir / "run" / "meta.json");
+    r.meta.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (inspect) inspect(dir / "run");
   fs::remove_all(dir);
   return r;
@@ -79,10 +84,15 @@ double decay_rate() {
   return 2.0 / (500 * area + 1000 * std::numbers::pi * r * r * (area / (std::numbers::pi * r * r)));
 }
 
+// ... and the loop says why before the numbers overflow: the load swings from step to step and
+// grows (libs/fsi/src/jitter.cpp), a warning kept in meta.json. The stable runs below warn of
+// nothing of the kind.
 TEST(FsiRun, ExplicitCouplingOfALightBodyDiverges) {
   const RunResult r = run_case("{scheme: explicit, added_mass: none}", 1e-3, "explicit");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
+  EXPECT_NE(r.meta.find(": the load on body 'B' swings over a few steps and grows"), std::string::npos) << r.meta;
+  EXPECT_NE(r.meta.find("coupling.scheme: implicit holds it"), std::string::npos) << r.meta;
 }
 
 TEST(FsiRun, ImplicitCouplingConvergesToTheAnalyticSolution) {
@@ -125,6 +135,7 @@ TEST(FsiRun, AddedMassStabilisesExplicitCoupling) {
     for (std::size_t i = 0; i < r.rows.size(); ++i)
       worst = std::max(worst, std::abs(r.column(i, "ref.vx") / (0.1 * std::exp(-lambda * r.column(i, "t"))) - 1));
     std::printf("explicit with added mass, dt = %g: worst relative error %.3e\n", dt, worst);
+    EXPECT_EQ(r.meta.find("swings over a few steps"), std::string::npos) << r.meta;  // stable: no such warning
     EXPECT_LE(worst, lambda * lambda * dt * 0.5) << dt;
     errors[k++] = worst;
   }

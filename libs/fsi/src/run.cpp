@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -14,6 +15,7 @@
 #include "fish/fsi/checkpoint.hpp"
 #include "fish/fsi/coupling.hpp"
 #include "fish/fsi/files.hpp"
+#include "fish/fsi/jitter.hpp"
 #include "fish/fsi/series.hpp"
 #include "fish/fsi/tree_added_mass.hpp"
 #include "fish/mbd/case_model.hpp"
@@ -519,6 +521,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   const double first_fraction = done_fraction();
 
   LoadAccelerator accelerator(LoadAccelerator::parse(c.coupling.method), c.coupling.relaxation);
+  // Not in the checkpoint: a resumed run watches from its first step on (a warning only).
+  JitterWatch jitter(model.bodies.size());
   auto last_report = start;
   bool warned_cap = false;
   try {
@@ -558,6 +562,18 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
         warned_cap = true;
       }
       check_finite(model, cp.state, cp.loads, cp.step, cp.time);
+      if (const auto j = jitter.add(cp.loads)) {
+        char figures[160];
+        std::snprintf(figures, sizeof figures, "%.2g times in %d steps, its changes from step to step %.2g times its size",
+                      j->growth, j->steps, j->share);
+        warn("step " + std::to_string(cp.step) + ": the load on body '" + model.bodies[j->body].name +
+             "' swings over a few steps and grows (" + figures + "): an instability of the coupling, not of the flow; " +
+             (c.coupling.scheme == "explicit"
+                  ? "explicit coupling diverges where the fluid's added mass outweighs a body (a light body, or a thin fin "
+                    "immersed several cells thick on a coarse grid), and coupling.scheme: implicit holds it"
+                  : "implicit coupling that does not converge in its coupling.max_iterations, or a time.dt too long "
+                    "for the backend"));
+      }
       next_dt = step_size();
       const bool last = finished(next_dt);
       outputs(last);
