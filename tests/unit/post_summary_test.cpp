@@ -185,7 +185,6 @@ TEST(Summary, TheReferenceBodysDriveCountsInTheConsumedPowerButTheTow) {
                                       {"ref.power.rotation", [&](double t) { return q0 + q1 * std::cos(w * t); }}});
   SummarySetup setup = two_bodies();
   setup.prescribed = {true, true, false, false, false, true};
-  setup.driven_reference = true;
   setup.tow = 0;
   const Summary towed = summarise(setup, s);
   EXPECT_NEAR(towed.reference_power, h0 + h1 / 2 + q0, 1e-9 * h0);
@@ -335,7 +334,7 @@ TEST(Summary, SetupFromTheEelExample) {
   EXPECT_NEAR(s.length, 0.08, 1e-12);
   EXPECT_NEAR(s.period, *c.time.period, 0);
   EXPECT_EQ(s.actuated_joints.size(), 7u);
-  EXPECT_FALSE(s.driven_reference);  // x held through the ramp is not a prescribed motion
+  EXPECT_FALSE(s.driven_reference());  // x held through the ramp is not a prescribed motion
   EXPECT_FALSE(s.tow);
   SummaryOptions given;
   given.length = 0.5, given.propulsors = std::vector<std::string>{"S8"};
@@ -352,7 +351,7 @@ TEST(Summary, SetupFromTheCuppingFinExample) {
   o.backend_schemas = backend::Registry::discover(backend::plugin_search_path({})).config_schemas();
   const cases::Case c = cases::load_case(std::string(FISHKIT_SOURCE_DIR) + "/examples/cupping-fin/case.yaml", o);
   const SummarySetup s = summary_setup(c, {});
-  EXPECT_TRUE(s.driven_reference);
+  EXPECT_TRUE(s.driven_reference());
   EXPECT_EQ(s.prescribed, (std::array<bool, 6>{true, true, false, false, false, true}));
   ASSERT_TRUE(s.tow);
   EXPECT_EQ(*s.tow, 0);

@@ -5,10 +5,10 @@
 
 namespace fish::fsi {
 
-JitterWatch::JitterWatch(std::size_t bodies, int window, int windows, double share, double growth)
-    : window_(window), windows_(windows), share_(share), growth_(growth), history_(bodies) {
-  if (window < 2 || windows < 2 || !(share > 0) || !(growth > 1))
-    throw std::invalid_argument("JitterWatch: window >= 2, windows >= 2, share > 0 and growth > 1 expected");
+JitterWatch::JitterWatch(std::size_t bodies, int window, int windows, double share, double growth, double size_growth)
+    : window_(window), windows_(windows), share_(share), growth_(growth), size_growth_(size_growth), history_(bodies) {
+  if (window < 2 || windows < 2 || !(share > 0) || !(growth > 1) || !(size_growth >= 0))
+    throw std::invalid_argument("JitterWatch: window >= 2, windows >= 2, share > 0, growth > 1 and size_growth >= 0 expected");
 }
 
 std::optional<Jitter> JitterWatch::add(const std::vector<fish_wrench>& loads) {
@@ -41,9 +41,9 @@ std::optional<Jitter> JitterWatch::add(const std::vector<fish_wrench>& loads) {
       j = std::sqrt(j), s = std::sqrt(s);
       jitter[static_cast<std::size_t>(w)] = j, size[static_cast<std::size_t>(w)] = s;
       fast = s > 0 && j >= share_ * s && (w == 0 || j >= growth_ * jitter[static_cast<std::size_t>(w - 1)]);
-      // The load itself grows too (doubles over the windows): a burst of jitter on a load that
-      // passes through zero, or spikes as a body's surface crosses grid lines, do not.
-      if (fast && w == windows_ - 1 && size[static_cast<std::size_t>(w)] < 2 * size[0]) fast = false;
+      // The load itself grows too: a burst of jitter on a load that passes through zero, or
+      // spikes as a body's surface crosses grid lines, do not.
+      if (fast && w == windows_ - 1 && size[static_cast<std::size_t>(w)] < size_growth_ * size[0]) fast = false;
       if (fast && w == windows_ - 1) {
         const Jitter found{b, j / s, j / jitter[0], window_ * windows_};
         if (!worst || found.growth > worst->growth) worst = found;

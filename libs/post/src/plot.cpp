@@ -70,8 +70,8 @@ Panel panel_of(const std::string& what, const std::vector<Summary>& summaries, c
       p.curves.push_back(total), p.curves.push_back(propulsive);
     } else if (what == "power") {
       p.ylabel = "P (" + pu + ")";
-      if (!s.setup.actuated_joints.empty() || !s.setup.driven_reference) add("P_c (joints)", g.joint_power);
-      if (s.setup.driven_reference) add("P_c (reference drive)", g.reference_power);
+      if (!s.setup.actuated_joints.empty() || !s.setup.driven_reference()) add("P_c (joints)", g.joint_power);
+      if (s.setup.driven_reference()) add("P_c (reference drive)", g.reference_power);
       add("P_out = F_P U", g.output_power);
     } else if (series[i].has(what)) {
       p.ylabel = what + " (" + series[i].unit(what) + ")";

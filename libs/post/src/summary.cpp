@@ -58,10 +58,7 @@ SummarySetup summary_setup(const cases::Case& c, const SummaryOptions& o) {
   }
   for (const auto& j : c.joints)
     if (j.type == cases::JointType::revolute && j.drive == cases::JointDrive::actuated) s.actuated_joints.push_back(j.name);
-  for (int k = 0; k < 6; ++k) {
-    s.prescribed[k] = c.reference.dofs[k].mode == cases::DofMode::prescribed;
-    s.driven_reference = s.driven_reference || s.prescribed[k];
-  }
+  for (int k = 0; k < 6; ++k) s.prescribed[k] = c.reference.dofs[k].mode == cases::DofMode::prescribed;
   s.tow = c.post.tow;
   s.current = c.post.current;
   if (o.propulsors) s.propulsors = *o.propulsors;
@@ -117,7 +114,7 @@ Signals signals(const SummarySetup& setup, const Series& series) {
     const Column& p = series.column(j + ".power");
     for (std::size_t r = 0; r < rows; ++r) g.joint_power[r] += p[r];
   }
-  if (setup.driven_reference) {
+  if (setup.driven_reference()) {
     static const char* parts[] = {"ref.power.x", "ref.power.y", "ref.power.z", "ref.power.rotation"};
     g.reference_power_written = series.has(parts[0]);
     for (int k = 0; k < 4 && g.reference_power_written; ++k) {
@@ -207,7 +204,7 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   if (setup.tow) out.towing_power = time_mean(t, tow, w0, w1);
   std::vector<std::string> sources;
   if (!setup.actuated_joints.empty()) sources.push_back("joints (sum of torque x rate)");
-  if (setup.driven_reference) {
+  if (setup.driven_reference()) {
     if (!g.reference_power_written)
       out.warnings.push_back("the reference body's motion is prescribed but the run's series.csv has no ref.power.* "
                              "columns (fishrun writes them since 2026-12-24): P_c leaves the power of that drive out");

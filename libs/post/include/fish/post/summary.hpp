@@ -33,7 +33,11 @@ struct SummarySetup {
   std::string reference;  // the reference body
   std::vector<std::string> bodies, propulsors, actuated_joints, deforming_bodies;
   std::array<bool, 6> prescribed{};  // which of the reference body's DOFs (x, y, z, roll, pitch, yaw) are
-  bool driven_reference = false;     // any of them
+  bool driven_reference() const {    // any of them
+    for (bool p : prescribed)
+      if (p) return true;
+    return false;
+  }
   std::optional<int> tow;            // post.tow: the prescribed translation (0 x, 1 y, 2 z) that is a tow
   std::array<double, 3> current{};   // post.current: the far water's velocity (earth frame, m/s)
   double force_tolerance = 0.05, speed_tolerance = 0.01;
