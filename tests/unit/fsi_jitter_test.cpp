@@ -123,16 +123,20 @@ const std::vector<std::array<double, 3>> eel_link = {
     {0.00025127591362653036, 0.002649469848535392, -6.402220736792584e-06},
     {0.00019443352358152215, 0.0026749515282777437, -6.356769100761566e-06},};
 
-TEST(FsiJitter, AnEelLinksSpikesAreNotJitter) {
-  JitterWatch w(1), first(1, 8, 3);
-  bool first_spoke = false;
-  for (const auto& x : eel_link) {
+// Whether the watch speaks at any step of a link's x force, y force and moment.
+bool speaks(JitterWatch&& w, const std::vector<std::array<double, 3>>& link) {
+  bool spoke = false;
+  for (const auto& x : link) {
     std::vector<fish_wrench> loads(1, fish_wrench{});
     loads[0].force[0] = x[0], loads[0].force[1] = x[1], loads[0].moment[2] = x[2];
-    EXPECT_FALSE(w.add(loads));
-    first_spoke = first.add(loads).has_value() || first_spoke;
+    spoke = w.add(loads).has_value() || spoke;
   }
-  EXPECT_TRUE(first_spoke);  // the data does hold what fooled the shorter run of windows
+  return spoke;
+}
+
+TEST(FsiJitter, AnEelLinksSpikesAreNotJitter) {
+  EXPECT_FALSE(speaks(JitterWatch(1), eel_link));
+  EXPECT_TRUE(speaks(JitterWatch(1, 8, 3), eel_link));  // the data holds what fooled the shorter windows
 }
 
 // The same link later (steps 2376-2415, t = 9.50-9.66 s), where the jitter grows over four windows
@@ -181,15 +185,8 @@ const std::vector<std::array<double, 3>> eel_link_later = {
     {0.00045368251578403377, -0.0001355003818948179, -4.623597523185955e-06},};
 
 TEST(FsiJitter, AnEelLinksGrowingJitterOnASteadyLoadIsNotJitter) {
-  JitterWatch w(1), without(1, 6, 4, 0.5, 1.5, 0);
-  bool without_spoke = false;
-  for (const auto& x : eel_link_later) {
-    std::vector<fish_wrench> loads(1, fish_wrench{});
-    loads[0].force[0] = x[0], loads[0].force[1] = x[1], loads[0].moment[2] = x[2];
-    EXPECT_FALSE(w.add(loads));
-    without_spoke = without.add(loads).has_value() || without_spoke;
-  }
-  EXPECT_TRUE(without_spoke);  // the data does hold what fooled the watch without that guard
+  EXPECT_FALSE(speaks(JitterWatch(1), eel_link_later));
+  EXPECT_TRUE(speaks(JitterWatch(1, 6, 4, 0.5, 1.5, 0), eel_link_later));  // what fooled it without the guard
 }
 
 TEST(FsiJitter, RejectsWrongSizesAndSettings) {
