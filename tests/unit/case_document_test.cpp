@@ -40,6 +40,21 @@ TEST(Document, ScalarsAreTypedByYaml12CoreRules) {
   EXPECT_EQ(d.root["y"], "y");  // an axis name, not a boolean
 }
 
+
+// Found by mutating the examples' cases (2026-12-24): `-s params.Re=1e-308` ended in "internal
+// error: stod" (std::stod throws for a subnormal, though it is a double).
+TEST(Document, NumbersAtADoublesEdgesAreReadOrRefusedWithTheirPlace) {
+  const Document d = parse("sub: 1e-310\nplus: +2.5\nint: +7\nbig: 123456789012345678901234567890\n");
+  EXPECT_EQ(d.root["sub"].get<double>(), 1e-310);
+  EXPECT_EQ(d.root["plus"].get<double>(), 2.5);
+  EXPECT_EQ(d.root["int"].get<std::int64_t>(), 7);
+  EXPECT_TRUE(d.root["big"].is_number_float());  // past 64 bits: a real
+  EXPECT_DOUBLE_EQ(d.root["big"].get<double>(), 1.2345678901234568e29);
+  EXPECT_EQ(first_message("a:\n  b: 1e-400\n"), "t.yaml:2:6: a.b: number out of a double's range: 1e-400");
+  EXPECT_EQ(first_message("a: 1e400\n"), "t.yaml:1:4: a: number out of a double's range: 1e400");
+  EXPECT_EQ(first_message("a: 1" + std::string(400, '0') + "\n"),
+            "t.yaml:1:4: a: number out of a double's range: 1" + std::string(400, '0'));
+}
 TEST(Document, KeepsKeyOrder) {
   const Document d = parse("z: 1\na: 2\nm: 3\n");
   std::vector<std::string> keys;
@@ -144,6 +159,8 @@ TEST(Document, OverrideErrors) {
   Document d = parse("bodies:\n  - {name: head}\n");
   EXPECT_THROW(parse_override("time.dt"), InputError);
   EXPECT_THROW(apply_overrides(d, {parse_override("bodies.5.mass=1")}), InputError);
+  // An index past 64 bits is past the end as well (it was "internal error: stoul").
+  EXPECT_THROW(apply_overrides(d, {parse_override("bodies.99999999999999999999999.mass=1")}), InputError);
   EXPECT_THROW(apply_overrides(d, {parse_override("bodies.fin.mass=1")}), InputError);
   EXPECT_THROW(apply_overrides(d, {parse_override("bodies.0.name.x=1")}), InputError);
   EXPECT_THROW(apply_overrides(d, {parse_override("a.b=yes")}), InputError);

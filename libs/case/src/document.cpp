@@ -1,10 +1,13 @@
 #include "fish/case/document.hpp"
+#include "fish/case/number.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -131,17 +134,18 @@ Json convert_scalar(const YAML::Node& node, const SourceMark& mark, const std::s
                      "'" + text + "' is not a boolean here: write true or false (quote it for a string)");
   static const std::regex integer(R"([-+]?[0-9]+)");
   static const std::regex real(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
-  if (std::regex_match(text, integer)) {
-    try {
-      return static_cast<std::int64_t>(std::stoll(text));
-    } catch (const std::out_of_range&) {
-      return std::stod(text);
-    }
+  const bool is_integer = std::regex_match(text, integer);
+  if (is_integer) {
+    std::int64_t i = 0;
+    const char* begin = text.data() + (text.front() == '+');  // from_chars takes no '+'
+    const auto [end, ec] = std::from_chars(begin, text.data() + text.size(), i);
+    if (ec == std::errc() && end == text.data() + text.size()) return i;
   }
-  if (std::regex_match(text, real)) {
-    const double v = std::stod(text);
-    if (!std::isfinite(v)) throw InputError(mark, key_path(pointer), "number out of range: " + text);
-    return v;
+  if (is_integer || std::regex_match(text, real)) {  // an integer past 64 bits is a real
+    const std::optional<double> v = parse_double(text);
+    if (!v || !std::isfinite(*v))
+      throw InputError(mark, key_path(pointer), "number out of a double's range: " + text);
+    return *v;
   }
   static const std::regex special(R"([-+]?\.(inf|Inf|INF|nan|NaN|NAN))");
   if (std::regex_match(text, special))
@@ -368,7 +372,9 @@ std::vector<std::string> apply_overrides(Document& doc, const std::vector<Overri
       if (node->is_array()) {
         std::size_t index = 0;
         if (is_index(part)) {
-          index = std::stoul(part);
+          // Too many digits for a size_t is past the end too (std::stoul would throw).
+          if (std::from_chars(part.data(), part.data() + part.size(), index).ec != std::errc())
+            index = std::numeric_limits<std::size_t>::max();
         } else {  // a list of named items: select by name
           auto it = std::find_if(node->begin(), node->end(), [&](const Json& item) {
             return item.is_object() && item.contains("name") && item["name"] == part;

@@ -478,8 +478,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     double h = c.time.dt;
     if (backend.has_max_dt()) {
       const double limit = backend.max_dt();
-      if (!(limit > 0)) throw fail(where(cp.step, cp.time) + ": the backend reports max_dt = " + format_number(limit));
-      if (limit < h) {
+      if (std::isnan(limit)) throw fail(where(cp.step, cp.time) + ": the backend reports max_dt = nan" + kept());
+      if (limit < h) {  // 0 where its limit underflowed (a viscosity of 1e308 m^2/s, say)
         if (limit < c.time.min_dt)
           throw fail(where(cp.step, cp.time) + ": the backend needs dt <= " + format_number(limit) + " s, below time.min_dt = " +
                      format_number(c.time.min_dt) + " s" + kept());

@@ -7,6 +7,7 @@
 #include <pugixml.hpp>
 
 #include "fish/case/diagnostic.hpp"
+#include "fish/case/number.hpp"
 #include "fish/case/run_files.hpp"
 
 namespace fish::post {
@@ -41,12 +42,11 @@ std::vector<PowerFrame> read_power_frames(const std::filesystem::path& run) {
       std::string body, power, deformation;
       if (!std::getline(row, body, ',') || !std::getline(row, power, ',') || !std::getline(row, deformation))
         throw cases::InputError({f.file.string(), number, 1}, "", "expected body,power,deformation_power");
-      try {
-        p.power.push_back(std::stod(power));
-        p.deformation_power.push_back(std::stod(deformation));
-      } catch (const std::exception&) {
+      const std::optional<double> consumed = cases::parse_double(power), deformed = cases::parse_double(deformation);
+      if (!consumed || !deformed)
         throw cases::InputError({f.file.string(), number, 1}, "", "expected numbers, found '" + line + "'");
-      }
+      p.power.push_back(*consumed);
+      p.deformation_power.push_back(*deformed);
       p.bodies.push_back(body);
     }
     out.push_back(std::move(p));

@@ -1,11 +1,11 @@
 #include "fish/post/series.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <fstream>
 #include <sstream>
 
 #include "fish/case/diagnostic.hpp"
+#include "fish/case/number.hpp"
 
 namespace fish::post {
 
@@ -75,11 +75,9 @@ Series read_series(const std::filesystem::path& file) {
     int col = 1;
     for (std::size_t i = 0; i < fields.size(); ++i) {
       const std::string& f = fields[i];
-      double v = 0;
-      const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (ec != std::errc() || end != f.data() + f.size() || f.empty())
-        throw error_at(file, number, col, "column '" + s.names[i] + "': expected a number, found '" + f + "'");
-      s.columns[i].push_back(v);
+      const std::optional<double> v = cases::parse_double(f);
+      if (!v) throw error_at(file, number, col, "column '" + s.names[i] + "': expected a number, found '" + f + "'");
+      s.columns[i].push_back(*v);
       col += static_cast<int>(f.size()) + 1;
     }
   }
