@@ -155,6 +155,31 @@ TEST(Document, AnOverriddenListIsMarkedInTheOverride) {
   }
 }
 
+// An override written in a file (a study's `set` entry, its text at line 7, column 6) is marked
+// there, not in "<-s ...>", down to the item inside its value.
+TEST(Document, AnOverrideWrittenInAFileIsMarkedThere) {
+  Document d = parse("ib:\n  boundaries:\n    x: [inlet, outlet]\n");
+  const SourceMark at{"study.yaml", 7, 6};
+  apply_overrides(d, {parse_override("ib.boundaries={x: [inlet, outlett]}", at)});
+  const SourceMark item = d.value_mark("/ib/boundaries/x/1");
+  EXPECT_EQ(item.file, "study.yaml");
+  EXPECT_EQ(item.line, 7);
+  EXPECT_EQ(item.column, 32);  // 27 in the text, which starts at column 6
+  EXPECT_EQ(d.value_mark("/ib/boundaries").line, 7);
+  try {
+    apply_overrides(d, {parse_override("time.dt=[1", at)});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.diagnostics().front().format().rfind("study.yaml:7:14: time.dt: ", 0), 0u) << e.what();
+  }
+  try {
+    apply_overrides(d, {parse_override("ib.boundaries.x.9=slip", at)});  // past the list's end
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.diagnostics().front().format().rfind("study.yaml:7:6: ", 0), 0u) << e.what();
+  }
+}
+
 TEST(Document, OverrideErrors) {
   Document d = parse("bodies:\n  - {name: head}\n");
   EXPECT_THROW(parse_override("time.dt"), InputError);

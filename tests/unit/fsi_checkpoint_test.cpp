@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "fish/case/diagnostic.hpp"
 #include "fish/fsi/checkpoint.hpp"
 #include "fish/fsi/model.hpp"
 #include "fish/fsi/run.hpp"
@@ -118,6 +119,33 @@ TEST(FsiCheckpoint, TheNewestCompleteOneCounts) {
   fs::remove_all(dir);
 }
 
+
+// A checkpoint edited or damaged by hand is bad input naming its file (found 2026-12-24 by
+// mutating checkpoints: a hash out of range was "internal error: stoull", a negative step resumed).
+TEST(FsiCheckpoint, ADamagedOneIsBadInputNamingItsFile) {
+  const fs::path dir = fresh_dir("damaged");
+  fish::fsi::write_checkpoint(dir, awkward(), [](const fs::path& f) { std::ofstream(f) << "x"; });
+  const fs::path file = dir / "checkpoint" / "step-123.json";
+  const std::string good = read(file);
+  auto message = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    std::ofstream(file, std::ios::binary) << text.replace(at, from.size(), to);
+    try {
+      fish::fsi::latest_checkpoint(dir);
+    } catch (const fish::cases::InputError& e) {
+      return e.diagnostics().front().format();
+    }
+    return std::string("no error");
+  };
+  const std::string prefix = file.string() + ": not a checkpoint fishrun can resume from: ";
+  EXPECT_EQ(message("\"18364758544493064720\"", "\"99999999999999999999999\""), prefix + "case_hash: not a 64-bit number");
+  EXPECT_EQ(message("\"step\": 123", "\"step\": -5"), prefix + "step or time: not a step of a run");
+  EXPECT_EQ(message("\"iterations\"", "\"iter\""), prefix + "[json.exception.out_of_range.403] key 'iterations' not found");
+  EXPECT_EQ(message("{", "[").rfind(prefix + "[json.exception.parse_error", 0), 0u);  // not JSON at all
+  fs::remove_all(dir);
+}
 // A run driven through fish::fsi::run, interrupted (as by SIGINT) after `stop_after` steps when
 // given, or resumed from its folder.
 struct Driver {

@@ -35,6 +35,28 @@ TEST(Study, ReadsTheTestStudyWithDefaults) {
   EXPECT_EQ(s.base.root["name"], "optimum");  // the inline case
 }
 
+// The study's `set` entries keep where they are written, so that a bad value is reported at its
+// line and column in the study (they read "<-s key=value>:1:1" before 2026-12-24).
+TEST(Study, ItsSetEntriesAreMarkedInTheStudyFile) {
+  const fs::path file = fs::temp_directory_path() / "opt_set.study.yaml";
+  const fs::path base = fs::temp_directory_path() / "opt_set.base.yaml";
+  std::ofstream(base) << "name: b\n";  // read, not validated, by load_study
+  std::ofstream(file) << "name: s\ncase: opt_set.base.yaml\nset:\n  - time.dt=0.01\n  - \"backends.ib.cells=[8, 8]\"\n"
+                         "parameters:\n  - {name: a, key: params.a, lower: 0, upper: 1}\n"
+                         "objective: {metric: speed, goal: maximise}\n";
+  const Study s = load_study(file);
+  ASSERT_EQ(s.set.size(), 2u);
+  EXPECT_EQ(s.set[0].text(), "time.dt=0.01");
+  ASSERT_TRUE(s.set[0].at && s.set[1].at);
+  EXPECT_EQ(s.set[0].at->file, file.string());
+  EXPECT_EQ(s.set[0].at->line, 4);
+  EXPECT_EQ(s.set[0].at->column, 5);
+  EXPECT_EQ(s.set[1].at->line, 5);
+  EXPECT_EQ(s.set[1].at->column, 6);  // after the quote
+  fs::remove(file);
+  fs::remove(base);
+}
+
 TEST(Study, ParametersMapToTheUnitIntervalAndBack) {
   Parameter lin;
   lin.lower = -1, lin.upper = 3;

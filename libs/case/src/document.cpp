@@ -25,7 +25,8 @@ Document Document::subdocument(const std::string& pointer) const {
   return d;
 }
 
-void Document::replace_marks(const std::string& pointer, NodeMark at, const Document& other, int column_shift) {
+void Document::replace_marks(const std::string& pointer, NodeMark at, const Document& other,
+                             const std::function<SourceMark(SourceMark)>& place) {
   for (auto it = marks_.begin(); it != marks_.end();) {
     if (it->first == pointer || it->first.rfind(pointer + "/", 0) == 0) it = marks_.erase(it);
     else ++it;
@@ -33,10 +34,7 @@ void Document::replace_marks(const std::string& pointer, NodeMark at, const Docu
   marks_[pointer] = std::move(at);
   for (const auto& [p, m] : other.marks_) {
     if (p.empty()) continue;
-    NodeMark shifted = m;
-    for (SourceMark* s : {&shifted.key, &shifted.value})
-      if (s->column > 0) s->column += column_shift;
-    marks_[pointer + p] = shifted;
+    marks_[pointer + p] = {place(m.key), place(m.value), m.quoted};
   }
 }
 
@@ -326,12 +324,12 @@ Document parse_yaml_document(const std::string& text, const std::string& name) {
   return doc;
 }
 
-Override parse_override(const std::string& argument) {
+Override parse_override(const std::string& argument, const std::optional<SourceMark>& at) {
   const auto eq = argument.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError({"<-s " + argument + ">", 1, 1}, "",
+    throw InputError(at.value_or(SourceMark{"<-s " + argument + ">", 1, 1}), "",
                      "an override is written key.path=value");
-  return {argument.substr(0, eq), argument.substr(eq + 1)};
+  return {argument.substr(0, eq), argument.substr(eq + 1), at};
 }
 
 namespace {
@@ -351,7 +349,17 @@ std::vector<std::string> apply_overrides(Document& doc, const std::vector<Overri
   std::vector<std::string> created;
   for (const auto& o : overrides) {
     const std::string origin = "<-s " + o.text() + ">";
-    const SourceMark mark{origin, 1, 1};
+    const SourceMark mark = o.at.value_or(SourceMark{origin, 1, 1});
+    // A mark in the value's own text (line 1) to its place: its column in key=value, and that
+    // where the override was written.
+    const auto place = [&](SourceMark m) {
+      if (m.line == 1 && m.column > 0) m.column += static_cast<int>(o.key.size()) + 1;
+      if (!o.at) return m;
+      if (m.line <= 0) return *o.at;
+      if (m.line == 1) m.column += o.at->column - 1;
+      m.file = o.at->file, m.line += o.at->line - 1;
+      return m;
+    };
     const auto parts = split_dots(o.key);
     if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](auto& p) { return p.empty(); }))
       throw InputError(mark, o.key, "an override key is a dotted path such as time.dt");
@@ -361,7 +369,7 @@ std::vector<std::string> apply_overrides(Document& doc, const std::vector<Overri
     } catch (const InputError& e) {
       Diagnostic d = e.diagnostics().front();
       d.key_path = o.key;
-      if (d.mark.column > 0) d.mark.column += static_cast<int>(o.key.size()) + 1;  // counted in key=value
+      d.mark = place(d.mark);
       throw InputError({d});
     }
     Json* node = &doc.root;
@@ -404,7 +412,7 @@ std::vector<std::string> apply_overrides(Document& doc, const std::vector<Overri
       if (last) {
         *node = v.root;
         // The value's own items (a flow list or mapping) are marked in the override's text.
-        doc.replace_marks(pointer, {mark, mark, false}, v, static_cast<int>(o.key.size()) + 1);
+        doc.replace_marks(pointer, {mark, mark, false}, v, place);
       }
     }
   }

@@ -1,11 +1,14 @@
 #include "fish/fsi/checkpoint.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "fish/case/diagnostic.hpp"
 #include "fish/case/run_files.hpp"
 #include "fish/fsi/files.hpp"
 
@@ -75,9 +78,12 @@ Checkpoint from_json(const json& j) {
   if (j.value("format", "") != "fishkit checkpoint 1") throw std::runtime_error("not a fishkit checkpoint (format 1)");
   Checkpoint c;
   c.build = j.at("build").get<std::string>();
-  c.case_hash = std::stoull(j.at("case_hash").get<std::string>());
+  const std::string hash = j.at("case_hash").get<std::string>();
+  const auto [end, ec] = std::from_chars(hash.data(), hash.data() + hash.size(), c.case_hash);
+  if (ec != std::errc() || end != hash.data() + hash.size()) throw std::runtime_error("case_hash: not a 64-bit number");
   c.step = j.at("step").get<long>();
   c.time = j.at("time").get<double>();
+  if (c.step < 0 || !(c.time >= 0) || !std::isfinite(c.time)) throw std::runtime_error("step or time: not a step of a run");
   c.stretch_time = j.at("stretch").at("time").get<double>();
   c.stretch_step = j.at("stretch").at("step").get<long>();
   c.stretch_dt = j.at("stretch").at("dt").get<double>();
@@ -156,8 +162,8 @@ std::optional<StoredCheckpoint> latest_checkpoint(const fs::path& run_folder) {
   std::ifstream in(file, std::ios::binary);
   try {
     return StoredCheckpoint{from_json(json::parse(in)), dir / (stem(*newest) + ".backend")};
-  } catch (const std::exception& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
+  } catch (const std::exception& e) {  // the folder given is not one to resume: bad input
+    throw cases::InputError({file.string(), 0, 0}, "", std::string("not a checkpoint fishrun can resume from: ") + e.what());
   }
 }
 

@@ -1,6 +1,7 @@
 #include "fish/geometry/case_shapes.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "fish/geometry/check.hpp"
@@ -162,6 +163,9 @@ BodyGeometry body_geometry(const cases::Case& c, const cases::Body& b) {
       g.mass = solid_properties(g.mesh, b.density.value_or(1.0));
     }
     if (!b.density && !b.areal_density) g.mass = with_mass(g.mass, *b.mass);
+    if (!std::isfinite(g.mass.mass) || !std::isfinite(g.mass.volume) || !g.mass.inertia.allFinite() ||
+        !g.mass.center_of_mass.allFinite())
+      throw std::invalid_argument("its mass properties are out of a double's range (a size or density too large?)");
   } catch (const std::exception& e) {
     throw cases::InputError(c.document.value_mark(pointer + "/shape"), cases::key_path(pointer + "/shape"), e.what());
   }

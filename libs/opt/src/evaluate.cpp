@@ -121,7 +121,7 @@ cases::Case Evaluator::case_for(const std::vector<double>& x, const std::optiona
   o.backend_schemas = registry_.config_schemas();
   o.refused_backends = registry_.refusals();
   o.backend = backend ? backend : study_.backend;
-  for (const auto& s : study_.set) o.overrides.push_back(cases::parse_override(s));
+  o.overrides.insert(o.overrides.end(), study_.set.begin(), study_.set.end());
   for (std::size_t i = 0; i < study_.parameters.size(); ++i)
     o.overrides.push_back(cases::parse_override(study_.parameters[i].key + "=" + exact(x[i])));
   for (const auto& l : study_.links) {

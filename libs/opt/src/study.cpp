@@ -86,7 +86,12 @@ Study load_study(const std::filesystem::path& file, const std::vector<std::strin
   }
   if (r.contains("backend")) s.backend = r["backend"].get<std::string>();
   if (r.contains("set"))
-    for (const auto& o : r["set"]) s.set.push_back(o.get<std::string>());
+    for (std::size_t i = 0; i < r["set"].size(); ++i) {
+      const cases::NodeMark m = doc.mark("/set/" + std::to_string(i));
+      cases::SourceMark at = m.value;
+      if (m.quoted) ++at.column;  // the text starts after the quote
+      s.set.push_back(cases::parse_override(r["set"][i].get<std::string>(), at));
+    }
   s.cycles = r["run"]["cycles"], s.average = r["run"]["average"], s.series_every = r["run"]["series_every"];
   s.fields_every = r["run"]["fields_every"];
   s.heading_axis = r["run"]["axis"] == "heading";

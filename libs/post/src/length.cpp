@@ -26,8 +26,9 @@ double swimmer_length(const cases::Case& c) {
     }
   }
   if (!(hi > lo))
-    throw cases::InputError({c.source.string(), 0, 0}, "post.length",
-                            "the bodies have no shapes to measure the swimmer's length: set post.length or give --length");
+    throw cases::InputError(c.document.value_mark("/post"), "post.length",
+                            "the bodies have no shapes to measure the swimmer's length: set post.length "
+                            "(or give fishpost --length)");
   return hi - lo;
 }
 

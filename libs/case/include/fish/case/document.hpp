@@ -2,7 +2,9 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,9 +39,10 @@ class Document {
   // The node at pointer as a document of its own, with its marks (a case inlined in a study).
   Document subdocument(const std::string& pointer) const;
   // The marks of a node replaced by other's root: those at and below pointer dropped, pointer
-  // marked at, and other's marks below its root taken over below pointer, their columns moved by
-  // column_shift (an override's value parsed on its own, its columns counted in key=value).
-  void replace_marks(const std::string& pointer, NodeMark at, const Document& other, int column_shift);
+  // marked at, and other's marks below its root taken over below pointer, each moved by place
+  // (an override's value parsed on its own: to its columns in key=value, and where that was written).
+  void replace_marks(const std::string& pointer, NodeMark at, const Document& other,
+                     const std::function<SourceMark(SourceMark)>& place);
 
   const std::string& main_file() const { return main_file_; }
   void set_main_file(std::string f) { main_file_ = std::move(f); }
@@ -65,9 +68,13 @@ Document parse_yaml_document(const std::string& text, const std::string& name);
 struct Override {
   std::string key;    // dotted path; array items by index or, in lists of named items, by name
   std::string value;  // YAML text
+  // Where the key=value text was written, at its first character (a study's `set` entry, one
+  // line); none for -s, whose messages name "<-s key=value>" itself.
+  std::optional<SourceMark> at;
   std::string text() const { return key + "=" + value; }
 };
-Override parse_override(const std::string& argument);  // throws InputError on "a.b" without '='
+// Throws InputError on "a.b" without '=' (at the mark at, if given).
+Override parse_override(const std::string& argument, const std::optional<SourceMark>& at = std::nullopt);
 
 // Applies overrides in order; returns the JSON pointers of the keys they created (an override
 // may only create a key the schema defines: the caller checks that).

@@ -47,7 +47,7 @@ struct Study {
   cases::Document base;                    // the base case (a file's, or the inlined one)
   std::string base_label;                  // the case file, or "<file>: case" when inlined
   std::optional<std::string> backend;
-  std::vector<std::string> set;            // overrides of the base case
+  std::vector<cases::Override> set;        // overrides of the base case, marked in the study file
   int cycles = 10, average = 3, series_every = 1, fields_every = 0;
   bool heading_axis = false;
   std::vector<Parameter> parameters;
