@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "fish/geometry/check.hpp"
@@ -86,6 +87,10 @@ Mesh make_mesh(const cases::Case& c, const Json& shape, const std::string& point
       Fin fin;
       fin.root[0] = s["root"][0], fin.root[1] = s["root"][1];
       fin.angles[0] = s["angles"][0], fin.angles[1] = s["angles"][1];
+      if (!(fin.angles[1] > fin.angles[0]))
+        return fail(kind + "/angles", "the last ray's angle must be above the first's (theta0 < theta1)");
+      if (!(fin.angles[0] >= -std::numbers::pi && fin.angles[1] <= std::numbers::pi))
+        return fail(kind + "/angles", "ray angles are in radians, within [-pi, pi]");
       fin.thickness = s.value("thickness", 0.0);
       if (s.contains("length") == s.contains("chords")) return fail(kind, "a fin needs its ray lengths: length (a function of theta) or chords (a table)");
       if (s.contains("length")) {

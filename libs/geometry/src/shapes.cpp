@@ -1,6 +1,7 @@
 #include "fish/geometry/shapes.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -156,7 +157,15 @@ Mesh slender_segment(const Profile& width, const Profile& height, double from, d
   auto s_at = [&](int k) { return from + (to - from) * k / stations; };
   if (dimension == 2) {
     // Upper side head to tail, then the lower side tail to head; zero width gives one point.
-    for (int k = 0; k <= stations; ++k) m.vertices.emplace_back(-(s_at(k) - from), 0.5 * width(s_at(k)), 0);
+    for (int k = 0; k <= stations; ++k) {
+      const double w = width(s_at(k));
+      if (!(w >= 0)) {  // a negative width crosses the sides over: a polygon that cuts itself
+        char where[96];
+        std::snprintf(where, sizeof where, " (%g at s = %g)", w, s_at(k));
+        throw std::invalid_argument(std::string("a slender segment needs a width >= 0 over it") + where);
+      }
+      m.vertices.emplace_back(-(s_at(k) - from), 0.5 * w, 0);
+    }
     for (int k = stations; k >= 0; --k) {
       const double w = width(s_at(k));
       if (w > 0) m.vertices.emplace_back(-(s_at(k) - from), -0.5 * w, 0);
