@@ -1,8 +1,16 @@
 #include "fish/fsi/files.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
+#include "fish/case/run_files.hpp"
+#include "fish/fsi/run.hpp"
 #include "fish/fsi/series.hpp"
 
 namespace fish::fsi {
@@ -18,6 +26,31 @@ void write_file_atomically(const fs::path& file, const std::string& text) {
     if (!f) throw std::runtime_error("cannot write " + tmp.string());
   }
   fs::rename(tmp, file);
+}
+
+FolderLock::FolderLock(const fs::path& run_folder) {
+  const fs::path file = run_folder / run_files::lock;
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw FolderError("cannot open " + file.string() + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    char holder[32] = {};
+    const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    if (error != EWOULDBLOCK) throw FolderError("cannot lock " + file.string() + ": " + std::strerror(error));
+    const std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string("unknown");
+    throw FolderError("the run folder '" + run_folder.string() + "' is being written by another fishrun (pid " +
+                      pid.substr(0, pid.find('\n')) + "): wait for it to end, or stop it (SIGINT stops it after a checkpoint)");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    // The lock holds without the pid; only the message of a second run would lack it.
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
 }
 
 std::string pvd_text(const std::vector<Frame>& frames) {

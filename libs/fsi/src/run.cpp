@@ -29,16 +29,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void prepare_folder(const fs::path& dir, bool force) {
+// Makes the folder a new run's, held by lock (taken before anything in it is looked at or removed).
+void prepare_folder(const fs::path& dir, bool force, std::optional<FolderLock>& lock) {
   if (fs::exists(dir) && !fs::is_directory(dir)) throw FolderError("'" + dir.string() + "' exists and is not a folder");
-  if (!fs::exists(dir)) {
-    fs::create_directories(dir);
-    return;
-  }
+  fs::create_directories(dir);
+  lock.emplace(dir);
   // fishmesh writes mesh/ first (the pipeline shares the folder); anything else is an earlier run.
   if (!force)
     for (const auto& entry : fs::directory_iterator(dir))
-      if (entry.path().filename() != run_files::mesh)
+      if (entry.path().filename() != run_files::mesh && entry.path().filename() != run_files::lock)
         throw FolderError("the run folder '" + dir.string() + "' already holds " + entry.path().filename().string() +
                           " (use --force to write into it)");
   // With force, an earlier run's outputs go first: its frame files would otherwise count as this
@@ -283,12 +282,14 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   const auto start = std::chrono::steady_clock::now();
   const fs::path& dir = options.output;
   std::optional<StoredCheckpoint> stored;
+  std::optional<FolderLock> lock;  // this run's hold on the folder, to its end
   if (options.resume) {
     if (!fs::is_directory(dir)) throw FolderError("'" + dir.string() + "' is not a run folder");
+    lock.emplace(dir);
     stored = latest_checkpoint(dir);
     if (!stored) throw FolderError("the run folder '" + dir.string() + "' holds no checkpoint to resume from");
   } else {
-    prepare_folder(dir, options.force);
+    prepare_folder(dir, options.force, lock);
   }
   const mbd::Model model = mbd::build_model(c);
   backend::Instance backend(plugin, c.backend_config, description);

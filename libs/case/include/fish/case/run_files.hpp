@@ -16,6 +16,7 @@ inline constexpr const char* fields_pvd = "fields.pvd";
 inline constexpr const char* surfaces = "surfaces";                // the bodies' surfaces, .vtp
 inline constexpr const char* surfaces_pvd = "surfaces.pvd";
 inline constexpr const char* post = "post";                        // fishpost's images and plots
+inline constexpr const char* lock = ".fishrun.lock";              // held by the fishrun writing the folder
 
 // What fishrun writes (all of it, and any *.tmp an interrupted write left, goes first when a run
 // starts afresh with --force; mesh/ and post/ stay).

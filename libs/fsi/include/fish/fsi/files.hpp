@@ -13,6 +13,21 @@ namespace fish::fsi {
 // Writes text to file.tmp and renames it to file.
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 
+// A run folder held by one fishrun for as long as the object lives: an exclusive flock(2) on
+// RUN/.fishrun.lock (released by the kernel when the process ends, kill -9 included; the file stays,
+// empty of meaning then). A second fishrun into the same folder, which would remove or interleave
+// the first's files, is refused with the holder's pid instead.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::filesystem::path& run_folder);  // throws FolderError when held
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock();
+
+ private:
+  int fd_ = -1;
+};
+
 // A VTK collection: one DataSet per file of each frame, timestep = the frame's time, part = the
 // file's index within its frame.
 std::string pvd_text(const std::vector<Frame>& frames);
