@@ -268,6 +268,35 @@ TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   EXPECT_NE(summarise(none, s).warnings[0].find("no period"), std::string::npos);
 }
 
+// A period under two of the series' rows has no cycle to average: refused (before 2026-12-24,
+// --period 1e-300 counted 1e301 cycles into an int, undefined, and gave U = 0); under 8 rows a
+// period the means alias, said in a warning. Rows every 0.1 s over 4 s.
+TEST(Summary, APeriodShorterThanTheSeriesSamplingIsRefused) {
+  const Series s = test::make_series(4, 0.1, {"body", "fin"}, {"J"}, {{"ref.vx", [](double) { return 0.1; }}});
+  SummarySetup setup = two_bodies();
+  for (const double period : {1e-300, 1e-6, 0.19}) {
+    setup.period = period;
+    try {
+      summarise(setup, s);
+      ADD_FAILURE() << period;
+    } catch (const cases::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("shorter than two rows of the series"), std::string::npos) << e.what();
+    }
+  }
+  setup.period = 0.5;  // 5 rows a period
+  const Summary coarse = summarise(setup, s);
+  ASSERT_EQ(coarse.warnings.size(), 1u);
+  EXPECT_NE(coarse.warnings[0].find("the series has 5 rows a period"), std::string::npos) << coarse.warnings[0];
+  EXPECT_NEAR(coarse.speed, 0.1, 1e-12);
+  setup.period = 1;  // 10
+  EXPECT_TRUE(summarise(setup, s).warnings.empty());
+  setup.last_cycles = 9;  // of 4
+  const Summary all = summarise(setup, s);
+  ASSERT_EQ(all.warnings.size(), 1u);
+  EXPECT_EQ(all.warnings[0], "averaged over the 4 complete cycles the run has, not the last 9 asked for");
+  EXPECT_EQ(all.window_first, 0);
+}
+
 // Over part of a period the ratio P_out / P_c is no efficiency (the motion's kinetic energy is in
 // it): withheld, with a warning; over whole cycles it is given. St takes the motion's frequency,
 // 1 / period, whatever the run's length: A / (T U) = 0.05 / (1 x 0.1) = 0.5.

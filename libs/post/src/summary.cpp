@@ -150,6 +150,21 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
                            " s): the figures are over the whole run, not over a cycle, and there is no Froude "
                            "efficiency (part of the power goes into the motion's kinetic energy)");
   out.partial = whole_run && setup.period > 0;
+  // A cycle's means need the series' rows inside it: a period under two rows apart has none to
+  // average (and would count more cycles than an int holds); under 8 rows the means alias, as the
+  // frames' power does below.
+  if (!whole_run && rows >= 2) {
+    const double spacing = covered / static_cast<double>(rows - 1), per_period = setup.period / spacing;
+    if (per_period < 2)
+      throw cases::InputError({"period", 0, 0}, "",
+                              number(setup.period) + " s is shorter than two rows of the series (a row every " +
+                                  number(spacing) + " s on average): no cycle can be averaged; check time.period "
+                                  "(or --period)");
+    if (per_period < 8)
+      out.warnings.push_back("the series has " + number(per_period, "%.3g") +
+                             " rows a period: its cycle means are only as good as that; a smaller "
+                             "output.series_every samples it more densely");
+  }
   const Column &qw = series.column("ref.qw"), &qx = series.column("ref.qx"), &qy = series.column("ref.qy"),
                &qz = series.column("ref.qz");
 
@@ -182,6 +197,9 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   if (first < n) out.cycles_to_quasi_steady = first;
   if (setup.last_cycles) {
     out.window_first = std::max(0, n - *setup.last_cycles);
+    if (*setup.last_cycles > n && !whole_run)
+      out.warnings.push_back("averaged over the " + std::to_string(n) + " complete cycles the run has, not the last " +
+                             std::to_string(*setup.last_cycles) + " asked for");
   } else if (out.quasi_steady()) {
     out.window_first = first;
   } else {
