@@ -3,6 +3,7 @@
 #include <muParser.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <sstream>
 
 #include "fishkit_git_hash.hpp"  // FISHKIT_GIT_HASH, stamped at build time
@@ -103,6 +104,12 @@ int guarded(const Log& log, std::ostream& err, const std::function<int()>& body)
     log.error(e.what());
     return exit_usage;
   } catch (const backend::BackendError& e) {
+    log.error(e.what());
+    return exit_failure;
+  } catch (const cases::WriteError& e) {  // a full disk, a folder not writable: not the program's fault
+    log.error(e.what());
+    return exit_failure;
+  } catch (const std::filesystem::filesystem_error& e) {
     log.error(e.what());
     return exit_failure;
   } catch (const std::exception& e) {

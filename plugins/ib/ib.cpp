@@ -4,6 +4,7 @@
 // no copy: accept only leaves the trial in place).
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -452,8 +453,11 @@ class Instance final : public Solver {
   // Checkpoint: a text line naming the format and the grid, then the accepted state's doubles raw.
   void save(const char* path) const override {
     accepted_only("save");
+    // The system's reason with the failure (a full disk: "No space left on device").
+    const auto failed = [path] { return std::runtime_error(std::string("cannot write ") + path + " (" + std::strerror(errno) + ")"); };
+    errno = 0;
     std::FILE* f = std::fopen(path, "wb");
-    if (!f) throw std::runtime_error(std::string("cannot write ") + path);
+    if (!f) throw failed();
     const Grid<D>& g = flow_->grid();
     std::fprintf(f, "fishkit-ib %d %d", checkpoint_format, D);
     for (int d = 0; d < D; ++d) std::fprintf(f, " %d", g.n[d]);
@@ -468,7 +472,7 @@ class Instance final : public Solver {
     bool ok = true;
     flow_->write_state([&](const double* part, std::size_t n) { ok = ok && std::fwrite(part, sizeof(double), n, f) == n; });
     ok = ok && std::fwrite(extra.data(), sizeof(double), extra.size(), f) == extra.size();
-    if (std::fclose(f) != 0 || !ok) throw std::runtime_error(std::string("cannot write ") + path);
+    if (std::fclose(f) != 0 || !ok) throw failed();
   }
 
   void load(const char* path) override {

@@ -4,6 +4,7 @@
 // an uninterrupted run. (Kills from outside, kill -9 included, are tests/resume/kill-and-resume.)
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -212,6 +213,42 @@ TEST(FsiCheckpoint, AnInterruptedRunResumesByteForByte) {
     EXPECT_TRUE(outputs(twice) == whole) << coupling;
     fs::remove_all(dir);
   }
+}
+
+// A write refused by the system (here a file-size limit, RLIMIT_FSIZE, standing in for a full
+// disk: the same failed write, EFBIG for ENOSPC) stops the run with the file and the reason, names
+// the checkpoint to go on from and says "failed" in meta.json; with room again, a resume writes the
+// uninterrupted run's bytes. (Measured 2026-12-24 on a 300 kB tmpfs with the three-link example.)
+TEST(FsiCheckpoint, ARunStoppedByAFullDiskResumesToTheSameBytes) {
+  const fs::path dir = fresh_dir("full");
+  std::string text = light_cylinder;  // no surfaces: the series is the file that outgrows the limit
+  text.replace(text.find("surfaces_every: 40"), 18, "surfaces_every: 0");
+  std::ofstream(dir / "case.yaml") << text << "coupling: {scheme: implicit, tolerance: 1e-9}\n";
+  Driver d;
+  ASSERT_EQ(d.run(dir / "case.yaml", dir / "whole", false), 0);
+  const auto whole = outputs(dir / "whole");
+  const std::uintmax_t series = fs::file_size(dir / "whole" / "series.csv");
+  rlimit before{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
+  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);  // a failed write, not a killed process
+  rlimit limit = before;
+  limit.rlim_cur = static_cast<rlim_t>(series / 2);  // the series outgrows it half way
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  std::string message;
+  try {
+    d.run(dir / "case.yaml", dir / "part", false);
+  } catch (const fish::cases::WriteError& e) {
+    message = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &before);
+  std::signal(SIGXFSZ, previous_handler);
+  EXPECT_NE(message.find("cannot write " + (dir / "part" / "series.csv").string() + " (File too large)"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("the last good checkpoint (step "), std::string::npos) << message;
+  EXPECT_NE(read(dir / "part" / "meta.json").find("\"status\": \"failed\""), std::string::npos);
+  ASSERT_EQ(d.run(dir / "part" / "case.resolved.yaml", dir / "part", true), 0);
+  EXPECT_TRUE(outputs(dir / "part") == whole);
+  fs::remove_all(dir);
 }
 
 TEST(FsiCheckpoint, ResumingRefusesAChangedFolder) {

@@ -135,7 +135,13 @@ void write_checkpoint(const fs::path& run_folder, const Checkpoint& checkpoint,
   fs::create_directories(dir);
   const std::string name = stem(checkpoint.step);
   const fs::path backend_tmp = dir / (name + ".backend.tmp");
-  save_backend(backend_tmp);
+  try {
+    save_backend(backend_tmp);
+  } catch (...) {  // the older checkpoint stays; a torn temporary would only take more of a full disk
+    std::error_code ignored;
+    fs::remove(backend_tmp, ignored);
+    throw;
+  }
   fs::rename(backend_tmp, dir / (name + ".backend"));
   write_file_atomically(dir / (name + ".json"), to_json(checkpoint).dump(1) + "\n");
   // The new one is complete: drop the others (and any temporary a kill left behind).

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "fish/case/diagnostic.hpp"
 #include "fish/case/run_files.hpp"
 #include "fish/fsi/run.hpp"
 #include "fish/fsi/series.hpp"
@@ -17,13 +18,26 @@ namespace fish::fsi {
 
 namespace fs = std::filesystem;
 
+std::string cannot_write(const fs::path& file) {
+  // Only a write's own reasons: errno may hold an older, unrelated one.
+  const int e = errno;
+  const bool writes = e == ENOSPC || e == EDQUOT || e == EIO || e == EFBIG || e == EROFS || e == EACCES;
+  return "cannot write " + file.string() + (writes ? std::string(" (") + std::strerror(e) + ")" : std::string());
+}
+
 void write_file_atomically(const fs::path& file, const std::string& text) {
   const fs::path tmp = file.string() + ".tmp";
   {
+    errno = 0;
     std::ofstream f(tmp, std::ios::binary);
     f << text;
     f.close();
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+    if (!f) {
+      const std::string message = cannot_write(tmp);
+      std::error_code ignored;
+      fs::remove(tmp, ignored);  // a torn temporary would only take more of a full disk
+      throw cases::WriteError(message);
+    }
   }
   fs::rename(tmp, file);
 }

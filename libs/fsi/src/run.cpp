@@ -1,6 +1,7 @@
 #include "fish/fsi/run.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -396,7 +397,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   for (const std::string& w : early_warnings) keep(w);
   meta_begun = true;
   write_meta();
-  if (!series_file) throw std::runtime_error("cannot write " + (dir / run_files::series).string());
+  if (!series_file) throw cases::WriteError(cannot_write(dir / run_files::series));
   SeriesWriter series(series_file, model, c.dimension, !stored, backend.has_power());
   int last_iterations = 0;   // of the step just taken, for its series row
   double last_residual = 0;
@@ -453,7 +454,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   long checkpoint_step = stored ? cp.step : -1;
   auto checkpoint = [&] {
     series_file.flush();
-    if (!series_file) throw std::runtime_error("cannot write " + (dir / run_files::series).string());
+    if (!series_file) throw cases::WriteError(cannot_write(dir / run_files::series));
     cp.series_bytes = static_cast<std::uintmax_t>(series_file.tellp());
     if (added.on) cp.added_last = added.last;
     collections(true);
@@ -495,17 +496,41 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   };
   auto finished = [&](double h) { return (cp.max_steps && cp.step >= *cp.max_steps) || cp.end - cp.time <= 0.5 * h; };
 
-  if (!stored) {
-    cp.loads = start_loads(model, data, cp.state, surfaces, backend, order);
-    backend.accept();
-    for (const std::string& w : backend.warnings()) warn("step 0: " + w);
-    check_finite(model, cp.state, cp.loads, 0, 0.0);
+  // An error other than a RunFailure (a backend's, a write refused by a full disk) ends the run
+  // too: meta.json then says "failed" and why, as far as the folder still takes a write, instead
+  // of "running".
+  auto record_failure = [&](const std::string& what) {
+    if (meta.value("status", "") == "failed") return;
+    meta["status"] = "failed";
+    meta["failure"] = what;
+    try {
+      write_meta();
+    } catch (const std::exception&) {
+    }
+  };
+  double next_dt = 0;
+  try {
+    if (!stored) {
+      cp.loads = start_loads(model, data, cp.state, surfaces, backend, order);
+      backend.accept();
+      for (const std::string& w : backend.warnings()) warn("step 0: " + w);
+      check_finite(model, cp.state, cp.loads, 0, 0.0);
+    }
+    next_dt = step_size();
+    if (!stored) {
+      outputs(finished(next_dt));
+      checkpoint();
+    }
+  } catch (const RunFailure&) {
+    throw;
+  } catch (const cases::WriteError& e) {  // a full disk, say: room made, the run resumes
+    record_failure(e.what() + kept());
+    throw cases::WriteError(e.what() + kept());
+  } catch (const std::exception& e) {
+    record_failure(e.what());
+    throw;
   }
-  double next_dt = step_size();
-  if (!stored) {
-    outputs(finished(next_dt));
-    checkpoint();
-  } else if (finished(next_dt) && options.warning) {
+  if (stored && finished(next_dt) && options.warning) {
     const bool at_end = c.time.end - cp.time <= 0.5 * next_dt;
     options.warning("nothing to run: the run already reached " +
                     (at_end ? "time.end (t = " + format_number(cp.time) + " s)"
@@ -606,9 +631,17 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   } catch (const RunFailure& e) {
     if (meta.value("status", "") == "failed") throw;
     throw fail(std::string(e.what()) + kept());
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const cases::WriteError& e) {  // a full disk, say: room made, the run resumes
+    record_failure(e.what() + kept());
+    throw cases::WriteError(e.what() + kept());
+  } catch (const std::exception& e) {
+    record_failure(e.what());
+    throw;
   }
   series_file.close();
-  if (!series_file) throw std::runtime_error("cannot write " + (dir / run_files::series).string());
+  if (!series_file) throw cases::WriteError(cannot_write(dir / run_files::series));
 
   RunSummary summary;
   summary.steps = cp.step;

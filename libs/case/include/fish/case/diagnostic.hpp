@@ -34,6 +34,12 @@ class InputError : public std::runtime_error {
   std::vector<Diagnostic> diagnostics_;
 };
 
+// An output that could not be written (a full disk, a folder without write permission): a
+// failure of the surroundings, not of the input nor of the program; the message names the file.
+struct WriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Levenshtein distance; used for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
