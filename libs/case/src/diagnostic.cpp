@@ -1,6 +1,8 @@
 #include "fish/case/diagnostic.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <numeric>
 
 namespace fish::cases {
@@ -60,6 +62,13 @@ std::string closest_match(const std::string& word, const std::vector<std::string
     }
   }
   return best;
+}
+
+WriteError write_error(const std::filesystem::path& file) {
+  // Only a write's own reasons: errno may hold an older, unrelated one.
+  const int e = errno;
+  const bool writes = e == ENOSPC || e == EDQUOT || e == EIO || e == EFBIG || e == EROFS || e == EACCES;
+  return WriteError("cannot write " + file.string() + (writes ? std::string(" (") + std::strerror(e) + ")" : std::string()));
 }
 
 }  // namespace fish::cases

@@ -18,13 +18,6 @@ namespace fish::fsi {
 
 namespace fs = std::filesystem;
 
-std::string cannot_write(const fs::path& file) {
-  // Only a write's own reasons: errno may hold an older, unrelated one.
-  const int e = errno;
-  const bool writes = e == ENOSPC || e == EDQUOT || e == EIO || e == EFBIG || e == EROFS || e == EACCES;
-  return "cannot write " + file.string() + (writes ? std::string(" (") + std::strerror(e) + ")" : std::string());
-}
-
 void write_file_atomically(const fs::path& file, const std::string& text) {
   const fs::path tmp = file.string() + ".tmp";
   {
@@ -33,10 +26,10 @@ void write_file_atomically(const fs::path& file, const std::string& text) {
     f << text;
     f.close();
     if (!f) {
-      const std::string message = cannot_write(tmp);
+      const cases::WriteError error = cases::write_error(tmp);
       std::error_code ignored;
       fs::remove(tmp, ignored);  // a torn temporary would only take more of a full disk
-      throw cases::WriteError(message);
+      throw error;
     }
   }
   fs::rename(tmp, file);

@@ -1,7 +1,6 @@
 #include "fish/fsi/run.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -397,7 +396,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   for (const std::string& w : early_warnings) keep(w);
   meta_begun = true;
   write_meta();
-  if (!series_file) throw cases::WriteError(cannot_write(dir / run_files::series));
+  if (!series_file) throw cases::write_error(dir / run_files::series);
   SeriesWriter series(series_file, model, c.dimension, !stored, backend.has_power());
   int last_iterations = 0;   // of the step just taken, for its series row
   double last_residual = 0;
@@ -454,7 +453,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   long checkpoint_step = stored ? cp.step : -1;
   auto checkpoint = [&] {
     series_file.flush();
-    if (!series_file) throw cases::WriteError(cannot_write(dir / run_files::series));
+    if (!series_file) throw cases::write_error(dir / run_files::series);
     cp.series_bytes = static_cast<std::uintmax_t>(series_file.tellp());
     if (added.on) cp.added_last = added.last;
     collections(true);
@@ -641,7 +640,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     throw;
   }
   series_file.close();
-  if (!series_file) throw cases::WriteError(cannot_write(dir / run_files::series));
+  if (!series_file) throw cases::write_error(dir / run_files::series);
 
   RunSummary summary;
   summary.steps = cp.step;

@@ -4,20 +4,22 @@
 #include <iomanip>
 #include <stdexcept>
 
+#include "fish/case/diagnostic.hpp"
+
 namespace fish::geometry {
 
 namespace {
 
 std::ofstream open(const std::filesystem::path& file) {
   std::ofstream out(file);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  if (!out) throw cases::write_error(file);
   out << std::setprecision(9);
   return out;
 }
 
 void closed_ok(std::ofstream& out, const std::filesystem::path& file) {
   out.close();
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  if (!out) throw cases::write_error(file);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Input errors that point at the source: file:line:col: key.path: message
 #pragma once
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,6 +40,9 @@ class InputError : public std::runtime_error {
 struct WriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// "cannot write FILE", with the system's reason where errno holds a write's (a full disk: "No space
+// left on device"), for a stream that failed just now.
+WriteError write_error(const std::filesystem::path& file);
 
 // Levenshtein distance; used for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);

@@ -13,10 +13,6 @@ namespace fish::fsi {
 // Writes text to file.tmp and renames it to file.
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 
-// "cannot write FILE", with the system's reason where errno holds one (a full disk: "No space left
-// on device"), for a stream that failed just now.
-std::string cannot_write(const std::filesystem::path& file);
-
 // A run folder held by one fishrun for as long as the object lives: an exclusive flock(2) on
 // RUN/.fishrun.lock (released by the kernel when the process ends, kill -9 included; the file stays,
 // empty of meaning then). A second fishrun into the same folder, which would remove or interleave
