@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -495,16 +496,33 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   };
   auto finished = [&](double h) { return (cp.max_steps && cp.step >= *cp.max_steps) || cp.end - cp.time <= 0.5 * h; };
 
-  // An error other than a RunFailure (a backend's, a write refused by a full disk) ends the run
-  // too: meta.json then says "failed" and why, as far as the folder still takes a write, instead
-  // of "running".
-  auto record_failure = [&](const std::string& what) {
-    if (meta.value("status", "") == "failed") return;
-    meta["status"] = "failed";
-    meta["failure"] = what;
+  // What ends the run (from a catch block): a RunFailure as a failure with the checkpoint kept;
+  // any other error too (a backend's, a write refused by a full disk), meta.json saying "failed"
+  // and why as far as the folder still takes a write, instead of "running"; a refused write also
+  // names the checkpoint to go on from once room is made.
+  auto stopped_by = [&](const std::exception_ptr& error) {
+    auto record = [&](const std::string& what) {
+      if (meta.value("status", "") == "failed") return;
+      meta["status"] = "failed";
+      meta["failure"] = what;
+      try {
+        write_meta();
+      } catch (const std::exception&) {
+      }
+    };
     try {
-      write_meta();
-    } catch (const std::exception&) {
+      std::rethrow_exception(error);
+    } catch (const RunFailure& e) {
+      if (meta.value("status", "") == "failed") throw;
+      throw fail(std::string(e.what()) + kept());
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const cases::WriteError& e) {
+      record(e.what() + kept());
+      throw cases::WriteError(e.what() + kept());
+    } catch (const std::exception& e) {
+      record(e.what());
+      throw;
     }
   };
   double next_dt = 0;
@@ -520,14 +538,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       outputs(finished(next_dt));
       checkpoint();
     }
-  } catch (const RunFailure&) {
-    throw;
-  } catch (const cases::WriteError& e) {  // a full disk, say: room made, the run resumes
-    record_failure(e.what() + kept());
-    throw cases::WriteError(e.what() + kept());
-  } catch (const std::exception& e) {
-    record_failure(e.what());
-    throw;
+  } catch (...) {
+    stopped_by(std::current_exception());
   }
   if (stored && finished(next_dt) && options.warning) {
     const bool at_end = c.time.end - cp.time <= 0.5 * next_dt;
@@ -627,17 +639,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
         options.progress(line);
       }
     }
-  } catch (const RunFailure& e) {
-    if (meta.value("status", "") == "failed") throw;
-    throw fail(std::string(e.what()) + kept());
-  } catch (const Interrupted&) {
-    throw;
-  } catch (const cases::WriteError& e) {  // a full disk, say: room made, the run resumes
-    record_failure(e.what() + kept());
-    throw cases::WriteError(e.what() + kept());
-  } catch (const std::exception& e) {
-    record_failure(e.what());
-    throw;
+  } catch (...) {
+    stopped_by(std::current_exception());
   }
   series_file.close();
   if (!series_file) throw cases::write_error(dir / run_files::series);
