@@ -1,5 +1,4 @@
 #include "fish/case/document.hpp"
-#include "fish/case/number.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,6 +10,8 @@
 #include <regex>
 #include <set>
 #include <sstream>
+
+#include "fish/case/number.hpp"
 
 namespace fish::cases {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <stdexcept>
 
