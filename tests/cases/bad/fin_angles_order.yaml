@@ -1,4 +1,4 @@
-# out of order: a fin's ray angles that decrease (the fin was meshed inside out, silently)
+# out of order: a fin's ray angles that decrease (accepted silently before 2026-12-24)
 name: bad
 dimension: 3
 fluid: {density: 1000}
