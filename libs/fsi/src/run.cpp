@@ -501,12 +501,10 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   // and why as far as the folder still takes a write, instead of "running"; a refused write also
   // names the checkpoint to go on from once room is made.
   auto stopped_by = [&](const std::exception_ptr& error) {
-    auto record = [&](const std::string& what) {
+    auto record = [&](const std::string& what) {  // fail's record, what the disk takes of it
       if (meta.value("status", "") == "failed") return;
-      meta["status"] = "failed";
-      meta["failure"] = what;
       try {
-        write_meta();
+        fail(what);
       } catch (const std::exception&) {
       }
     };

@@ -24,7 +24,7 @@ Mat3 about_center(const Mat3& inertia_origin, double mass, const Point& c) {
 MassProperties solid_properties(const Mesh& mesh, double density) {
   if (mesh.sheet) throw std::invalid_argument("a sheet has no volume: give it an areal density");
   MassProperties p = solid_properties_unchecked(mesh);
-  if (std::isnan(p.volume) || std::isinf(p.volume))
+  if (!std::isfinite(p.volume))
     throw std::invalid_argument("its volume is out of a double's range (a size too large?)");
   if (!(p.volume > 0)) throw std::invalid_argument("the shape encloses no positive volume (is it closed and outward oriented?)");
   p.mass = density * p.volume;

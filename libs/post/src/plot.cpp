@@ -145,8 +145,10 @@ void draw_panels(const std::vector<Panel>& panels, const std::string& title, con
      << "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 28\n";
   for (const auto& p : panels) {
     gp << "set xlabel " << quoted(p.xlabel) << "\nset ylabel " << quoted(p.ylabel) << "\n";
-    if (std::all_of(p.curves.begin(), p.curves.end(), [](const Curve& c) { return c.x.empty(); }))
-      gp << "set label 1 'no values to draw' at graph 0.5, 0.5 center\n";
+    // Nothing to draw (every fishopt evaluation failed, say): an empty frame that says so, since
+    // gnuplot refuses a plot command without a curve.
+    const bool nothing = std::all_of(p.curves.begin(), p.curves.end(), [](const Curve& c) { return c.x.empty(); });
+    if (nothing) gp << "set label 1 'no values to draw' at graph 0.5, 0.5 center\n";
     gp << "plot ";
     bool first = true;
     for (const Curve& curve : p.curves) {
@@ -162,9 +164,7 @@ void draw_panels(const std::vector<Panel>& panels, const std::string& title, con
          << " title " << quoted(curve.title);
       first = false;
     }
-    // Nothing to draw (every fishopt evaluation failed, say): an empty frame that says so, since
-    // gnuplot refuses a plot command without a curve.
-    if (first) gp << "[0:1] [0:1] NaN notitle\nunset label 1";
+    if (nothing) gp << "[0:1] [0:1] NaN notitle\nunset label 1";
     gp << "\n";
   }
   gp << "unset multiplot\n";
