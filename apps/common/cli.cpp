@@ -3,6 +3,7 @@
 #include <muParser.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -61,6 +62,7 @@ CLI::Validator number_check(const std::string& help, const std::string& bound, b
       [bound, ok](std::string& text) -> std::string {
         double v = 0;
         if (!CLI::detail::lexical_cast(text, v)) return "expected a number (got " + text + ")";
+        if (!std::isfinite(v)) return "infinite or NaN values are not allowed (got " + text + ")";
         return ok(v) ? std::string() : "must be " + bound + " (got " + text + ")";
       },
       help);
