@@ -84,12 +84,7 @@ int check(const std::string& file, const cli::CommonOptions& common, const std::
     throw cases::InputError(c.document.value_mark("/backends/" + c.backend), "backends." + c.backend, e.what());
   }
   for (const std::string& w : instance->warnings()) log.warning(w);
-  try {
-    fsi::initial_loads(c, *instance, description);
-  } catch (const backend::BackendError& e) {
-    throw cases::InputError(c.document.value_mark("/reference/initial"), "reference.initial",
-                            std::string("the bodies where they start: ") + e.what());
-  }
+  fsi::initial_loads(c, *instance, description);
   for (const std::string& w : instance->warnings()) log.warning(w);  // of the bodies where they start
   if (print_resolved) out << cases::resolved_yaml(c);
   return cli::exit_ok;

@@ -185,8 +185,8 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     for (int d = 0; d < D; ++d) lo[d] = std::min(lo[d], q[d]), hi[d] = std::max(hi[d], q[d]);
   bool empty = false;
   for (int d = 0; d < D; ++d) {
-    const int a = std::max(-1, static_cast<int>(std::floor((lo[d] - margin - g.origin[d]) / h - 0.5)) - 1);
-    const int z = std::min(g.n[d] - 1, static_cast<int>(std::ceil((hi[d] + margin - g.origin[d]) / h - 0.5)));
+    const int a = std::max(-1, cell_index(std::floor((lo[d] - margin - g.origin[d]) / h - 0.5)) - 1);
+    const int z = std::min(g.n[d] - 1, cell_index(std::ceil((hi[d] + margin - g.origin[d]) / h - 0.5)));
     box.lo[d] = a, box.n[d] = std::max(0, z - a + 1);
     empty = empty || box.n[d] == 0;
   }
@@ -320,8 +320,8 @@ void Bodies<D>::rasterise(std::size_t b, double offset, const Placement& p) {
     // The lines along axis d that an element spanning lo .. hi there can cross: those within
     // 1e-6 h of the span (more than the nudge and any rounding of the crossing test, which fails
     // farther out), so a small element between two lines is passed over at once.
-    const auto first_line = [&](int d, double lo) { return static_cast<int>(std::ceil((lo - g.origin[d]) / h - 0.5 - 1e-6)); };
-    const auto last_line = [&](int d, double hi) { return static_cast<int>(std::floor((hi - g.origin[d]) / h - 0.5 + 1e-6)); };
+    const auto first_line = [&](int d, double lo) { return cell_index(std::ceil((lo - g.origin[d]) / h - 0.5 - 1e-6)); };
+    const auto last_line = [&](int d, double hi) { return cell_index(std::floor((hi - g.origin[d]) / h - 0.5 + 1e-6)); };
     // The crossings of element e with the lines, into one thread's lists.
     const auto cross = [&](const std::array<std::int64_t, 3>& e, std::vector<std::vector<double>>& crossings) {
       if constexpr (D == 2) {

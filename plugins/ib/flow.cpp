@@ -562,8 +562,10 @@ void Flow<D>::set_state(const std::vector<double>& s) {
     for (int side = 0; side < 2; ++side) take(value_[a][side][a]);
   frame_velocity_ = *it++;
   dts_ = {it[0], it[1]};
-  known_ = static_cast<int>(it[2]);
-  if (known_ < 0 || known_ > 2 || (known_ > 0 && !(dts_[0] > 0)) || (known_ > 1 && !(dts_[1] > 0)))
+  // The count is checked as the double it was stored as (a damaged one may not fit an int).
+  const double known = it[2];
+  known_ = known == 1 ? 1 : known == 2 ? 2 : 0;
+  if (!(known == 0 || known == 1 || known == 2) || (known_ > 0 && !(dts_[0] > 0)) || (known_ > 1 && !(dts_[1] > 0)))
     throw std::invalid_argument("the flow state's step record is not valid (steps known " + std::to_string(it[2]) + ")");
   outlets_set_ = true;
   rewindable_ = false;

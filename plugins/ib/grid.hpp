@@ -80,6 +80,14 @@ using Field = std::vector<double, FieldAllocator<double>>;
 template <class T>
 using FieldOf = std::vector<T, FieldAllocator<T>>;
 
+// A cell index from a whole number of cells v (a floor or a ceil of a position over h), held
+// within +-2^30 so that a position far off the grid (a body placed 2e9 m away, a stray vertex)
+// converts without overflowing an int; NaN gives the low end. Callers clamp to the grid after.
+inline int cell_index(double v) {
+  constexpr double big = 1 << 30;
+  return static_cast<int>(v > -big ? (v < big ? v : big) : -big);
+}
+
 template <int D>
 struct Grid {
   static constexpr int ghosts = 2;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <vector>
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <sstream>
@@ -106,6 +107,17 @@ TEST(IbGrid, AParallelRegionIsEnteredOnlyWhereItIsShared) {
   });
   EXPECT_EQ(inner, 2);  // each outer thread ran it alone
   omp_set_num_threads(before);
+}
+
+TEST(IbGrid, ACellIndexFarOffTheGridDoesNotOverflow) {
+  using fish::ib::cell_index;
+  EXPECT_EQ(cell_index(-3.0), -3);
+  EXPECT_EQ(cell_index(17.0), 17);
+  EXPECT_EQ(cell_index(2.2e9 / 0.01), 1 << 30);  // a body 2.2e9 m away on a 1 cm grid
+  EXPECT_EQ(cell_index(-1e300), -(1 << 30));
+  EXPECT_EQ(cell_index(HUGE_VAL), 1 << 30);
+  EXPECT_EQ(cell_index(std::nan("")), -(1 << 30));
+  EXPECT_EQ(cell_index(-(1 << 30)) - 1, -(1 << 30) - 1);  // room left for the callers' -1
 }
 
 }  // namespace

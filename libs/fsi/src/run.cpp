@@ -133,13 +133,19 @@ BodyPower power_in_model_order(backend::Instance& backend, const BackendOrder& o
 }
 
 // The initial motion handed to the backend (contract: solve with dt = 0, then accept) and its
-// loads at t = 0; data holds the kinematics at t = 0 after it.
-std::vector<fish_wrench> start_loads(const mbd::Model& model, mbd::Data& data, const mbd::State& state, std::vector<Surface>& surfaces,
-                                     backend::Instance& backend, const BackendOrder& order) {
+// loads at t = 0; data holds the kinematics at t = 0 after it. A backend refusing the bodies where
+// they start (off its grid, across an outlet) is the case's error, marked at reference.initial.
+std::vector<fish_wrench> start_loads(const cases::Case& c, const mbd::Model& model, mbd::Data& data, const mbd::State& state,
+                                     std::vector<Surface>& surfaces, backend::Instance& backend, const BackendOrder& order) {
   mbd::forward_kinematics(model, data, state, 0.0);
   std::vector<fish_body_motion> motion = body_motion(model, data);
   deform(surfaces, data, 0.0, motion);
-  return solve_in_model_order(backend, order, 0.0, 0.0, motion);
+  try {
+    return solve_in_model_order(backend, order, 0.0, 0.0, motion);
+  } catch (const backend::BackendError& e) {
+    throw cases::InputError(c.document.value_mark("/reference/initial"), "reference.initial",
+                            std::string("the bodies where they start: ") + e.what());
+  }
 }
 
 // The free accelerations after hybrid_dynamics: the reference body's and the passive joints'.
@@ -526,7 +532,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   double next_dt = 0;
   try {
     if (!stored) {
-      cp.loads = start_loads(model, data, cp.state, surfaces, backend, order);
+      cp.loads = start_loads(c, model, data, cp.state, surfaces, backend, order);
       backend.accept();
       for (const std::string& w : backend.warnings()) warn("step 0: " + w);
       check_finite(model, cp.state, cp.loads, 0, 0.0);
@@ -664,7 +670,7 @@ std::vector<fish_wrench> initial_loads(const cases::Case& c, backend::Instance& 
   const mbd::Model built = mbd::build_model(c);
   mbd::Data data(built);
   std::vector<Surface> surfaces = deforming_surfaces(c, built);
-  return start_loads(built, data, mbd::initial_state(built), surfaces, backend, backend_order(built, model));
+  return start_loads(c, built, data, mbd::initial_state(built), surfaces, backend, backend_order(built, model));
 }
 
 }  // namespace fish::fsi

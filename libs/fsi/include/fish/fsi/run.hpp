@@ -61,8 +61,9 @@ struct RunSummary {
   std::optional<long> resumed_from;  // the checkpoint's step, for a resumed run
 };
 
-// Throws FolderError for a folder it must not write into (or resume from), backend::BackendError
-// from the backend, RunFailure when the state or a load stops being finite, the backend reports
+// Throws FolderError for a folder it must not write into (or resume from), cases::InputError when
+// the backend refuses the bodies where they start, backend::BackendError from the backend,
+// RunFailure when the state or a load stops being finite, the backend reports
 // an instability or needs a step below time.min_dt (meta.json says "failed", the last good
 // checkpoint stays), Interrupted when options.interrupt returned a signal.
 RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backend::ModelDescription& model,
@@ -71,7 +72,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
 // What a run starts with: the backend (created from `model`) given the case's initial motion at
 // t = 0 (solve with dt = 0), its loads per body of the model. fishrun --check calls it, so that a
 // backend refusing the bodies where they start (off its grid, across an outlet) says so there.
-// Throws backend::BackendError from the backend.
+// Throws cases::InputError, marked at reference.initial, when the backend refuses them (as run
+// does), backend::BackendError from creating it.
 std::vector<fish_wrench> initial_loads(const cases::Case& c, backend::Instance& backend, const backend::ModelDescription& model);
 
 }  // namespace fish::fsi
