@@ -28,6 +28,14 @@ TEST(Expression, ErrorsCarryThePosition) {
   }
   EXPECT_THROW(evaluate("T/(2", p), ExpressionError);
   EXPECT_THROW(evaluate("1/0", p), ExpressionError);  // not finite
+  for (const char* blank : {"", " "}) {  // muParser has no position for these (-1): the start
+    try {
+      evaluate(blank, p);
+      FAIL() << "'" << blank << "'";
+    } catch (const ExpressionError& e) {
+      EXPECT_EQ(e.position(), 0) << "'" << blank << "'";
+    }
+  }
 }
 
 TEST(Expression, ParamNamesAreChecked) {

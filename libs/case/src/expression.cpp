@@ -2,6 +2,7 @@
 
 #include <muParser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <regex>
@@ -21,7 +22,7 @@ const std::set<std::string>& builtin_names() {
 
 // muParser messages name the token; keep them but make the common ones plain.
 ExpressionError translate(const mu::Parser::exception_type& e) {
-  const int pos = static_cast<int>(e.GetPos());
+  const int pos = std::max(0, static_cast<int>(e.GetPos()));  // -1 where muParser has no position (an empty expression)
   std::string msg;
   switch (e.GetCode()) {
     case mu::ecUNASSIGNABLE_TOKEN:
