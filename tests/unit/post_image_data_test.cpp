@@ -5,6 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "fish/case/diagnostic.hpp"
 #include "post_fixture.hpp"
@@ -43,6 +47,40 @@ TEST(ImageData, RefusesWhatItCannotRead) {
   std::ofstream(file) << "not xml at all <";
   EXPECT_THROW(read_vti(file), cases::InputError);
   EXPECT_THROW(read_vti(fs::temp_directory_path() / "post_absent.vti"), cases::InputError);
+}
+
+// A frame whose geometry is not a grid (a spacing of 0, inf or below 0, an origin that is not a
+// number, an empty extent) is refused naming the attribute, instead of drawn with a NaN aspect.
+TEST(ImageData, RefusesAGeometryThatIsNotAGrid) {
+  const Field u = test::sampled({4, 3, 1}, {0, 0, 0}, {1, 1, 1}, 1, [](double x, double y, double) {
+    return std::vector<double>{x + y};
+  });
+  const fs::path good = fs::temp_directory_path() / "post_geometry_good.vti", bad = fs::temp_directory_path() / "post_geometry.vti";
+  test::write_vti(good, {{"pressure", u}}, false);
+  std::stringstream text;
+  text << std::ifstream(good).rdbuf();
+  const std::string original = text.str();
+  ASSERT_NO_THROW(read_vti(good));
+  const auto replaced = [&](const std::string& attribute, const std::string& value) {
+    const auto at = original.find(attribute + "=\"");
+    const auto end = original.find('"', at + attribute.size() + 2);
+    return original.substr(0, at) + attribute + "=\"" + value + original.substr(end);
+  };
+  for (const auto& [attribute, value, says] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"Spacing", "0 0 0", "Spacing is not three finite positive numbers"},
+           {"Spacing", "inf 1 1", "Spacing is not three finite positive numbers"},
+           {"Spacing", "0.5 -0.5 1", "Spacing is not three finite positive numbers"},
+           {"Spacing", "0.5 0.5", "Spacing is not three finite positive numbers"},
+           {"Origin", "0 nan 0", "Origin is not three finite numbers"},
+           {"WholeExtent", "0 3 2 0 0 0", "WholeExtent has an empty range on axis 1"}}) {
+    std::ofstream(bad) << replaced(attribute, value);
+    try {
+      read_vti(bad);
+      ADD_FAILURE() << attribute << "=" << value;
+    } catch (const cases::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <zlib.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -141,6 +143,12 @@ ImageData read_vti(const std::filesystem::path& file) {
     for (double& v : origin) o >> v;
     for (double& v : spacing) s >> v;
     if (!e && !e.eof()) fail(file, "WholeExtent is not six integers");
+    for (int a = 0; a < 3; ++a)
+      if (extent[2 * a + 1] < extent[2 * a]) fail(file, "WholeExtent has an empty range on axis " + std::to_string(a));
+    if (s.fail() || !std::all_of(spacing.begin(), spacing.end(), [](double v) { return std::isfinite(v) && v > 0; }))
+      fail(file, std::string("Spacing is not three finite positive numbers (\"") + image.attribute("Spacing").value() + "\")");
+    if (o.fail() || !std::all_of(origin.begin(), origin.end(), [](double v) { return std::isfinite(v); }))
+      fail(file, std::string("Origin is not three finite numbers (\"") + image.attribute("Origin").value() + "\")");
   }
   std::vector<unsigned char> decoded_appended;
   if (appended != std::string::npos && appended_base64) {

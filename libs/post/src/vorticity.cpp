@@ -261,7 +261,9 @@ cv::Mat compose(const Slice& value, const Slice& mask, const std::array<double, 
                 int width) {
   using L = FrameLayout;
   const double aspect = (value.ny * value.dy) / (value.nx * value.dx);
-  const int height = std::max(16, static_cast<int>(std::lround(width * aspect)));
+  // 16 to 16384 pixels tall (a slice 20 times taller than wide at the widest image): the
+  // rounding in double first, so that no aspect overflows the int.
+  const int height = static_cast<int>(std::lround(std::clamp(width * aspect, 16.0, 16384.0)));
   const int bar_height = std::max(100, height);
   cv::Mat canvas(L::top + std::max(height, bar_height) + L::bottom, L::left + width + L::right, CV_8UC3,
                  cv::Scalar(255, 255, 255));
