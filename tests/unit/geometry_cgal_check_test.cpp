@@ -52,5 +52,20 @@ TEST(GeometryCheck, RepairGivesAClosedOutwardMesh) {
   }
 }
 
+// One triangle: its hole filled by a second face back to back with it, a closed mesh with no
+// volume, which has no outward side (CGAL's is_outward_oriented asserted on it).
+TEST(GeometryCheck, RepairRefusesAClosedMeshWithNoVolume) {
+  Mesh m;
+  m.vertices = {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0)};
+  m.triangles = {{0, 1, 2}};
+  std::vector<std::string> actions;
+  try {
+    repair_mesh(m, actions);
+    FAIL() << "repaired";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("encloses no volume"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace fish::geometry

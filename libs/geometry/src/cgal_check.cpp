@@ -251,11 +251,15 @@ Mesh repair_mesh(const Mesh& mesh, std::vector<std::string>& actions, std::size_
   if (!CGAL::is_closed(sm))
     throw std::runtime_error("cannot repair: the mesh still has holes larger than " + std::to_string(max_hole_edges) +
                              " edges");
-  if (!PMP::is_outward_oriented(sm)) {
-    PMP::reverse_face_orientations(sm);
+  // Outward by the sign of the enclosed volume, as the check decides it (CGAL's
+  // is_outward_oriented asserts on a closed mesh with no volume, e.g. two faces back to back).
+  Mesh out = mesh_of(sm);
+  const double volume = solid_properties_unchecked(out).volume;
+  if (!(volume != 0)) throw std::runtime_error("cannot repair: the closed mesh encloses no volume (its faces lie flat on each other)");
+  if (volume < 0) {
+    for (Triangle& t : out.triangles) std::swap(t[1], t[2]);
     actions.push_back("reversed the faces to point outward");
   }
-  Mesh out = mesh_of(sm);
   if (actions.empty()) actions.push_back("nothing to repair");
   return out;
 }
