@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "fish/geometry/mass.hpp"
 
 namespace fish::geometry {
@@ -49,6 +52,21 @@ TEST(GeometryCheck, RepairGivesAClosedOutwardMesh) {
     EXPECT_TRUE(r.ok()) << f << ": " << (r.problems.empty() ? "" : r.problems[0]);
     EXPECT_NEAR(solid_properties(m, 1).volume, 1.0, 1e-14) << f;
     EXPECT_FALSE(actions.empty()) << f;
+  }
+}
+
+// A face naming a vertex the file lacks (an OBJ face's 0, which CGAL reads as a huge number) is
+// refused on reading, naming the face (it was read out of bounds).
+TEST(GeometryCheck, AFaceNamingAMissingVertexIsRefused) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "geometry_missing_vertex.obj";
+  for (const char* face : {"f 1 2 0", "f 0 1 2 3"}) {  // (CGAL refuses a number past the count itself)
+    std::ofstream(file) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\n" << face << "\nf 2 3 4\n";
+    try {
+      read_mesh(file);
+      ADD_FAILURE() << face;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("face 3 names a vertex the file does not have (4 vertices"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -87,6 +87,17 @@ Mesh read_mesh(const std::filesystem::path& file, double scale) {
   std::vector<Polygon> polygons;
   if (!CGAL::IO::read_polygon_soup(file.string(), points, polygons) || polygons.empty())
     throw std::runtime_error(file.string() + ": cannot read a surface mesh (STL, OFF, PLY or OBJ)");
+  // CGAL's readers take a face's vertex numbers as written (an OBJ face's 0 or negative number
+  // reads as a huge one): each must name a vertex of the file.
+  for (std::size_t f = 0; f < polygons.size(); ++f) {
+    if (polygons[f].size() < 3)
+      throw std::runtime_error(file.string() + ": face " + std::to_string(f + 1) + " has " + std::to_string(polygons[f].size()) +
+                               " vertices (a face needs at least 3)");
+    for (const std::size_t v : polygons[f])
+      if (v >= points.size())
+        throw std::runtime_error(file.string() + ": face " + std::to_string(f + 1) + " names a vertex the file does not have (" +
+                                 std::to_string(points.size()) + " vertices; an OBJ's count from 1, OFF's and PLY's from 0)");
+  }
   PMP::merge_duplicate_points_in_polygon_soup(points, polygons);
   for (CPoint& p : points) p = CPoint(scale * p.x(), scale * p.y(), scale * p.z());
   return mesh_of(points, polygons, false);
