@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -68,6 +70,42 @@ TEST(GeometryCheck, AFaceNamingAMissingVertexIsRefused) {
       EXPECT_NE(std::string(e.what()).find("face 3 names a vertex the file does not have (4 vertices"), std::string::npos) << e.what();
     }
   }
+}
+
+// What CGAL's readers do not refuse themselves: a PLY property before any element (its reader
+// crashed), a vertex at infinity or NaN (its exact predicates assert), a count too large to
+// allocate (std::bad_alloc). Each is an error naming the file.
+TEST(GeometryCheck, AFileCGALWouldMisreadIsRefused) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const auto refused = [](const std::filesystem::path& file, const std::string& says) {
+    try {
+      read_mesh(file);
+      ADD_FAILURE() << file;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  std::ofstream(dir / "geometry_bad_header.ply") << "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\nend_header\n";
+  refused(dir / "geometry_bad_header.ply", "geometry_bad_header.ply:3: a PLY property before any element line");
+  {  // a binary STL (whose floats may be anything) of a tetrahedron with one corner at infinity
+    // (not NaN: CGAL's STL reader merges a NaN corner with another, being unordered, before we see it)
+    const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, HUGE_VALF, 0}, {0, 0, 1}};
+    const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    std::ofstream stl(dir / "geometry_nan.stl", std::ios::binary);
+    const std::string header(80, ' ');
+    const std::uint32_t count = 4;
+    const std::uint16_t attribute = 0;
+    const float normal[3] = {0, 0, 0};
+    stl.write(header.data(), 80).write(reinterpret_cast<const char*>(&count), 4);
+    for (const auto& f : faces) {
+      stl.write(reinterpret_cast<const char*>(normal), sizeof normal);
+      for (int k : f) stl.write(reinterpret_cast<const char*>(p[k]), sizeof p[k]);
+      stl.write(reinterpret_cast<const char*>(&attribute), 2);
+    }
+  }
+  refused(dir / "geometry_nan.stl", "has a coordinate that is infinite or NaN");
+  std::ofstream(dir / "geometry_huge.off") << "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n9000000000000000000 0 2 1\n";
+  refused(dir / "geometry_huge.off", "geometry_huge.off: cannot read a surface mesh");
 }
 
 // One triangle: its hole filled by a second face back to back with it, a closed mesh with no

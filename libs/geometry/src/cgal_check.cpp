@@ -12,6 +12,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -79,14 +80,43 @@ bool degenerate(const Mesh& m, const Triangle& t) {
   return (b - a).cross(c - a).norm() <= 1e-14 * scale;
 }
 
+// CGAL's PLY reader dereferences the last element for a property line that comes before any
+// element line (a segmentation fault): such a header is refused before it reads the file.
+void check_ply_header(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // not PLY: CGAL says so
+  bool element = false;
+  for (int n = 2; std::getline(in, line) && line.rfind("end_header", 0) != 0; ++n) {
+    std::istringstream words(line);
+    std::string first;
+    words >> first;
+    if (first == "element") element = true;
+    if (first == "property" && !element)
+      throw std::runtime_error(file.string() + ":" + std::to_string(n) + ": a PLY property before any element line");
+  }
+}
+
 }  // namespace
 
 Mesh read_mesh(const std::filesystem::path& file, double scale) {
   if (!std::filesystem::exists(file)) throw std::runtime_error(file.string() + ": no such file");
   std::vector<CPoint> points;
   std::vector<Polygon> polygons;
-  if (!CGAL::IO::read_polygon_soup(file.string(), points, polygons) || polygons.empty())
+  check_ply_header(file);
+  bool read = false;
+  try {
+    read = CGAL::IO::read_polygon_soup(file.string(), points, polygons);
+  } catch (const std::bad_alloc&) {  // a count in the file (of vertices, faces, a face's corners) too large
+    throw std::runtime_error(file.string() + ": cannot read a surface mesh: a count in it asks for more memory than there is");
+  } catch (const std::length_error&) {
+    throw std::runtime_error(file.string() + ": cannot read a surface mesh: a count in it is larger than a list can hold");
+  }
+  if (!read || polygons.empty())
     throw std::runtime_error(file.string() + ": cannot read a surface mesh (STL, OFF, PLY or OBJ)");
+  for (std::size_t v = 0; v < points.size(); ++v)
+    if (!std::isfinite(points[v].x()) || !std::isfinite(points[v].y()) || !std::isfinite(points[v].z()))
+      throw std::runtime_error(file.string() + ": vertex " + std::to_string(v + 1) + " has a coordinate that is infinite or NaN");
   // CGAL's readers take a face's vertex numbers as written (an OBJ face's 0 or negative number
   // reads as a huge one): each must name a vertex of the file.
   for (std::size_t f = 0; f < polygons.size(); ++f) {
