@@ -7,11 +7,16 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fish/backend/loader.hpp"
 #include "fish/case/case.hpp"
+#include "fish/case/diagnostic.hpp"
 #include "fish/opt/journal.hpp"
 
 namespace fish::opt {
@@ -122,6 +127,48 @@ TEST(Optimise, ResumeRepeatsNoEvaluation) {
   // A journal cut short by a crash mid-line loses only that line.
   std::ofstream(out / "journal.jsonl", std::ios::app) << "{\"id\": 99, \"start";
   EXPECT_EQ(Journal(out / "journal.jsonl").read().size(), whole.evaluations.size());
+}
+
+// A journal damaged inside (a line cut short in the middle, a key of the wrong type, a count that
+// is not one, another study's parameters) is bad input at its file and line, not an internal error.
+TEST(Optimise, ADamagedJournalIsRefusedAtItsLine) {
+  const Study s = load_study(study_file);
+  const fs::path out = fresh("damaged");
+  run(s, out);
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(out / "journal.jsonl");
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  ASSERT_GE(lines.size(), 3u);
+  const std::string file = (out / "journal.jsonl").string();
+  for (const auto& [edit, says] : std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>>{
+           {nullptr, ":2: not a line fishopt wrote (not JSON"},
+           {[](nlohmann::json& j) { j["feasible"] = 3; }, ":2: not an evaluation of this study as fishopt writes them ("},
+           {[](nlohmann::json& j) { j["id"] = -4; }, "'id' is not a count (got -4)"},
+           {[](nlohmann::json& j) { j["start"] = 0.5; }, "'start' is not a count (got 0.5)"},
+           {[](nlohmann::json& j) { j["status"] = "done"; }, "'status' is neither ok nor failed"},
+           {[](nlohmann::json& j) { j["parameters"].erase("y"); }, "key 'y' not found"}}) {
+    std::vector<std::string> damaged = lines;
+    if (edit) {
+      nlohmann::json j = nlohmann::json::parse(damaged[1]);
+      edit(j);
+      damaged[1] = j.dump();
+    } else {
+      damaged[1].resize(damaged[1].size() / 2);
+    }
+    {
+      std::ofstream o(out / "journal.jsonl", std::ios::trunc);
+      for (const auto& l : damaged) o << l << '\n';
+    }
+    try {
+      run(s, out, true);
+      ADD_FAILURE() << says;
+    } catch (const cases::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file + ":2:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Optimise, MultiStartInParallelAndAGlobalAlgorithm) {

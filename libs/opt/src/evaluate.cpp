@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 #include "fish/case/diagnostic.hpp"
 #include "fish/case/run_files.hpp"
@@ -90,7 +92,11 @@ nlohmann::json to_json(const Evaluation& e, const Study& s) {
 
 Evaluation evaluation_from_json(const nlohmann::json& j, const Study& s) {
   Evaluation e;
+  for (const char* key : {"id", "start"})
+    if (!j.at(key).is_number_integer() || j.at(key).get<long long>() < 0 || j.at(key).get<long long>() > std::numeric_limits<int>::max())
+      throw std::invalid_argument(std::string("'") + key + "' is not a count (got " + j.at(key).dump() + ")");
   e.id = j.at("id"), e.start = j.at("start"), e.status = j.at("status"), e.wall_seconds = j.at("wall_seconds");
+  if (e.status != "ok" && e.status != "failed") throw std::invalid_argument("'status' is neither ok nor failed (got " + j.at("status").dump() + ")");
   e.feasible = j.value("feasible", false);
   for (const auto& p : s.parameters) e.x.push_back(j.at("parameters").at(p.name).get<double>());
   e.message = j.value("message", "");

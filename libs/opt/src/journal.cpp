@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fish/case/diagnostic.hpp"
+
 namespace fish::opt {
 
 std::vector<nlohmann::json> Journal::read() {
@@ -26,7 +28,8 @@ std::vector<nlohmann::json> Journal::read() {
     try {
       lines.push_back(nlohmann::json::parse(text.substr(at, end - at)));
     } catch (const nlohmann::json::parse_error& e) {
-      throw std::runtime_error(file_.string() + ": line " + std::to_string(lines.size() + 1) + " is not JSON: " + e.what());
+      throw cases::InputError({file_.string(), static_cast<int>(lines.size() + 1), 0}, "",
+                              std::string("not a line fishopt wrote (not JSON: ") + e.what() + ")");
     }
     at = complete = end + 1;
   }

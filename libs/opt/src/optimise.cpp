@@ -298,8 +298,16 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
   std::map<std::string, Evaluation> journaled_verifications;  // by point, on options.verify_with
   if (study.wall_seconds) shared.deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*study.wall_seconds));
   if (options.resume) {
-    for (const auto& line : journal.read()) {
-      Evaluation e = evaluation_from_json(line, study);
+    const std::vector<nlohmann::json> lines = journal.read();
+    for (std::size_t n = 0; n < lines.size(); ++n) {
+      Evaluation e;
+      try {
+        e = evaluation_from_json(lines[n], study);
+      } catch (const std::exception& error) {  // a key missing, a value of the wrong type or range
+        throw cases::InputError({journal.file().string(), static_cast<int>(n + 1), 0}, "",
+                                std::string("not an evaluation of this study as fishopt writes them (") + error.what() +
+                                    "): move the line out of the journal to go on without it");
+      }
       if (e.backend) {  // a verification: kept for this run's own, if on the same backend
         if (e.backend == options.verify_with) journaled_verifications[key_of(e.x)] = e;
         continue;

@@ -14,7 +14,7 @@ namespace fish::opt {
 class Journal {
  public:
   explicit Journal(std::filesystem::path file) : file_(std::move(file)) {}
-  std::vector<nlohmann::json> read();
+  std::vector<nlohmann::json> read();  // a line that is not JSON: cases::InputError at FILE:LINE
   void append(const nlohmann::json& line);  // thread-safe; throws std::runtime_error
   const std::filesystem::path& file() const { return file_; }
 
