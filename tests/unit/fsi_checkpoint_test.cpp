@@ -145,6 +145,14 @@ TEST(FsiCheckpoint, ADamagedOneIsBadInputNamingItsFile) {
   EXPECT_EQ(message("\"step\": 123", "\"step\": -5"), prefix + "step or time: not a step of a run");
   EXPECT_EQ(message("\"iterations\"", "\"iter\""), prefix + "[json.exception.out_of_range.403] key 'iterations' not found");
   EXPECT_EQ(message("{", "[").rfind(prefix + "[json.exception.parse_error", 0), 0u);  // not JSON at all
+  // Edits that still read as a checkpoint: the hashes written with it tell them.
+  EXPECT_EQ(message("\"step\": 123", "\"step\": 124"),
+            prefix + "the record does not match the hash written with it (it was changed or damaged after)");
+  std::ofstream(file, std::ios::binary) << good;
+  ASSERT_NO_THROW(fish::fsi::latest_checkpoint(dir));
+  std::ofstream(dir / "checkpoint" / "step-123.backend", std::ios::binary) << "y";
+  EXPECT_EQ(message("\"step\": 123", "\"step\": 123"),
+            prefix + "step-123.backend does not match the hash written with the record (it was changed or damaged after)");
   fs::remove_all(dir);
 }
 // A run driven through fish::fsi::run, interrupted (as by SIGINT) after `stop_after` steps when

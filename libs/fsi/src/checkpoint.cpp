@@ -5,6 +5,7 @@
 #include <fstream>
 #include <regex>
 #include <stdexcept>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -121,13 +122,43 @@ Checkpoint from_json(const json& j) {
 
 std::string stem(long step) { return "step-" + std::to_string(step); }
 
-}  // namespace
-
-std::uint64_t text_hash(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+// FNV-1a 64, continued from h over n bytes.
+std::uint64_t fnv1a(std::uint64_t h, const char* bytes, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 1099511628211ull;
   return h;
 }
+constexpr std::uint64_t fnv_start = 1469598103934665603ull;
+
+std::uint64_t file_hash(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::vector<char> buffer(1 << 20);
+  std::uint64_t h = fnv_start;
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    h = fnv1a(h, buffer.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  return h;
+}
+
+// The record's own hash: of its text without the hash, as nlohmann::json writes it (keys sorted,
+// doubles in their shortest exact form), which a parsed record writes again the same.
+std::uint64_t record_hash(json j) {
+  j.erase("record_hash");
+  return text_hash(j.dump());
+}
+
+std::uint64_t stored_hash(const json& j, const char* key) {
+  const std::string text = j.at(key).get<std::string>();
+  std::uint64_t h = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), h);
+  if (ec != std::errc() || end != text.data() + text.size()) throw std::runtime_error(std::string(key) + ": not a 64-bit number");
+  return h;
+}
+
+}  // namespace
+
+std::uint64_t text_hash(const std::string& text) { return fnv1a(fnv_start, text.data(), text.size()); }
 
 void write_checkpoint(const fs::path& run_folder, const Checkpoint& checkpoint,
                       const std::function<void(const fs::path&)>& save_backend) {
@@ -143,7 +174,12 @@ void write_checkpoint(const fs::path& run_folder, const Checkpoint& checkpoint,
     throw;
   }
   fs::rename(backend_tmp, dir / (name + ".backend"));
-  write_file_atomically(dir / (name + ".json"), to_json(checkpoint).dump(1) + "\n");
+  // Both files carry a hash, so that one damaged after it was written (a disk's error, a hand's
+  // edit) is refused at --resume instead of going on from a state that was never the run's.
+  json record = to_json(checkpoint);
+  record["backend_hash"] = std::to_string(file_hash(dir / (name + ".backend")));
+  record["record_hash"] = std::to_string(record_hash(record));
+  write_file_atomically(dir / (name + ".json"), record.dump(1) + "\n");
   // The new one is complete: drop the others (and any temporary a kill left behind).
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string f = entry.path().filename().string();
@@ -166,8 +202,18 @@ std::optional<StoredCheckpoint> latest_checkpoint(const fs::path& run_folder) {
   if (!newest) return std::nullopt;
   const fs::path file = dir / (stem(*newest) + ".json");
   std::ifstream in(file, std::ios::binary);
+  const fs::path backend_file = dir / (stem(*newest) + ".backend");
   try {
-    return StoredCheckpoint{from_json(json::parse(in)), dir / (stem(*newest) + ".backend")};
+    const json record = json::parse(in);
+    StoredCheckpoint stored{from_json(record), backend_file};
+    // What reads as a checkpoint and is not the one written: a changed number, a damaged
+    // backend file. (Checkpoints written before 2026-12-24 have no hashes: read as they are.)
+    if (record.contains("record_hash") && stored_hash(record, "record_hash") != record_hash(record))
+      throw std::runtime_error("the record does not match the hash written with it (it was changed or damaged after)");
+    if (record.contains("backend_hash") && stored_hash(record, "backend_hash") != file_hash(backend_file))
+      throw std::runtime_error(backend_file.filename().string() +
+                               " does not match the hash written with the record (it was changed or damaged after)");
+    return stored;
   } catch (const std::exception& e) {  // the folder given is not one to resume: bad input
     throw cases::InputError({file.string(), 0, 0}, "", std::string("not a checkpoint fishrun can resume from: ") + e.what());
   }
