@@ -3,8 +3,10 @@
 #include <muParser.h>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "fishkit_git_hash.hpp"  // FISHKIT_GIT_HASH, stamped at build time
@@ -71,6 +73,17 @@ CLI::Validator number_check(const std::string& help, const std::string& bound, b
 
 CLI::Validator positive(const std::string& help) {
   return number_check(help, "> 0", [](double v) { return v > 0; });
+}
+CLI::Validator count(const std::string& help) {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec == std::errc::result_out_of_range) return "must be at most " + std::to_string(std::numeric_limits<long>::max()) + " (got " + text + ")";
+        if (ec != std::errc() || end != text.data() + text.size()) return "expected a whole number (got " + text + ")";
+        return v >= 0 ? std::string() : "must be >= 0 (got " + text + ")";
+      },
+      help);
 }
 CLI::Validator non_negative(const std::string& help) {
   return number_check(help, ">= 0", [](double v) { return v >= 0; });

@@ -54,6 +54,8 @@ class Log {
 // word after the option's type in --help ("POSITIVE"; empty for none).
 CLI::Validator positive(const std::string& help = "POSITIVE");
 CLI::Validator non_negative(const std::string& help = "NONNEGATIVE");
+// A whole number >= 0 that fits a long (CLI11 itself takes 99999999999999999999 as LONG_MAX).
+CLI::Validator count(const std::string& help = "");
 
 // Parses args (without the program name); returns -1 to go on, or the exit code to return
 // (0 after --help/--version, 2 after a usage error). Help and version go to out.

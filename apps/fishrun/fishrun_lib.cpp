@@ -107,7 +107,7 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
                 "With --check: print the resolved case (includes, overrides, defaults) on stdout");
   app->add_flag("--list-backends", list, "List the backend plugins found and exit");
   app->add_option("--backend", backend_name, "Run the case on this backend instead of its own")->type_name("NAME");
-  app->add_option("--steps", steps, "Stop after N time steps")->type_name("N")->check(cli::non_negative(""));
+  app->add_option("--steps", steps, "Stop after N time steps")->type_name("N")->check(cli::count());
   app->add_option("--until", until, "Stop at simulated time T (s)")->type_name("T")->check(cli::non_negative(""));
   app->add_flag("--force", force, "Write into a non-empty run folder, an earlier run's outputs removed first");
   app->add_option("--resume", resume_dir, "Go on from the newest checkpoint of the run folder DIR (its own case)")
