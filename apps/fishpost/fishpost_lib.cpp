@@ -246,6 +246,14 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
                                   "the case of the first run, '" + summaries.front().setup.name + "' (got '" + c.name + "')");
         h.push_back(refined_value(c, key, r));
         labels.push_back(run_label(r));
+        if (i > 0)
+          if (const auto other = post::other_differences(run_cases.front().document.root, c.document.root, key); !other.empty()) {
+            std::string keys;
+            for (std::size_t k = 0; k < other.size() && k < 8; ++k) keys += (k ? ", " : "") + other[k];
+            if (other.size() > 8) keys += " and " + std::to_string(other.size() - 8) + " more";
+            log.warning(r + ": its case differs from " + runs.all().front() + "'s in more than " + key + ": " + keys +
+                        " (the figures then compare different problems, not one refined)");
+          }
         if (key == "time.dt")
           if (const std::string shorter = shorter_steps(r, h.back()); !shorter.empty()) log.warning(r + ": " + shorter);
       }

@@ -68,3 +68,32 @@ TEST(PostConvergence, BadSpacingsAreRefused) {
   EXPECT_THROW(convergence({0.1, -0.2}, {1.0, 2.0}, 1), std::invalid_argument);
   EXPECT_THROW(convergence({0.1, 0.2}, {1.0}, 1), std::invalid_argument);
 }
+
+namespace fish::post {
+namespace {
+
+// Runs refined in one key differ in nothing else that changes the problem: the grid's count
+// with its cell size, the step with the grid, the outputs and the threads are let go; a fluid
+// property, a body's mass, a key only one run has are named.
+TEST(OtherDifferences, NameWhatMakesTheRunsDifferentProblems) {
+  const auto first = nlohmann::ordered_json::parse(R"({"name": "eel", "time": {"dt": 0.01, "end": 12},
+      "fluid": {"density": 1000}, "bodies": [{"name": "S0", "mass": 1}], "output": {"series_every": 1},
+      "backends": {"ib": {"cells": [320, 128], "cell_size": 0.0015, "threads": 2}}})");
+  auto refined = first;
+  refined["backends"]["ib"]["cells"] = {640, 256};
+  refined["backends"]["ib"]["cell_size"] = 0.00075;
+  refined["backends"]["ib"]["threads"] = 1;
+  refined["time"]["dt"] = 0.005;
+  refined["output"]["series_every"] = 2;
+  EXPECT_TRUE(other_differences(first, refined, "backends.ib.cell_size").empty());
+  // Refined in dt, the grid must stay.
+  EXPECT_EQ(other_differences(first, refined, "time.dt"), (std::vector<std::string>{"backends.ib.cells", "backends.ib.cell_size"}));
+  auto other = refined;
+  other["fluid"]["density"] = 2000;
+  other["bodies"][0]["mass"] = 2;
+  other["time"]["period"] = 1.2;
+  EXPECT_EQ(other_differences(first, other, "backends.ib.cell_size"), (std::vector<std::string>{"time.period", "fluid.density", "bodies"}));
+}
+
+}  // namespace
+}  // namespace fish::post

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numeric>
 #include <optional>
 #include <sstream>
@@ -142,6 +143,32 @@ std::string convergence_csv(const std::vector<FigureConvergence>& figures) {
         << c.note << '\n';
   }
   return out.str();
+}
+
+std::vector<std::string> other_differences(const nlohmann::ordered_json& first, const nlohmann::ordered_json& other, const std::string& by) {
+  std::vector<std::string> allowed = {by};
+  const std::string suffix = ".cell_size";
+  if (by.rfind("backends.", 0) == 0 && by.size() > suffix.size() && by.compare(by.size() - suffix.size(), suffix.size(), suffix) == 0)
+    allowed.push_back(by.substr(0, by.size() - suffix.size()) + ".cells"), allowed.push_back("time.dt");
+  const auto skipped = [&](const std::string& path) {
+    if (path.rfind("output.", 0) == 0 || path == "output") return true;
+    if (path.rfind("backends.", 0) == 0 && path.size() > 8 && path.compare(path.size() - 8, 8, ".threads") == 0) return true;
+    return std::find(allowed.begin(), allowed.end(), path) != allowed.end();
+  };
+  std::vector<std::string> out;
+  const std::function<void(const nlohmann::ordered_json*, const nlohmann::ordered_json*, const std::string&)> walk =
+      [&](const nlohmann::ordered_json* a, const nlohmann::ordered_json* b, const std::string& path) {
+        if (!path.empty() && skipped(path)) return;
+        if (a && b && a->is_object() && b->is_object()) {
+          for (const auto& [k, v] : a->items()) walk(&v, b->contains(k) ? &b->at(k) : nullptr, path.empty() ? k : path + "." + k);
+          for (const auto& [k, v] : b->items())
+            if (!a->contains(k)) walk(nullptr, &v, path.empty() ? k : path + "." + k);
+          return;
+        }
+        if (!a || !b || *a != *b) out.push_back(path);
+      };
+  walk(&first, &other, "");
+  return out;
 }
 
 }  // namespace fish::post

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace fish::post {
 
 // The order p of f(h) = f_0 + a h^p through three values (h1 < h2 < h3), found by bisection on
@@ -41,6 +43,12 @@ struct FigureConvergence {
   Convergence convergence;
 };
 std::vector<FigureConvergence> summary_convergence(const std::vector<Summary>& runs, const std::vector<double>& h, double assumed_order);
+
+// The key paths (dotted; a list is one value) where the resolved case `other` differs from `first`
+// beyond the refined key `by`: what makes two runs different problems rather than one refined.
+// Not counted: `by`, output.*, a backend's threads, and with `by` a backend's cell_size that
+// backend's cells (the same domain in more cells) and time.dt (often refined with the grid).
+std::vector<std::string> other_differences(const nlohmann::ordered_json& first, const nlohmann::ordered_json& other, const std::string& by);
 
 // A Markdown table (one row per figure: its value at each h, finest first, the order, the value
 // at h -> 0 and the GCI in per cent) under a line naming what h is and the runs (their names in
