@@ -86,11 +86,12 @@ void fill_dimension_defaults(Document& doc) {
 // The selected backend's section exists (so that the walker fills in its defaults). One the case
 // lacks is marked where the backend was chosen (the `backend:` line, or --backend), so that a key
 // the backend requires is reported there rather than at the top of the file.
-void add_selected_backend_section(Document& doc, const LoadOptions& options, const json& schema) {
+// Returns the section's key path where it added one ("" where the case has it).
+std::string add_selected_backend_section(Document& doc, const LoadOptions& options, const json& schema) {
   Json& root = doc.root;
   const Json backend = root.contains("backend") ? root["backend"]
                                                 : Json(schema["properties"]["backend"]["default"].get<std::string>());
-  if (!backend.is_string() || !options.backend_schemas.count(backend.get<std::string>())) return;
+  if (!backend.is_string() || !options.backend_schemas.count(backend.get<std::string>())) return "";
   const SourceMark chosen = doc.value_mark("/backend");
   if (!root.contains("backends")) {
     root["backends"] = Json::object();
@@ -100,7 +101,18 @@ void add_selected_backend_section(Document& doc, const LoadOptions& options, con
   if (root["backends"].is_object() && !root["backends"].contains(name)) {
     root["backends"][name] = Json::object();
     doc.set_mark("/backends/" + pointer_token(name), {chosen, chosen, false});
+    return "backends." + name;
   }
+  return "";
+}
+
+// A key the backend requires, missing from a section the case does not have at all (a case run
+// on another backend than its own): say how to give it.
+void hint_missing_section(std::vector<Diagnostic>& errors, const std::string& section) {
+  if (section.empty()) return;
+  for (Diagnostic& d : errors)
+    if (d.message == "required key is missing" && d.key_path.rfind(section + ".", 0) == 0)
+      d.message += " (the case has no " + section + " section: add one, or give it with -s " + d.key_path + "=VALUE)";
 }
 
 class Converter {
@@ -460,7 +472,7 @@ Case load_case(Document doc, const LoadOptions& options) {
   }
   const ParamTable params = evaluate_params(doc);
   const json schema = case_schema(options);
-  add_selected_backend_section(doc, options, schema);
+  const std::string added_section = add_selected_backend_section(doc, options, schema);
   // A section for a refused plugin has no schema to be read by: why the plugin was refused.
   if (doc.root.contains("backends") && doc.root["backends"].is_object())
     for (auto it = doc.root["backends"].begin(); it != doc.root["backends"].end(); ++it)
@@ -486,9 +498,11 @@ Case load_case(Document doc, const LoadOptions& options) {
                         "can only add keys the schema defines)" +
                             (guess.empty() ? std::string() : "; did you mean '" + guess + "'?")});
     }
+  hint_missing_section(errors, added_section);
   throw_if(errors);
   fill_dimension_defaults(doc);
   validate_document(doc, schema, walker, errors);
+  hint_missing_section(errors, added_section);
   throw_if(errors);
 
   // The backend must be one that was found.
