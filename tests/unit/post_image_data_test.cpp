@@ -72,7 +72,9 @@ TEST(ImageData, RefusesAGeometryThatIsNotAGrid) {
            {"Spacing", "0.5 -0.5 1", "Spacing is not three finite positive numbers"},
            {"Spacing", "0.5 0.5", "Spacing is not three finite positive numbers"},
            {"Origin", "0 nan 0", "Origin is not three finite numbers"},
-           {"WholeExtent", "0 3 2 0 0 0", "WholeExtent has an empty range on axis 1"}}) {
+           {"WholeExtent", "0 3 2 0 0 0", "WholeExtent has an empty range on axis 1"},
+           {"WholeExtent", "-2147483648 2147483647 0 2 0 0", "WholeExtent spans more than 2^30 points on axis 0"},
+           {"WholeExtent", "0 99999 0 99999 0 99999", "WholeExtent spans more than 1e11 points"}}) {
     std::ofstream(bad) << replaced(attribute, value);
     try {
       read_vti(bad);

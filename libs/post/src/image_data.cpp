@@ -143,8 +143,15 @@ ImageData read_vti(const std::filesystem::path& file) {
     for (double& v : origin) o >> v;
     for (double& v : spacing) s >> v;
     if (!e && !e.eof()) fail(file, "WholeExtent is not six integers");
-    for (int a = 0; a < 3; ++a)
+    // In double: extents near the ints' ends would overflow an int's difference.
+    double points = 1;
+    for (int a = 0; a < 3; ++a) {
       if (extent[2 * a + 1] < extent[2 * a]) fail(file, "WholeExtent has an empty range on axis " + std::to_string(a));
+      const double along = static_cast<double>(extent[2 * a + 1]) - extent[2 * a] + 1;
+      if (along > (1 << 30)) fail(file, "WholeExtent spans more than 2^30 points on axis " + std::to_string(a));
+      points *= along;
+    }
+    if (points > 1e11) fail(file, "WholeExtent spans more than 1e11 points, more than a frame fishkit writes");
     if (s.fail() || !std::all_of(spacing.begin(), spacing.end(), [](double v) { return std::isfinite(v) && v > 0; }))
       fail(file, std::string("Spacing is not three finite positive numbers (\"") + image.attribute("Spacing").value() + "\")");
     if (o.fail() || !std::all_of(origin.begin(), origin.end(), [](double v) { return std::isfinite(v); }))
