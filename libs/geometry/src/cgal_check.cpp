@@ -84,8 +84,10 @@ bool degenerate(const Mesh& m, const Triangle& t) {
 // element line (a segmentation fault): such a header is refused before it reads the file.
 void check_ply_header(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
+  char magic[3] = {};
+  if (!in.read(magic, 3) || std::string(magic, 3) != "ply") return;  // not PLY (a binary STL may have no line ends)
   std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // not PLY: CGAL says so
+  std::getline(in, line);
   bool element = false;
   for (int n = 2; std::getline(in, line) && line.rfind("end_header", 0) != 0; ++n) {
     std::istringstream words(line);
@@ -129,7 +131,11 @@ Mesh read_mesh(const std::filesystem::path& file, double scale) {
                                  std::to_string(points.size()) + " vertices; an OBJ's count from 1, OFF's and PLY's from 0)");
   }
   PMP::merge_duplicate_points_in_polygon_soup(points, polygons);
-  for (CPoint& p : points) p = CPoint(scale * p.x(), scale * p.y(), scale * p.z());
+  for (CPoint& p : points) {
+    p = CPoint(scale * p.x(), scale * p.y(), scale * p.z());
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      throw std::runtime_error(file.string() + ": a vertex scaled by " + std::to_string(scale) + " is not finite");
+  }
   return mesh_of(points, polygons, false);
 }
 
