@@ -261,7 +261,7 @@ cv::Mat compose(const Slice& value, const Slice& mask, const std::array<double, 
                 int width) {
   using L = FrameLayout;
   const double aspect = (value.ny * value.dy) / (value.nx * value.dx);
-  // 16 to 16384 pixels tall (a slice 20 times taller than wide at the widest image): the
+  // 16 to 16384 pixels tall (20 times the default width of 800): the
   // rounding in double first, so that no aspect overflows the int.
   const int height = static_cast<int>(std::lround(std::clamp(width * aspect, 16.0, 16384.0)));
   const int bar_height = std::max(100, height);
