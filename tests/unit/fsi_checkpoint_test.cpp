@@ -20,18 +20,14 @@
 #include "fish/fsi/checkpoint.hpp"
 #include "fish/fsi/model.hpp"
 #include "fish/fsi/run.hpp"
+#include "fsi_fixture.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using fish::fsi::Checkpoint;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fsi_checkpoint_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return fish::fsi::test::fresh_dir("fsi_checkpoint_test", name); }
 
 std::string read(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -13,17 +13,13 @@
 #include "fish/case/run_files.hpp"
 #include "fish/fsi/run.hpp"
 #include "fishrun_lib.hpp"
+#include "fsi_fixture.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fsi_files_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return fish::fsi::test::fresh_dir("fsi_files_test", name); }
 
 std::string message_of_second_lock(const fs::path& dir) {
   try {
