@@ -62,7 +62,11 @@ add_test(NAME resume.light_cylinder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/k
          -s output.checkpoint_every=250 ${light_cylinder_span})
 add_test(NAME resume.pufferfish_flexible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/kill-and-resume examples/pufferfish-flexible/case.yaml
          -s output.series_every=5 ${pufferfish_span})
-set_tests_properties(resume.light_cylinder resume.pufferfish_flexible PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
+# fishopt stopped by SIGINT, SIGTERM or SIGKILL at random instants and resumed journals the
+# uninterrupted study's points in its order (the test study: 200 evaluations of about 7 ms).
+add_test(NAME resume.fishopt_optimum COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/signal-and-resume-opt tests/data/opt/optimum.study.yaml
+         -s algorithm.name=GN_DIRECT_L -s algorithm.xtol_rel=0 -s budget.evaluations=200)
+set_tests_properties(resume.light_cylinder resume.pufferfish_flexible resume.fishopt_optimum PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
 
 # Every example is also a test: it validates as shipped, and its first 200 steps run, on its own
 # backend and on hydro.

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <charconv>
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -12,6 +13,27 @@
 #include "fishkit_git_hash.hpp"  // FISHKIT_GIT_HASH, stamped at build time
 
 namespace fish::cli {
+
+namespace {
+volatile std::sig_atomic_t last_signal = 0;
+extern "C" void on_signal(int signal) {
+  last_signal = signal;
+  std::signal(signal, SIG_DFL);
+}
+}  // namespace
+
+SignalGuard::SignalGuard() {
+  last_signal = 0;
+  int_ = std::signal(SIGINT, on_signal);
+  term_ = std::signal(SIGTERM, on_signal);
+}
+
+SignalGuard::~SignalGuard() {
+  std::signal(SIGINT, int_);
+  std::signal(SIGTERM, term_);
+}
+
+int received_signal() { return static_cast<int>(last_signal); }
 
 void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_flag("-q,--quiet", options.quiet, "No progress or log messages on stderr (errors still)");

@@ -64,6 +64,23 @@ int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out
 // Runs body, turning exceptions into messages and exit codes: input errors 2, run failures 1.
 int guarded(const Log& log, std::ostream& err, const std::function<int()>& body);
 
+// SIGINT and SIGTERM while a guard lives: remembered (received_signal() gives the signal's number,
+// 0 for none) for the command's loop to poll, so that it can stop where nothing is lost. The
+// handler puts the default back, so a second signal stops the process at once. The guard restores
+// the handlers it found when it goes.
+class SignalGuard {
+ public:
+  SignalGuard();
+  ~SignalGuard();
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  void (*int_)(int);
+  void (*term_)(int);
+};
+int received_signal();
+
 // The plugins on the search path (user folders first).
 backend::Registry discover_plugins(const CommonOptions& options);
 

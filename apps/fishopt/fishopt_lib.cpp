@@ -23,7 +23,10 @@ const char* const description =
     "                           (a case fishrun runs as is), summary.json, convergence.png\n"
     "  fishopt --resume DIR     go on with DIR's study; journaled evaluations are not run again\n\n"
     "The study file: fishopt(1) and schemas/study.schema.json.\n"
-    "Exit status: 0 ok, 1 failure while running (or no feasible evaluation), 2 bad input or usage.";
+    "SIGINT or SIGTERM stops a study: the runs in flight stop at their next step and are dropped,\n"
+    "the finished evaluations stay journaled, and summary.json and best.yaml are written of those.\n"
+    "Exit status: 0 ok, 1 failure while running (or no feasible evaluation), 2 bad input or usage,\n"
+    "128 + N stopped by signal N.";
 
 std::string number(double v) {
   char buf[32];
@@ -149,11 +152,21 @@ int fishopt_main(const std::vector<std::string>& args, std::ostream& out, std::o
     if (threads > 0) o.threads = threads;
     if (!verify_with.empty()) o.verify_with = verify_with, o.verify_best = verify_best;
     o.progress = [&](const std::string& line) { log.info(line); };
+    o.interrupt = cli::received_signal;
     try {
-      const opt::OptimiseResult r = opt::optimise(study, registry, o);
+      const opt::OptimiseResult r = [&] {
+        cli::SignalGuard signals;
+        return opt::optimise(study, registry, o);
+      }();
       out << table(study, r);
       log.info(std::to_string(r.new_evaluations) + " evaluations in " + number(r.wall_seconds) + " s: " +
                number(r.evaluations_per_second) + " evaluations/s");
+      if (r.interrupted) {
+        log.info("stopped by signal " + std::to_string(r.interrupted) + " with " + std::to_string(r.evaluations.size()) +
+                 " evaluations journaled (the figures above are theirs; an evaluation the signal stopped mid-run "
+                 "was dropped): go on with fishopt --resume " + dir.string());
+        return 128 + r.interrupted;
+      }
       if (!r.best) {
         log.error("no feasible evaluation: see " + (dir / "journal.jsonl").string());
         return cli::exit_failure;

@@ -1,7 +1,6 @@
 #include "fishrun_lib.hpp"
 
 #include <cmath>
-#include <csignal>
 #include <iomanip>
 
 #include "cli.hpp"
@@ -25,35 +24,6 @@ const char* const description =
     "SIGINT or SIGTERM stops a run after a checkpoint; a resumed run (even after kill -9)\n"
     "writes series.csv and the frames byte for byte as an uninterrupted one.\n"
     "Exit status: 0 ok, 1 failure while running, 2 bad input or usage, 128 + N stopped by signal N.";
-
-// SIGINT/SIGTERM during a run: remembered, then polled by the time loop after each step. The
-// handler puts the default back, so a second signal stops the process at once.
-volatile std::sig_atomic_t received_signal = 0;
-
-extern "C" void on_signal(int signal) {
-  received_signal = signal;
-  std::signal(signal, SIG_DFL);
-}
-
-// Installs the handlers for the life of a run and restores the previous ones after.
-class SignalGuard {
- public:
-  SignalGuard() {
-    received_signal = 0;
-    int_ = std::signal(SIGINT, on_signal);
-    term_ = std::signal(SIGTERM, on_signal);
-  }
-  ~SignalGuard() {
-    std::signal(SIGINT, int_);
-    std::signal(SIGTERM, term_);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-
- private:
-  void (*int_)(int);
-  void (*term_)(int);
-};
 
 int list_backends(const cli::CommonOptions& common, const cli::Log& log, std::ostream& out) {
   const backend::Registry registry = cli::discover_plugins(common);
@@ -171,10 +141,10 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
       end_line();
       log.warning(line);
     };
-    options.interrupt = [] { return static_cast<int>(received_signal); };
+    options.interrupt = cli::received_signal;
     fsi::RunSummary summary;
     try {
-      SignalGuard signals;
+      cli::SignalGuard signals;
       summary = fsi::run(c, registry.get(c.backend), fsi::model_description(c), options);
     } catch (const fsi::FolderError& e) {
       end_line();

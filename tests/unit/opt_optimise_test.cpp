@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -127,6 +128,70 @@ TEST(Optimise, ResumeRepeatsNoEvaluation) {
   // A journal cut short by a crash mid-line loses only that line.
   std::ofstream(out / "journal.jsonl", std::ios::app) << "{\"id\": 99, \"start";
   EXPECT_EQ(Journal(out / "journal.jsonl").read().size(), whole.evaluations.size());
+}
+
+// A signal (OptimiseOptions::interrupt, which fishopt ties to SIGINT and SIGTERM) arriving in the
+// middle of the 10th evaluation's run: that run stops at its next step and is dropped (no journal
+// line, no run folder), the study ends with the 9 finished ones (summary.json saying so, best.yaml
+// of those), and a resume gives the uninterrupted study's evaluations, none twice.
+TEST(Optimise, ASignalStopsTheStudyAndDropsTheRunItStopped) {
+  const Study s = load_study(study_file);
+  const OptimiseResult whole = run(s, fresh("whole_signal"));
+  const fs::path out = fresh("signalled");
+  OptimiseOptions o;
+  o.output = out;
+  int lines = 0, polls_since = 0;
+  o.progress = [&](const std::string&) { ++lines, polls_since = 0; };
+  // The 10th evaluation's first poll is the study's own, before it starts; from the third on,
+  // they come from inside its run, after its steps (20 in all, tests/data/opt/optimum.study.yaml).
+  o.interrupt = [&] { return lines == 9 && ++polls_since >= 5 ? SIGTERM : 0; };
+  const OptimiseResult r = optimise(s, registry(), o);
+  EXPECT_EQ(r.interrupted, SIGTERM);
+  EXPECT_EQ(polls_since, 5);  // stopped where it was asked to, mid-run
+  EXPECT_EQ(lines, 9);
+  ASSERT_EQ(r.evaluations.size(), 9u);
+  EXPECT_EQ(Journal(out / "journal.jsonl").read().size(), 9u);
+  EXPECT_TRUE(fs::is_empty(out / "runs")) << "the stopped run's folder was left";
+  ASSERT_EQ(r.starts.size(), 1u);
+  EXPECT_EQ(r.starts[0].result, "INTERRUPTED");
+  nlohmann::json summary;
+  std::ifstream(out / "summary.json") >> summary;
+  EXPECT_EQ(summary["interrupted"], SIGTERM);
+  EXPECT_EQ(summary["evaluations"], 9);
+  ASSERT_TRUE(r.best);
+  EXPECT_TRUE(fs::exists(out / "best.yaml"));
+
+  const OptimiseResult resumed = run(s, out, true);
+  EXPECT_EQ(resumed.interrupted, 0);
+  EXPECT_EQ(resumed.starts[0].result, whole.starts[0].result);
+  const auto journal = Journal(out / "journal.jsonl").read();
+  ASSERT_EQ(journal.size(), whole.evaluations.size());
+  for (std::size_t i = 0; i < journal.size(); ++i) {
+    EXPECT_EQ(journal[i]["parameters"]["x"].get<double>(), whole.evaluations[i].x[0]) << i;
+    EXPECT_EQ(journal[i]["parameters"]["y"].get<double>(), whole.evaluations[i].x[1]) << i;
+  }
+  std::ifstream(out / "summary.json") >> summary;
+  EXPECT_TRUE(summary["interrupted"].is_null());
+  EXPECT_EQ(resumed.best->x, whole.best->x);
+}
+
+// A signal before a start begins: it never begins, and says so.
+TEST(Optimise, StartsASignalCameBeforeAreMarkedInterrupted) {
+  const Study s = load_study(study_file, {"algorithm.starts=3", "threads=1"});
+  OptimiseOptions o;
+  o.output = fresh("signalled_starts");
+  int lines = 0;
+  o.progress = [&](const std::string&) { ++lines; };
+  o.interrupt = [&] { return lines >= 4 ? SIGINT : 0; };
+  const OptimiseResult r = optimise(s, registry(), o);
+  EXPECT_EQ(r.interrupted, SIGINT);
+  EXPECT_EQ(r.evaluations.size(), 4u);
+  ASSERT_EQ(r.starts.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.starts[i].start, i);
+    EXPECT_EQ(r.starts[i].result, "INTERRUPTED") << i;
+  }
+  EXPECT_EQ(r.starts[1].evaluations, 0);
 }
 
 // A journal damaged inside (a line cut short in the middle, a key of the wrong type, a count that

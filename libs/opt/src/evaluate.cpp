@@ -107,8 +107,8 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const Study& s) {
   return e;
 }
 
-Evaluator::Evaluator(const Study& study, const backend::Registry& registry, fs::path runs)
-    : study_(study), registry_(registry), runs_(std::move(runs)) {
+Evaluator::Evaluator(const Study& study, const backend::Registry& registry, fs::path runs, std::function<int()> interrupt)
+    : study_(study), registry_(registry), runs_(std::move(runs)), interrupt_(std::move(interrupt)) {
   const cases::Case c = case_for(initial());
   if (!c.time.period)
     throw cases::InputError(c.document.value_mark("/time"), "time.period",
@@ -165,7 +165,12 @@ Evaluation Evaluator::evaluate(const std::vector<double>& x, long id, int start,
     ro.output = dir;
     ro.force = true;
     ro.meta = {{"fishopt", {{"study", study_.name}, {"evaluation", id}, {"start", start}}}};
+    ro.interrupt = interrupt_;
     fsi::run(*c, registry_.get(c->backend), fsi::model_description(*c), ro);
+  } catch (const fsi::Interrupted&) {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);  // half a run: a resumed study runs this point again
+    throw;
   } catch (const fsi::RunFailure& f) {
     fail(f.what());
   } catch (const backend::BackendError& f) {

@@ -17,6 +17,7 @@
 
 #include "fish/case/diagnostic.hpp"
 #include "fish/fsi/files.hpp"
+#include "fish/fsi/run.hpp"
 #include "fish/opt/journal.hpp"
 #include "fish/post/plot.hpp"
 
@@ -83,6 +84,12 @@ struct Shared {
   std::exception_ptr error;
   std::optional<Clock::time_point> deadline;
   bool out_of_time = false;
+  std::atomic<int> interrupted{0};  // the signal that stops the study
+
+  void interrupt(int signal) {
+    int none = 0;
+    interrupted.compare_exchange_strong(none, signal);
+  }
 };
 
 // One start: its NLopt run and the bookkeeping of its callbacks.
@@ -109,6 +116,11 @@ struct Start {
         return *(last = it->second);
       }
     }
+    if (shared.options.interrupt)
+      if (const int signal = shared.options.interrupt()) {
+        shared.interrupt(signal);
+        throw nlopt_stop{};
+      }
     if (shared.deadline && Clock::now() > *shared.deadline) {
       std::lock_guard lock(shared.mutex);
       shared.out_of_time = true;
@@ -119,7 +131,13 @@ struct Start {
       std::lock_guard lock(shared.mutex);
       id = shared.next_id++;
     }
-    Evaluation e = shared.evaluator.evaluate(x, id, index);
+    Evaluation e;
+    try {
+      e = shared.evaluator.evaluate(x, id, index);
+    } catch (const fsi::Interrupted& stopped) {
+      shared.interrupt(stopped.signal);
+      throw nlopt_stop{};
+    }
     shared.journal.append(to_json(e, s));
     std::lock_guard lock(shared.mutex);
     ++shared.new_evaluations;
@@ -250,7 +268,10 @@ StartResult run_start(Shared& shared, int index, std::string& algorithm_text) {
   const nlopt_result r = nlopt_optimize(opt, u.data(), &f);
   StartResult result;
   result.start = index;
-  result.result = shared.out_of_time && r == NLOPT_FORCED_STOP ? "WALL_TIME_REACHED" : result_name(r);
+  result.result = r != NLOPT_FORCED_STOP ? result_name(r)
+                  : shared.interrupted ? "INTERRUPTED"
+                  : shared.out_of_time ? "WALL_TIME_REACHED"
+                                       : result_name(r);
   result.evaluations = start.calls;
   if (r < 0 && r != NLOPT_FORCED_STOP && r != NLOPT_ROUNDOFF_LIMITED) result.result += std::string(": ") + nlopt_get_errmsg(opt);
   if (local) nlopt_destroy(local);
@@ -292,7 +313,7 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
   const auto t0 = Clock::now();
   const fs::path out = options.output;
   fs::create_directories(out / "runs");
-  const Evaluator evaluator(study, registry, out / "runs");
+  const Evaluator evaluator(study, registry, out / "runs", options.interrupt);
   Journal journal(out / "journal.jsonl");
   Shared shared(study, evaluator, journal, options);
   std::map<std::string, Evaluation> journaled_verifications;  // by point, on options.verify_with
@@ -326,7 +347,7 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&] {
-      for (int i = next++; i < study.starts && !shared.stop; i = next++) {
+      for (int i = next++; i < study.starts && !shared.stop && !shared.interrupted; i = next++) {
         try {
           starts[i] = run_start(shared, i, algorithms[i]);
         } catch (...) {
@@ -340,6 +361,9 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
   if (shared.error) std::rethrow_exception(shared.error);
 
   OptimiseResult r;
+  r.interrupted = shared.interrupted;
+  for (int i = 0; i < study.starts; ++i)
+    if (starts[i].result.empty()) starts[i].start = i, starts[i].result = "INTERRUPTED";  // not begun
   r.algorithm = algorithms.front();
   r.evaluations = shared.evaluations;
   std::sort(r.evaluations.begin(), r.evaluations.end(), [](const Evaluation& a, const Evaluation& b) { return a.id < b.id; });
@@ -359,7 +383,7 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
   // Verification on another backend: the best distinct feasible candidates, then the initial
   // point (the baseline, so that the gain can be read on both backends), each answered from the
   // journal where a resumed study verified it on that backend before.
-  if (options.verify_with && r.best) {
+  if (options.verify_with && r.best && !r.interrupted) {
     std::vector<Evaluation> feasible;
     for (const auto& e : r.evaluations)
       if (e.feasible && e.objective) feasible.push_back(e);
@@ -380,7 +404,12 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
         v = it->second;
         ++r.verifications_journaled;
       } else {
-        v = evaluator.evaluate(e.x, e.id, e.start, options.verify_with);
+        try {
+          v = evaluator.evaluate(e.x, e.id, e.start, options.verify_with);
+        } catch (const fsi::Interrupted& stopped) {
+          r.interrupted = stopped.signal;
+          break;
+        }
         journal.append(to_json(v, study));
       }
       if (options.progress)
@@ -419,6 +448,7 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
       {"threads", threads},
       {"evaluations_per_second", r.evaluations_per_second},
       {"verified", verified},
+      {"interrupted", r.interrupted ? nlohmann::json(r.interrupted) : nlohmann::json(nullptr)},
   };
   if (r.initial)
     r.summary["initial"] = {{"id", r.initial->id}, {"parameters", parameters_json(study, r.initial->x)},

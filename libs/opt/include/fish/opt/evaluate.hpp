@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -49,15 +50,18 @@ double metric_value(const nlohmann::json& metrics, const std::string& name);
 class Evaluator {
  public:
   // Checks the study against its base case (the parameters' keys, the period) by building the
-  // case at the initial point; throws cases::InputError.
-  Evaluator(const Study& study, const backend::Registry& registry, std::filesystem::path runs);
+  // case at the initial point; throws cases::InputError. `interrupt` (may be empty) is polled by
+  // each run after every step: a signal's number stops it.
+  Evaluator(const Study& study, const backend::Registry& registry, std::filesystem::path runs,
+            std::function<int()> interrupt = {});
 
   // The initial point (the parameters' initial values, else the middle of their bounds).
   std::vector<double> initial() const;
   // The case one evaluation runs; throws cases::InputError.
   cases::Case case_for(const std::vector<double>& x, const std::optional<std::string>& backend = std::nullopt) const;
   // Runs and summarises; thread-safe. Exceptions only for what is not the evaluation's own
-  // failure (a folder that cannot be written, an internal error).
+  // failure (a folder that cannot be written, an internal error), and fsi::Interrupted when the
+  // interrupt stopped the run (the evaluation is not finished: its folder is removed).
   Evaluation evaluate(const std::vector<double>& x, long id, int start,
                       const std::optional<std::string>& backend = std::nullopt) const;
 
@@ -68,6 +72,7 @@ class Evaluator {
   const Study& study_;
   const backend::Registry& registry_;
   std::filesystem::path runs_;
+  std::function<int()> interrupt_;
   double period_ = 0;
 };
 

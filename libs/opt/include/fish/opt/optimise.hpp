@@ -27,11 +27,16 @@ struct OptimiseOptions {
   std::optional<std::string> verify_with;  // re-run the best candidates and the initial point on this backend
   int verify_best = 3;                     // how many of the best (distinct points)
   std::function<void(const std::string&)> progress;  // a line per evaluation (may be empty)
+  // Polled before each evaluation and by each run after every step (may be empty): a signal's
+  // number stops the study with what is journaled (OptimiseResult::interrupted); an evaluation
+  // it stops mid-run is dropped, to run again on resume.
+  std::function<int()> interrupt;
 };
 
 struct StartResult {
   int start = 0;
-  std::string result;   // NLopt's result code, e.g. "XTOL_REACHED", "MAXEVAL_REACHED"
+  std::string result;   // NLopt's result code, e.g. "XTOL_REACHED", "MAXEVAL_REACHED"; or
+                        // "WALL_TIME_REACHED", "INTERRUPTED" (begun or not when the signal came)
   int evaluations = 0;  // NLopt's calls (journaled ones included)
   std::optional<double> best;
 };
@@ -51,6 +56,7 @@ struct OptimiseResult {
   std::string algorithm;  // as run (e.g. "AUGLAG + LN_BOBYQA")
   long new_evaluations = 0, journaled = 0, failed = 0;
   double wall_seconds = 0, evaluations_per_second = 0;
+  int interrupted = 0;     // the signal that stopped the study (0: it ran to its end)
   nlohmann::json summary;  // what summary.json holds
 };
 
