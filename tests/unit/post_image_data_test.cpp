@@ -85,5 +85,48 @@ TEST(ImageData, RefusesAGeometryThatIsNotAGrid) {
   }
 }
 
+// An array with more or fewer values than the grid has samples, or a word among its numbers, is
+// refused naming the array (it was read up to the grid's count without a word).
+TEST(ImageData, RefusesAnArrayOfAnotherSize) {
+  const Field u = test::sampled({4, 3, 1}, {0, 0, 0}, {1, 1, 1}, 1, [](double x, double y, double) {
+    return std::vector<double>{x + y};
+  });
+  const fs::path dir = fs::temp_directory_path();
+  const auto text_of = [](const fs::path& f) {
+    std::stringstream t;
+    t << std::ifstream(f, std::ios::binary).rdbuf();
+    return t.str();
+  };
+  const auto refused = [&](const std::string& content, const std::string& says) {
+    std::ofstream(dir / "post_array_size.vti", std::ios::binary) << content;
+    try {
+      read_vti(dir / "post_array_size.vti");
+      ADD_FAILURE() << "read: " << says;
+    } catch (const cases::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  // ascii: one value more, one fewer, a word after the last.
+  test::write_vti(dir / "post_array_ascii.vti", {{"pressure", u}}, false);
+  const std::string ascii = text_of(dir / "post_array_ascii.vti");
+  const auto end = ascii.find("</DataArray>");
+  refused(ascii.substr(0, end) + " 7\n" + ascii.substr(end), "array 'pressure': 13 values, expected 12");
+  const auto last = ascii.find_last_not_of(" \n", end - 1);
+  const auto before = ascii.find_last_of(" \n", last);
+  refused(ascii.substr(0, before) + ascii.substr(last + 1), "array 'pressure': 11 values, expected 12");
+  refused(ascii.substr(0, end) + " seven\n" + ascii.substr(end), "array 'pressure': value 13 is not a number");
+  // compressed: the data of 12 samples under a grid of 8 (extents 0 3 0 1), and of 6 (0 2 0 1).
+  test::write_vti(dir / "post_array_zlib.vti", {{"pressure", u}}, true);
+  const std::string zlib = text_of(dir / "post_array_zlib.vti");
+  for (const auto& [to, says] : std::vector<std::pair<std::string, std::string>>{
+           {"0 3 0 1 0 0", "48 bytes, more than the grid's 8 samples of 1 Float32 take (32)"},
+           {"0 5 0 2 0 0", "48 bytes, fewer than the grid's 18 samples of 1 Float32 take (72)"}}) {
+    std::string t = zlib;
+    for (std::size_t at = 0; (at = t.find("Extent=\"0 3 0 2 0 0\"", at)) != std::string::npos;)
+      t.replace(at + 8, 11, to), at += 8;
+    refused(t, says);
+  }
+}
+
 }  // namespace
 }  // namespace fish::post

@@ -184,6 +184,8 @@ ImageData read_vti(const std::filesystem::path& file) {
         std::istringstream values(array.child_value());
         double v;
         while (values >> v) f.values.push_back(v);
+        if (!values.eof())
+          fail(file, "array '" + name + "': value " + std::to_string(f.values.size() + 1) + " is not a number");
       } else {
         std::vector<unsigned char> data;
         if (format == "binary") {
@@ -218,7 +220,11 @@ ImageData read_vti(const std::filesystem::path& file) {
         } else {
           fail(file, "array '" + name + "': format '" + format + "' is not read");
         }
-        if (data.size() < count * size) fail(file, "array '" + name + "': fewer values than the grid has samples");
+        if (data.size() != count * size)
+          fail(file, "array '" + name + "': " + std::to_string(data.size()) + " bytes, " +
+                         (data.size() < count * size ? "fewer" : "more") + " than the grid's " + std::to_string(f.samples()) +
+                         " samples of " + std::to_string(f.components) + " " + type + " take (" +
+                         std::to_string(count * size) + ")");
         f.values.resize(count);
         for (std::size_t i = 0; i < count; ++i) f.values[i] = value_of(data.data() + i * size, type);
       }
