@@ -87,6 +87,10 @@ CLI::Validator number_check(const std::string& help, const std::string& bound, b
         double v = 0;
         if (!CLI::detail::lexical_cast(text, v)) return "expected a number (got " + text + ")";
         if (!std::isfinite(v)) return "infinite or NaN values are not allowed (got " + text + ")";
+        // A subnormal: a figure divided by it overflows (--length 1e-320 made every figure per
+        // body length infinite).
+        if (v != 0 && std::abs(v) < std::numeric_limits<double>::min())
+          return "below the smallest normal double, 2.2250738585072014e-308, in magnitude (got " + text + ")";
         return ok(v) ? std::string() : "must be " + bound + " (got " + text + ")";
       },
       help);
