@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "fish/geometry/mass.hpp"
 
@@ -87,9 +88,10 @@ TEST(GeometryCheck, AFileCGALWouldMisreadIsRefused) {
   };
   std::ofstream(dir / "geometry_bad_header.ply") << "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\nend_header\n";
   refused(dir / "geometry_bad_header.ply", "geometry_bad_header.ply:3: a PLY property before any element line");
-  {  // a binary STL (whose floats may be anything) of a tetrahedron with one corner at infinity
-    // (not NaN: CGAL's STL reader merges a NaN corner with another, being unordered, before we see it)
-    const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, HUGE_VALF, 0}, {0, 0, 1}};
+  // A binary STL (whose floats may be anything) of a tetrahedron with one corner at infinity, then
+  // NaN (which CGAL's reader, merging equal corners, would merge with another before we see it).
+  for (const float bad : {HUGE_VALF, std::numeric_limits<float>::quiet_NaN()}) {
+    const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, bad, 0}, {0, 0, 1}};
     const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
     std::ofstream stl(dir / "geometry_nan.stl", std::ios::binary);
     const std::string header(80, ' ');
@@ -102,8 +104,9 @@ TEST(GeometryCheck, AFileCGALWouldMisreadIsRefused) {
       for (int k : f) stl.write(reinterpret_cast<const char*>(p[k]), sizeof p[k]);
       stl.write(reinterpret_cast<const char*>(&attribute), 2);
     }
+    stl.close();
+    refused(dir / "geometry_nan.stl", "geometry_nan.stl: triangle 1, corner 2 has a coordinate that is infinite or NaN");
   }
-  refused(dir / "geometry_nan.stl", "has a coordinate that is infinite or NaN");
   std::ofstream(dir / "geometry_huge.off") << "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n9000000000000000000 0 2 1\n";
   refused(dir / "geometry_huge.off", "geometry_huge.off: cannot read a surface mesh");
 }

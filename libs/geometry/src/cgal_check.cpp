@@ -12,6 +12,8 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -99,6 +101,30 @@ void check_ply_header(const std::filesystem::path& file) {
   }
 }
 
+// CGAL's STL reader merges equal corners as it reads, and a NaN corner (unordered) merges with
+// another before read_mesh sees the points: a binary STL's corners are checked here. A file is
+// binary STL when its size is 84 bytes plus 50 per the triangles its header counts (an ASCII STL's
+// text never reads as a float that is not finite, whose top byte would be 0x7f or 0xff).
+void check_binary_stl(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char header[84];
+  if (!in.read(header, 84)) return;
+  std::uint32_t count = 0;
+  std::memcpy(&count, header + 80, 4);
+  std::error_code error;
+  const auto size = std::filesystem::file_size(file, error);
+  if (error || size != 84 + 50 * static_cast<std::uintmax_t>(count)) return;
+  char triangle[50];
+  for (std::uint32_t t = 0; t < count && in.read(triangle, 50); ++t)
+    for (int corner = 0; corner < 3; ++corner) {
+      float x[3];
+      std::memcpy(x, triangle + 12 + 12 * corner, 12);
+      if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+        throw std::runtime_error(file.string() + ": triangle " + std::to_string(t + 1) + ", corner " + std::to_string(corner + 1) +
+                                 " has a coordinate that is infinite or NaN");
+    }
+}
+
 }  // namespace
 
 Mesh read_mesh(const std::filesystem::path& file, double scale) {
@@ -106,6 +132,7 @@ Mesh read_mesh(const std::filesystem::path& file, double scale) {
   std::vector<CPoint> points;
   std::vector<Polygon> polygons;
   check_ply_header(file);
+  check_binary_stl(file);
   bool read = false;
   try {
     read = CGAL::IO::read_polygon_soup(file.string(), points, polygons);
