@@ -15,6 +15,10 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "fishrun_lib.hpp"
 
@@ -280,6 +284,41 @@ TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
   EXPECT_DOUBLE_EQ(last_time(paused), 10 * 0.105 / 11);
   EXPECT_EQ(last_time(whole), 0.105);
   EXPECT_EQ(slurp(dir / "paused" / "series.csv"), whole);
+  fs::remove_all(dir);
+}
+
+// A resumed run whose meta.json was deleted or damaged says so (a warning, kept in the new
+// meta.json) and describes itself again (case, backend, dt), the resumption recorded.
+TEST(FsiRun, AResumedRunWhoseMetaJsonIsLostSaysSoAndDescribesItselfAgain) {
+  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_lost_meta");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml")
+      << "name: lost\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.1}\n"
+         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: implicit}\n";
+  for (const auto& [damage, says] : std::vector<std::pair<std::string, std::string>>{
+           {"", "meta.json is missing"}, {"[1, 2", "meta.json is not a JSON object"}}) {
+    const fs::path run = dir / (damage.empty() ? "deleted" : "damaged");
+    std::ostringstream out, err;
+    ASSERT_EQ(fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", run.string(), "--until", "0.05"}, out, err), 0)
+        << err.str();
+    fs::remove(run / "meta.json");
+    if (!damage.empty()) std::ofstream(run / "meta.json") << damage;
+    ASSERT_EQ(fish::apps::fishrun_main({"--resume", run.string()}, out, err), 0) << err.str();
+    EXPECT_NE(err.str().find("warning: " + says + ": a new one is written"), std::string::npos) << err.str();
+    nlohmann::json meta;
+    std::ifstream(run / "meta.json") >> meta;
+    EXPECT_EQ(meta["case"], "lost");
+    EXPECT_EQ(meta["backend"]["name"], "analytic");
+    EXPECT_EQ(meta["dt"], 0.01);
+    EXPECT_EQ(meta["status"], "finished");
+    ASSERT_EQ(meta["resumed"].size(), 1u);
+    EXPECT_EQ(meta["resumed"][0]["from_step"], 5);
+    ASSERT_GE(meta["warnings"].size(), 1u);
+    EXPECT_NE(meta["warnings"].dump().find(says), std::string::npos) << meta["warnings"].dump();
+  }
   fs::remove_all(dir);
 }
 

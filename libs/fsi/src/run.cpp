@@ -322,6 +322,13 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   const nlohmann::json settings = backend.settings();
   const std::string resolved = cases::resolved_yaml(c);
   const std::string build = options.meta.value("fishkit", std::string()) + " " + options.meta.value("git", std::string());
+  // meta.json's description of the run (a new run's, or a resumed one's whose meta.json is lost).
+  const auto describe = [&] {
+    meta["case"] = c.name;
+    meta["backend"] = {{"name", c.backend}, {"version", plugin.api().version}};
+    if (!settings.empty()) meta["backend"]["settings"] = settings;
+    meta["dt"] = c.time.dt;
+  };
 
   mbd::Data data(model);
   std::vector<Surface> surfaces = deforming_surfaces(c, model);
@@ -373,7 +380,12 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     rewind_folder(dir, cp, header);
     std::ifstream in(dir / run_files::meta);
     meta = nlohmann::json::parse(in, nullptr, false);
-    if (meta.is_discarded() || !meta.is_object()) meta = options.meta;
+    if (meta.is_discarded() || !meta.is_object()) {
+      warn(std::string("meta.json ") + (in.is_open() ? "is not a JSON object" : "is missing") +
+           ": a new one is written, without the record of the invocations before this one");
+      meta = options.meta;
+      describe();
+    }
     nlohmann::json resumption = {{"command_line", options.meta.value("command_line", std::string())}, {"from_step", cp.step}, {"at", utc_now()}};
     if (!settings.empty()) resumption["settings"] = settings;  // this invocation's
     meta["resumed"].push_back(std::move(resumption));
@@ -383,10 +395,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     series_file.open(dir / run_files::series, std::ios::binary | std::ios::app);
   } else {
     write_file_atomically(dir / run_files::resolved_case, resolved);
-    meta["case"] = c.name;
-    meta["backend"] = {{"name", c.backend}, {"version", plugin.api().version}};
-    if (!settings.empty()) meta["backend"]["settings"] = settings;
-    meta["dt"] = c.time.dt;
+    describe();
     meta["started"] = utc_now();
     meta["status"] = "running";
     cp.state = mbd::initial_state(model);
