@@ -139,7 +139,8 @@ class GifWriter {
   void write() {
     if (frames_.empty()) return;
     int error = 0;
-    GifFileType* gif = EGifOpenFileName(file_.c_str(), false, &error);
+    const fs::path tmp = file_.string() + ".tmp";  // renamed when whole: a stopped fishpost leaves no torn GIF
+    GifFileType* gif = EGifOpenFileName(tmp.c_str(), false, &error);
     if (!gif) throw Failure("cannot write " + file_.string() + ": " + GifErrorString(error));
     EGifSetGifVersion(gif, true);  // GIF89a: the animation's extensions
     GifColorType colours[256];
@@ -169,7 +170,12 @@ class GifWriter {
     }
     GifFreeMapObject(map);
     const int closed = EGifCloseFile(gif, &error);
-    if (!ok || closed != GIF_OK) throw Failure("cannot write " + file_.string());
+    if (!ok || closed != GIF_OK) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw Failure("cannot write " + file_.string());
+    }
+    fs::rename(tmp, file_);
   }
 
  private:
@@ -316,8 +322,16 @@ cv::Mat compose(const Slice& value, const Slice& mask, const std::array<double, 
   return canvas;
 }
 
+// Through a temporary renamed when whole (imwrite takes the format from the name's end), so that
+// a stopped fishpost leaves no torn frame.
 void write_png(const cv::Mat& image, const fs::path& png) {
-  if (!cv::imwrite(png.string(), image)) throw Failure("cannot write " + png.string());
+  const fs::path tmp = png.string() + ".tmp.png";
+  if (!cv::imwrite(tmp.string(), image)) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Failure("cannot write " + png.string());
+  }
+  fs::rename(tmp, png);
 }
 
 }  // namespace
