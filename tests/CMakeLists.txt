@@ -63,9 +63,15 @@ add_test(NAME resume.light_cylinder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/k
 add_test(NAME resume.pufferfish_flexible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/kill-and-resume examples/pufferfish-flexible/case.yaml
          -s output.series_every=5 ${pufferfish_span})
 # fishopt stopped by SIGINT, SIGTERM or SIGKILL at random instants and resumed journals the
-# uninterrupted study's points in its order (the test study: 200 evaluations of about 7 ms).
+# uninterrupted study's points in its order (the test study: 200 evaluations of about 7 ms; 100
+# under the sanitizers, where each takes about 50 ms).
+if(FISHKIT_SANITIZE)
+  set(fishopt_evaluations 100)
+else()
+  set(fishopt_evaluations 200)
+endif()
 add_test(NAME resume.fishopt_optimum COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/signal-and-resume-opt tests/data/opt/optimum.study.yaml
-         -s algorithm.name=GN_DIRECT_L -s algorithm.xtol_rel=0 -s budget.evaluations=200)
+         -s algorithm.name=GN_DIRECT_L -s algorithm.xtol_rel=0 -s budget.evaluations=${fishopt_evaluations})
 set_tests_properties(resume.light_cylinder resume.pufferfish_flexible resume.fishopt_optimum PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
 
 # Every example is also a test: it validates as shipped, and its first 200 steps run, on its own

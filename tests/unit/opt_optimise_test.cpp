@@ -307,6 +307,34 @@ TEST(Optimise, VerificationRerunsTheBestAndTheInitialPointOnAnotherBackend) {
   EXPECT_TRUE(plain.verified.empty());
 }
 
+// A signal during the verifications: the one it stops mid-run is dropped, those before it are
+// journaled, and a resume runs only the rest.
+TEST(Optimise, ASignalDuringTheVerificationsStopsThemAndAResumeRunsTheRest) {
+  const Study s = load_study(study_file);
+  OptimiseOptions o;
+  o.output = fresh("verify_signalled");
+  o.verify_with = "vacuum";
+  o.verify_best = 2;
+  int verified = 0;
+  o.progress = [&](const std::string& line) { verified += line.rfind("verified", 0) == 0; };
+  o.interrupt = [&] { return verified == 1 ? SIGINT : 0; };
+  const OptimiseResult r = optimise(s, registry(), o);
+  EXPECT_EQ(r.interrupted, SIGINT);
+  ASSERT_EQ(r.verified.size(), 1u);
+  EXPECT_EQ(r.summary["verified"].size(), 1u);
+  EXPECT_EQ(r.summary["interrupted"], SIGINT);
+  EXPECT_EQ(Journal(o.output / "journal.jsonl").read().size(), r.evaluations.size() + 1);
+  EXPECT_TRUE(fs::is_empty(o.output / "runs"));
+  o.interrupt = {};
+  o.progress = {};
+  o.resume = true;
+  const OptimiseResult again = optimise(s, registry(), o);
+  EXPECT_EQ(again.interrupted, 0);
+  EXPECT_EQ(again.new_evaluations, 0);
+  EXPECT_EQ(again.verifications_journaled, 1);
+  EXPECT_EQ(again.verified.size(), 3u);
+}
+
 // budget.wall_seconds: no evaluation starts after the deadline; the study ends with what it has.
 // (An evaluation here takes about 10 ms, 50 under the sanitizers: half a second allows some, and
 // far fewer than the 100,000 the budget of evaluations would.)
