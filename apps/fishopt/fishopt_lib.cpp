@@ -2,10 +2,12 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "cli.hpp"
 #include "fish/case/case.hpp"
 #include "fish/fsi/files.hpp"
+#include "fish/fsi/run.hpp"
 #include "fish/opt/optimise.hpp"
 #include "fish/opt/study.hpp"
 #include "fish/post/plot.hpp"
@@ -133,18 +135,30 @@ int fishopt_main(const std::vector<std::string>& args, std::ostream& out, std::o
       return cli::exit_usage;
     }
     const fs::path dir = resume ? fs::path(resume_dir) : fs::path(output_dir);
+    bool reuse = false;  // --force into a folder that holds something
     if (resume) {
       if (!fs::exists(dir / "study.yaml"))
         throw cases::InputError({dir.string(), 0, 0}, "", "not a fishopt folder: it has no study.yaml");
       study_file = (dir / "study.yaml").string();
     } else if (fs::exists(dir) && (!fs::is_directory(dir) || !fs::is_empty(dir))) {
-      if (!force) throw cases::InputError({dir.string(), 0, 0}, "", "the output folder is not empty (--force to reuse it, --resume to go on)");
-      fs::remove(dir / "journal.jsonl");
+      if (!force || !fs::is_directory(dir))
+        throw cases::InputError({dir.string(), 0, 0}, "", fs::is_directory(dir) ? "the output folder is not empty (--force to reuse it, --resume to go on)"
+                                                                                : "exists and is not a folder");
+      reuse = true;
     }
     const opt::Study study = opt::load_study(study_file, common.overrides);
     const backend::Registry registry = cli::discover_plugins(common);
     if (!verify_with.empty()) registry.get(verify_with);  // an unknown backend: say so before the search
     fs::create_directories(dir);
+    // Held to the end: a second fishopt into this folder would interleave its journal with ours.
+    std::optional<fsi::FolderLock> lock;
+    try {
+      lock.emplace(dir, fsi::FolderLock::study);
+    } catch (const fsi::FolderError& e) {
+      log.error(e.what());
+      return cli::exit_usage;
+    }
+    if (reuse) fs::remove(dir / "journal.jsonl");
     if (!resume) fsi::write_file_atomically(dir / "study.yaml", study_for_folder(study));
     opt::OptimiseOptions o;
     o.output = dir;

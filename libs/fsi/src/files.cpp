@@ -35,8 +35,12 @@ void write_file_atomically(const fs::path& file, const std::string& text) {
   fs::rename(tmp, file);
 }
 
-FolderLock::FolderLock(const fs::path& run_folder) {
-  const fs::path file = run_folder / run_files::lock;
+const FolderLock::Kind FolderLock::run{run_files::lock, "run folder", "fishrun", "SIGINT stops it after a checkpoint"};
+const FolderLock::Kind FolderLock::study{".fishopt.lock", "study folder", "fishopt",
+                                         "SIGINT stops it with its finished evaluations journaled"};
+
+FolderLock::FolderLock(const fs::path& folder, const Kind& kind) {
+  const fs::path file = folder / kind.file;
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw FolderError("cannot open " + file.string() + ": " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -47,8 +51,9 @@ FolderLock::FolderLock(const fs::path& run_folder) {
     fd_ = -1;
     if (error != EWOULDBLOCK) throw FolderError("cannot lock " + file.string() + ": " + std::strerror(error));
     const std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string("unknown");
-    throw FolderError("the run folder '" + run_folder.string() + "' is being written by another fishrun (pid " +
-                      pid.substr(0, pid.find('\n')) + "): wait for it to end, or stop it (SIGINT stops it after a checkpoint)");
+    throw FolderError(std::string("the ") + kind.folder + " '" + folder.string() + "' is being written by another " +
+                      kind.command + " (pid " + pid.substr(0, pid.find('\n')) + "): wait for it to end, or stop it (" +
+                      kind.stop + ")");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {

@@ -13,13 +13,22 @@ namespace fish::fsi {
 // Writes text to file.tmp and renames it to file.
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 
-// A run folder held by one fishrun for as long as the object lives: an exclusive flock(2) on
-// RUN/.fishrun.lock (released by the kernel when the process ends, kill -9 included; the file stays,
-// empty of meaning then). A second fishrun into the same folder, which would remove or interleave
+// A folder held by one command for as long as the object lives: an exclusive flock(2) on a lock
+// file in it (RUN/.fishrun.lock, a study's OPT/.fishopt.lock; released by the kernel when the
+// process ends, kill -9 included; the file stays, empty of meaning then). A second fishrun into
+// the same run folder, or fishopt into the same study folder, which would remove or interleave
 // the first's files, is refused with the holder's pid instead.
 class FolderLock {
  public:
-  explicit FolderLock(const std::filesystem::path& run_folder);  // throws FolderError when held
+  // Whose folder: the lock file's name, and the words of the refusal.
+  struct Kind {
+    const char* file;     // in the folder
+    const char* folder;   // "run folder"
+    const char* command;  // "fishrun"
+    const char* stop;     // how the holder is stopped without loss
+  };
+  static const Kind run, study;
+  explicit FolderLock(const std::filesystem::path& folder, const Kind& kind = run);  // throws FolderError when held
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
   ~FolderLock();
