@@ -209,6 +209,9 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
         if (series.back().incomplete_last_row) log.warning(r + ": series.csv ends in an incomplete row (a run in progress?): left out");
         summaries.push_back(post::summarise(post::summary_setup(c, so), series.back(), post::read_power_frames(r)));
         summaries.back().run = run_label(r);
+        if (series.back().rows() > 0)
+          if (const auto w = post::unfinished_run_warning(r, series.back().time().back(), c.time.end))
+            summaries.back().warnings.insert(summaries.back().warnings.begin(), *w);
         for (const auto& w : post::read_run_warnings(r)) summaries.back().warnings.push_back("the run warned: " + w);
         for (const auto& w : summaries.back().warnings) log.warning(r + ": " + w);
       }

@@ -1,5 +1,6 @@
 #include "fish/post/run_folder.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -54,13 +55,45 @@ std::vector<PowerFrame> read_power_frames(const std::filesystem::path& run) {
   return out;
 }
 
+namespace {
+
+// meta.json's object; none where the folder has no meta.json.
+std::optional<nlohmann::json> read_meta(const std::filesystem::path& run) {
+  const std::filesystem::path file = run / run_files::meta;
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  nlohmann::json meta = nlohmann::json::parse(in, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object()) throw cases::InputError({file.string(), 0, 0}, "", "not a JSON object");
+  return meta;
+}
+
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", t);
+  return buf;
+}
+
+}  // namespace
+
+std::optional<std::string> unfinished_run_warning(const std::filesystem::path& run, double reached, double end) {
+  // The last step lands on time.end (libs/fsi's stretched steps), to round-off.
+  if (reached >= end * (1 - 1e-9)) return std::nullopt;
+  const std::optional<nlohmann::json> meta = read_meta(run);
+  const std::string status = meta && meta->contains("status") && (*meta)["status"].is_string() ? (*meta)["status"].get<std::string>() : "";
+  const std::string where = "at t = " + seconds(reached) + " of time.end = " + seconds(end);
+  const std::string part = ": the figures are of the part it ran";
+  if (status == "running") return "meta.json says the run is still running (or was killed): its series ends " + where + part;
+  if (status == "interrupted") return "the run was interrupted " + where + " (fishrun --resume goes on)" + part;
+  if (status == "failed") return "the run failed " + where + " (meta.json's failure says why)" + part;
+  return "the run was stopped by --steps or --until " + where + part;
+}
+
 std::vector<std::string> read_run_warnings(const std::filesystem::path& run) {
   const std::filesystem::path file = run / run_files::meta;
   std::vector<std::string> out;
-  std::ifstream in(file);
-  if (!in) return out;
-  const nlohmann::json meta = nlohmann::json::parse(in, nullptr, false);
-  if (meta.is_discarded() || !meta.is_object()) throw cases::InputError({file.string(), 0, 0}, "", "not a JSON object");
+  const std::optional<nlohmann::json> read = read_meta(run);
+  if (!read) return out;
+  const nlohmann::json& meta = *read;
   if (!meta.contains("warnings")) return out;
   const nlohmann::json& w = meta.at("warnings");
   if (!w.is_array()) throw cases::InputError({file.string(), 0, 0}, "warnings", "expected a list of strings");

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,11 @@ std::vector<PowerFrame> read_power_frames(const std::filesystem::path& run);
 // kept them; throws cases::InputError for a meta.json that is not a JSON object, or whose
 // "warnings" is not a list of strings.
 std::vector<std::string> read_run_warnings(const std::filesystem::path& run);
+
+// Why the run's figures cover only part of the case, when they do: a run that ends (series.csv's
+// last time, `reached`) before time.end (`end`), in meta.json's words for it (status running,
+// interrupted or failed; a finished one stopped by --steps or --until). None for a run that
+// reached time.end. Throws cases::InputError as read_run_warnings.
+std::optional<std::string> unfinished_run_warning(const std::filesystem::path& run, double reached, double end);
 
 }  // namespace fish::post
