@@ -287,6 +287,41 @@ TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
   fs::remove_all(dir);
 }
 
+// A run paused by --steps and resumed with --until goes to that time (the new end replaces both
+// limits; before 2026-12-24 the old step count held and it ran nothing); resumed with neither, a
+// run goes on to the end it was given.
+TEST(FsiRun, ANewEndOnResumeReplacesTheOldOne) {
+  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_new_end");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml")
+      << "name: ends\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.2}\n"
+         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n";
+  const fs::path run = dir / "run";
+  const auto fishrun = [](const std::vector<std::string>& args) {
+    std::ostringstream out, err;
+    EXPECT_EQ(fish::apps::fishrun_main(args, out, err), 0) << err.str();
+  };
+  const auto steps = [&] {
+    nlohmann::json meta;
+    std::ifstream(run / "meta.json") >> meta;
+    return meta["steps"].get<long>();
+  };
+  fishrun({(dir / "case.yaml").string(), "-q", "-o", run.string(), "--steps", "3"});
+  EXPECT_EQ(steps(), 3);
+  fishrun({"-q", "--resume", run.string()});  // the end it was given: step 3 again
+  EXPECT_EQ(steps(), 3);
+  fishrun({"-q", "--resume", run.string(), "--until", "0.1"});
+  EXPECT_EQ(steps(), 10);
+  fishrun({"-q", "--resume", run.string(), "--steps", "15"});
+  EXPECT_EQ(steps(), 15);
+  fishrun({"-q", "--resume", run.string(), "--until", "1"});  // held to time.end
+  EXPECT_EQ(steps(), 20);
+  fs::remove_all(dir);
+}
+
 // A resumed run whose meta.json was deleted or damaged says so (a warning, kept in the new
 // meta.json) and describes itself again (case, backend, dt), the resumption recorded.
 TEST(FsiRun, AResumedRunWhoseMetaJsonIsLostSaysSoAndDescribesItselfAgain) {

@@ -390,8 +390,13 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     if (!settings.empty()) resumption["settings"] = settings;  // this invocation's
     meta["resumed"].push_back(std::move(resumption));
     meta["status"] = "running";
-    if (options.until) cp.end = std::min(c.time.end, *options.until);
-    if (options.steps) cp.max_steps = options.steps;
+    // The end the run was given goes on, unless this invocation gives one: --until or --steps
+    // then replaces both (a run paused with --steps 30 and resumed with --until 2 stops at t = 2,
+    // not at step 30).
+    if (options.until || options.steps) {
+      cp.end = options.until ? std::min(c.time.end, *options.until) : c.time.end;
+      cp.max_steps = options.steps;
+    }
     series_file.open(dir / run_files::series, std::ios::binary | std::ios::app);
   } else {
     write_file_atomically(dir / run_files::resolved_case, resolved);
