@@ -268,6 +268,19 @@ TEST(Summary, ShortRunsAndNoPeriodUseTheWholeRun) {
   EXPECT_NE(summarise(none, s).warnings[0].find("no period"), std::string::npos);
 }
 
+// A series of one row (a run stopped at its start, --steps 0) covers no time: refused at the
+// series' first row, instead of a table of "means" that are that row's values.
+TEST(Summary, ARunOfOneRowIsRefused) {
+  const Series s = test::make_series(0, 1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", [](double) { return 0.1; }}});
+  ASSERT_EQ(s.rows(), 1u);
+  try {
+    summarise(two_bodies(), s);
+    ADD_FAILURE() << "summarised";
+  } catch (const cases::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("synthetic/series.csv:3:1: one row (t = 0 s)"), std::string::npos) << e.what();
+  }
+}
+
 // A period under two of the series' rows has no cycle to average: refused (before 2026-12-24,
 // --period 1e-300 counted 1e301 cycles into an int, undefined, and gave U = 0); under 8 rows a
 // period the means alias, said in a warning. Rows every 0.1 s over 4 s.

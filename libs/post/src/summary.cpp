@@ -136,6 +136,11 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   const auto& body_force = g.body_force;
   const auto& axis = g.axis;
   const std::size_t rows = series.rows();
+  // A run stopped at its start (--steps 0) has no time to average over: its "means" would be one
+  // row's values.
+  if (rows < 2)
+    throw cases::InputError({series.file.string(), 3, 1}, "",
+                            "one row (t = " + number(t.front()) + " s): a summary needs a run that covers some time (two rows or more)");
   const double covered = t.back() - t.front();
   // fishrun --until (and fishrun before it landed on time.end) stops a run at the step nearest
   // its time, up to half a step short of it: a cycle that ends within half the series' last
