@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -319,6 +320,51 @@ TEST(FsiRun, ANewEndOnResumeReplacesTheOldOne) {
   EXPECT_EQ(steps(), 15);
   fishrun({"-q", "--resume", run.string(), "--until", "1"});  // held to time.end
   EXPECT_EQ(steps(), 20);
+  fs::remove_all(dir);
+}
+
+// A run paused by --until or --steps off the outputs' schedule writes its last row and frames
+// there (its outputs end where it stopped); resumed, it drops them and ends with the files an
+// uninterrupted run writes, byte for byte (before 2026-12-24 it kept an extra row and frame at
+// each pause).
+TEST(FsiRun, APausedRunGoesOnToTheFilesOfAnUninterruptedOne) {
+  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_paused");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.yaml")
+      << "name: paused\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.2}\n"
+         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n"
+         "output: {series_every: 3, fields_every: 4, surfaces_every: 6}\n";
+  const auto fishrun = [](const std::vector<std::string>& args) {
+    std::ostringstream out, err;
+    EXPECT_EQ(fish::apps::fishrun_main(args, out, err), 0) << err.str();
+  };
+  const auto files = [](const fs::path& run) {  // every output but meta.json, the lock and checkpoints
+    std::map<std::string, std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(run)) {
+      const std::string rel = fs::relative(e.path(), run).string();
+      if (!e.is_regular_file() || rel.rfind("checkpoint", 0) == 0 || rel == "meta.json" || rel == ".fishrun.lock") continue;
+      std::ifstream in(e.path(), std::ios::binary);
+      out[rel].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    return out;
+  };
+  const std::string c = (dir / "case.yaml").string();
+  fishrun({c, "-q", "-o", (dir / "whole").string()});
+  const fs::path run = dir / "run";
+  fishrun({c, "-q", "-o", run.string(), "--until", "0.05"});  // step 5: off every schedule
+  const auto paused = files(run);
+  EXPECT_EQ(paused.count("surfaces/surfaces_000001.vtp"), 1u);  // the pause's own frame ...
+  fishrun({"-q", "--resume", run.string()});                   // ... kept: nothing more to run
+  EXPECT_EQ(files(run), paused);
+  fishrun({"-q", "--resume", run.string(), "--steps", "13"});
+  fishrun({"-q", "--resume", run.string(), "--until", "0.15"});
+  fishrun({"-q", "--resume", run.string(), "--until", "0.2"});
+  const auto whole = files(dir / "whole");
+  EXPECT_EQ(files(run), whole);
+  EXPECT_GT(whole.size(), 6u);
   fs::remove_all(dir);
 }
 

@@ -72,6 +72,7 @@ json to_json(const Checkpoint& c) {
             {"fields", frames_json(c.fields)},
             {"end", c.end}};
   if (c.max_steps) j["max_steps"] = *c.max_steps;
+  if (c.closing) j["closing"] = true;
   return j;
 }
 
@@ -117,6 +118,7 @@ Checkpoint from_json(const json& j) {
   c.fields = frames_of(j.at("fields"));
   c.end = j.at("end").get<double>();
   if (j.contains("max_steps")) c.max_steps = j.at("max_steps").get<long>();
+  c.closing = j.value("closing", false);  // absent before 2026-12-24
   return c;
 }
 

@@ -471,6 +471,30 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     if (c.output.surfaces_every > 0 && (cp.step % c.output.surfaces_every == 0 || last)) surfaces_frame();
     if (c.output.fields_every > 0 && (cp.step % c.output.fields_every == 0 || last)) fields_frame();
   };
+  // A paused run that goes on: the row and frames its last invocation wrote off their schedule
+  // at this step go (so that the folder ends as an uninterrupted run's: before 2026-12-24 a run
+  // paused by --until kept an extra row and an extra frame at the pause).
+  auto reopen = [&] {
+    const auto off = [&](long every) { return every > 0 && cp.step % every != 0; };
+    if (off(c.output.series_every)) {
+      const fs::path file = dir / run_files::series;
+      std::ifstream in(file, std::ios::binary);
+      std::string text(cp.series_bytes, '\0');
+      in.read(text.data(), static_cast<std::streamsize>(text.size()));
+      const std::size_t row = text.size() >= 2 ? text.rfind('\n', text.size() - 2) : std::string::npos;
+      if (!in || row == std::string::npos) throw FolderError("'" + file.string() + "' is shorter than at the checkpoint of step " + std::to_string(cp.step));
+      in.close();
+      fs::resize_file(file, row + 1);  // the stream appends (O_APPEND): it writes at the new end
+      cp.series_bytes = row + 1;
+    }
+    for (auto [frames, every] : {std::pair{&cp.surfaces, c.output.surfaces_every}, std::pair{&cp.fields, c.output.fields_every}})
+      if (off(every) && !frames->empty() && frames->back().time == cp.time) {
+        for (const auto& f : frames->back().files) fs::remove(dir / f), known_fields.erase(f);
+        frames->pop_back();
+      }
+    collections(true);
+    cp.closing = false;
+  };
   long checkpoint_step = stored ? cp.step : -1;
   auto checkpoint = [&] {
     series_file.flush();
@@ -553,8 +577,11 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     }
     next_dt = step_size();
     if (!stored) {
-      outputs(finished(next_dt));
+      cp.closing = finished(next_dt);
+      outputs(cp.closing);
       checkpoint();
+    } else if (cp.closing && !finished(next_dt)) {
+      reopen();
     }
   } catch (...) {
     stopped_by(std::current_exception());
@@ -632,6 +659,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       next_dt = step_size();
       const bool last = finished(next_dt);
       outputs(last);
+      cp.closing = last;
       const int signal = options.interrupt ? options.interrupt() : 0;
       if ((c.output.checkpoint_every > 0 && cp.step % c.output.checkpoint_every == 0) || last || signal) checkpoint();
       if (signal) {

@@ -43,6 +43,10 @@ struct Checkpoint {
   long capped = 0;                     // implicit steps stopped by coupling.max_iterations
   std::uintmax_t series_bytes = 0;     // the length of series.csv at this step
   std::vector<Frame> surfaces, fields; // frames written so far
+  // The step's outputs were its invocation's last (--until, --steps, time.end): a series row and
+  // frames written off their schedule where the step is not a multiple of theirs, which a run
+  // that goes on from here removes (an uninterrupted run has none there).
+  bool closing = false;
   double end = 0;                      // where the run was to stop: time ...
   std::optional<long> max_steps;       // ... or step count
   std::uint64_t case_hash = 0;         // of case.resolved.yaml
