@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fishrun_lib.hpp"
+#include "fsi_fixture.hpp"
 
 namespace {
 
@@ -79,6 +80,25 @@ RunResult run_case(const std::string& coupling, double dt, const std::string& na
        << "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n"
        << "coupling: " << coupling << "\n";
   return run_text(text.str(), name);
+}
+
+// The resume tests' folder, with the light cylinder coasting against linear drag as case.yaml
+// (time.end `end`; `more`: further top-level lines).
+fs::path resume_folder(const std::string& name, double end, const std::string& more = "") {
+  const fs::path dir = fish::fsi::test::fresh_dir("fsi_run_test", name);
+  std::ofstream(dir / "case.yaml") << "name: " << name << "\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: " << end
+                                   << "}\nbodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
+                                      "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
+                                      "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n"
+                                   << more;
+  return dir;
+}
+
+// fishrun with args, expected to succeed; its standard error.
+std::string fishrun_ok(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  EXPECT_EQ(fish::apps::fishrun_main(args, out, err), 0) << err.str();
+  return err.str();
 }
 
 // m and m_a per metre of depth of the 256-gon the ellipse shape is meshed as; the analytic backend
@@ -254,19 +274,8 @@ TEST(FsiRun, TheLastStepsLandOnTimeEnd) {
 // taken on to time.end (--resume with --until, as a finished run is) lands as an uninterrupted
 // run does: series.csv byte for byte.
 TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
-  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_until");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "case.yaml")
-      << "name: landing\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.105}\n"
-         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
-         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
-         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: implicit}\n";
-  auto run = [&](const std::vector<std::string>& args) {
-    std::ostringstream out, err;
-    const int code = fish::apps::fishrun_main(args, out, err);
-    EXPECT_EQ(code, 0) << err.str();
-  };
+  const fs::path dir = resume_folder("until", 0.105, "coupling: {scheme: implicit}\n");
+  const auto run = fishrun_ok;
   auto slurp = [](const fs::path& f) {
     std::ifstream in(f, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -292,19 +301,8 @@ TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
 // limits; before 2026-12-24 the old step count held and it ran nothing); resumed with neither, a
 // run goes on to the end it was given.
 TEST(FsiRun, ANewEndOnResumeReplacesTheOldOne) {
-  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_new_end");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "case.yaml")
-      << "name: ends\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.2}\n"
-         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
-         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
-         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n";
-  const fs::path run = dir / "run";
-  const auto fishrun = [](const std::vector<std::string>& args) {
-    std::ostringstream out, err;
-    EXPECT_EQ(fish::apps::fishrun_main(args, out, err), 0) << err.str();
-  };
+  const fs::path dir = resume_folder("new_end", 0.2), run = dir / "run";
+  const auto fishrun = fishrun_ok;
   const auto steps = [&] {
     nlohmann::json meta;
     std::ifstream(run / "meta.json") >> meta;
@@ -328,19 +326,8 @@ TEST(FsiRun, ANewEndOnResumeReplacesTheOldOne) {
 // uninterrupted run writes, byte for byte (before 2026-12-24 it kept an extra row and frame at
 // each pause).
 TEST(FsiRun, APausedRunGoesOnToTheFilesOfAnUninterruptedOne) {
-  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_paused");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "case.yaml")
-      << "name: paused\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.2}\n"
-         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
-         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
-         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\n"
-         "output: {series_every: 3, fields_every: 4, surfaces_every: 6}\n";
-  const auto fishrun = [](const std::vector<std::string>& args) {
-    std::ostringstream out, err;
-    EXPECT_EQ(fish::apps::fishrun_main(args, out, err), 0) << err.str();
-  };
+  const fs::path dir = resume_folder("paused", 0.2, "output: {series_every: 3, fields_every: 4, surfaces_every: 6}\n");
+  const auto fishrun = fishrun_ok;
   const auto files = [](const fs::path& run) {  // every output but meta.json, the lock and checkpoints
     std::map<std::string, std::string> out;
     for (const auto& e : fs::recursive_directory_iterator(run)) {
@@ -371,24 +358,15 @@ TEST(FsiRun, APausedRunGoesOnToTheFilesOfAnUninterruptedOne) {
 // A resumed run whose meta.json was deleted or damaged says so (a warning, kept in the new
 // meta.json) and describes itself again (case, backend, dt), the resumption recorded.
 TEST(FsiRun, AResumedRunWhoseMetaJsonIsLostSaysSoAndDescribesItselfAgain) {
-  const fs::path dir = fs::temp_directory_path() / ("fsi_run_test_" + std::to_string(::getpid()) + "_lost_meta");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "case.yaml")
-      << "name: lost\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 0.01, end: 0.1}\n"
-         "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.1, width: 0.1}}}\n"
-         "reference: {body: B, initial: {velocity: [0.1, 0, 0]}}\n"
-         "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: implicit}\n";
+  const fs::path dir = resume_folder("lost", 0.1, "coupling: {scheme: implicit}\n");
   for (const auto& [damage, says] : std::vector<std::pair<std::string, std::string>>{
            {"", "meta.json is missing"}, {"[1, 2", "meta.json is not a JSON object"}}) {
     const fs::path run = dir / (damage.empty() ? "deleted" : "damaged");
-    std::ostringstream out, err;
-    ASSERT_EQ(fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", run.string(), "--until", "0.05"}, out, err), 0)
-        << err.str();
+    fishrun_ok({(dir / "case.yaml").string(), "-q", "-o", run.string(), "--until", "0.05"});
     fs::remove(run / "meta.json");
     if (!damage.empty()) std::ofstream(run / "meta.json") << damage;
-    ASSERT_EQ(fish::apps::fishrun_main({"--resume", run.string()}, out, err), 0) << err.str();
-    EXPECT_NE(err.str().find("warning: " + says + ": a new one is written"), std::string::npos) << err.str();
+    const std::string err = fishrun_ok({"--resume", run.string()});
+    EXPECT_NE(err.find("warning: " + says + ": a new one is written"), std::string::npos) << err;
     nlohmann::json meta;
     std::ifstream(run / "meta.json") >> meta;
     EXPECT_EQ(meta["case"], "lost");
