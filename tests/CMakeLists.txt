@@ -232,3 +232,6 @@ set_tests_properties(man.lint PROPERTIES LABELS golden)
 add_test(NAME man.fishcase_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/man/check-case-example
   ${PROJECT_SOURCE_DIR}/man/fishcase.5 $<TARGET_FILE:fishrun>)
 set_tests_properties(man.fishcase_example PROPERTIES LABELS golden)
+# Every long option of a command's --help is in its man page (tests/man/check-options).
+add_test(NAME man.options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/man/check-options ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/man)
+set_tests_properties(man.options PROPERTIES LABELS golden)
