@@ -45,7 +45,7 @@ foreach(f ${golden_files})
   set_tests_properties(golden.${n} PROPERTIES LABELS golden ENVIRONMENT "${golden_env}")
 endforeach()
 
-# Kill-and-resume: runs stopped at random instants (kill -9, SIGTERM, SIGINT) and resumed write the
+# Kill-and-resume: runs stopped at random instants (kill -9, SIGTERM, SIGINT, SIGHUP) and resumed write the
 # same bytes as an uninterrupted run. A stateful backend with fields and implicit coupling, and a
 # deforming case with surfaces.
 # Under the sanitizers a quarter (light cylinder) and half (pufferfish) of the steps, checkpoints
@@ -62,7 +62,7 @@ add_test(NAME resume.light_cylinder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/k
          -s output.checkpoint_every=250 ${light_cylinder_span})
 add_test(NAME resume.pufferfish_flexible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/kill-and-resume examples/pufferfish-flexible/case.yaml
          -s output.series_every=5 ${pufferfish_span})
-# fishopt stopped by SIGINT, SIGTERM or SIGKILL at random instants and resumed journals the
+# fishopt stopped by SIGINT, SIGTERM, SIGHUP or SIGKILL at random instants and resumed journals the
 # uninterrupted study's points in its order (the test study: 200 evaluations of about 7 ms; 100
 # under the sanitizers, where each takes about 50 ms).
 if(FISHKIT_SANITIZE)

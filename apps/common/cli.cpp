@@ -26,11 +26,15 @@ SignalGuard::SignalGuard() {
   last_signal = 0;
   int_ = std::signal(SIGINT, on_signal);
   term_ = std::signal(SIGTERM, on_signal);
+  // A hang-up (the terminal or the ssh session gone) too, unless it is ignored (nohup).
+  hup_ = std::signal(SIGHUP, on_signal);
+  if (hup_ == SIG_IGN) std::signal(SIGHUP, SIG_IGN);
 }
 
 SignalGuard::~SignalGuard() {
   std::signal(SIGINT, int_);
   std::signal(SIGTERM, term_);
+  std::signal(SIGHUP, hup_);
 }
 
 int received_signal() { return static_cast<int>(last_signal); }

@@ -64,10 +64,10 @@ int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out
 // Runs body, turning exceptions into messages and exit codes: input errors 2, run failures 1.
 int guarded(const Log& log, std::ostream& err, const std::function<int()>& body);
 
-// SIGINT and SIGTERM while a guard lives: remembered (received_signal() gives the signal's number,
-// 0 for none) for the command's loop to poll, so that it can stop where nothing is lost. The
-// handler puts the default back, so a second signal stops the process at once. The guard restores
-// the handlers it found when it goes.
+// SIGINT, SIGTERM and SIGHUP (unless ignored, as nohup leaves it) while a guard lives: remembered
+// (received_signal() gives the signal's number, 0 for none) for the command's loop to poll, so
+// that it can stop where nothing is lost. The handler puts the default back, so a second signal
+// stops the process at once. The guard restores the handlers it found when it goes.
 class SignalGuard {
  public:
   SignalGuard();
@@ -78,6 +78,7 @@ class SignalGuard {
  private:
   void (*int_)(int);
   void (*term_)(int);
+  void (*hup_)(int);
 };
 int received_signal();
 

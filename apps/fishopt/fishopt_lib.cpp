@@ -25,8 +25,9 @@ const char* const description =
     "                           (a case fishrun runs as is), summary.json, convergence.png\n"
     "  fishopt --resume DIR     go on with DIR's study; journaled evaluations are not run again\n\n"
     "The study file: fishopt(1) and schemas/study.schema.json.\n"
-    "SIGINT or SIGTERM stops a study: the runs in flight stop at their next step and are dropped,\n"
-    "the finished evaluations stay journaled, and summary.json and best.yaml are written of those.\n"
+    "SIGINT, SIGTERM or SIGHUP stops a study: the runs in flight stop at their next step and are\n"
+    "dropped, the finished evaluations stay journaled, and summary.json and best.yaml are written of\n"
+    "those.\n"
     "Exit status: 0 ok, 1 failure while running (or no feasible evaluation), 2 bad input or usage,\n"
     "128 + N stopped by signal N.";
 

@@ -21,7 +21,7 @@ const char* const description =
     "  fishrun --resume DIR          go on from the newest checkpoint in DIR\n\n"
     "The run folder gets case.resolved.yaml, meta.json, series.csv (one row per step; see\n"
     "fishrun(1) for the columns), surfaces/ and fields/ with .pvd series, and checkpoint/.\n"
-    "SIGINT or SIGTERM stops a run after a checkpoint; a resumed run (even after kill -9)\n"
+    "SIGINT, SIGTERM or SIGHUP stops a run after a checkpoint; a resumed run (even after kill -9)\n"
     "writes series.csv and the frames byte for byte as an uninterrupted one.\n"
     "Exit status: 0 ok, 1 failure while running, 2 bad input or usage, 128 + N stopped by signal N.";
 
