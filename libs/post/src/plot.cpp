@@ -88,7 +88,8 @@ Panel panel_of(const std::string& what, const std::vector<Summary>& summaries, c
 }
 
 // Runs gnuplot on the script; its messages go to log.
-void run_gnuplot(const fs::path& script, const fs::path& log) {
+// Runs gnuplot on script; a failure names `named` (the script a user edits and redraws).
+void run_gnuplot(const fs::path& script, const fs::path& log, const fs::path& named) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -108,7 +109,7 @@ void run_gnuplot(const fs::path& script, const fs::path& log) {
     std::ifstream in(log);
     std::stringstream text;
     text << in.rdbuf();
-    throw Failure("gnuplot failed on " + script.string() + ":\n" + text.str());
+    throw Failure("gnuplot failed on " + named.string() + ":\n" + text.str());
   }
 }
 
@@ -137,11 +138,8 @@ void draw_panels(const std::vector<Panel>& panels, const std::string& title, con
 
   std::ofstream d(data);
   int block = 0;
-  std::ostringstream gp;
-  gp << "# fishkit plot: edit and redraw with 'gnuplot " << script.filename().string() << "'\n"
-     << "set terminal pngcairo size 1000," << 80 + 360 * panels.size() << " font 'DejaVu Sans,11' noenhanced\n"
-     << "set output " << quoted(fs::absolute(file).string()) << "\n"
-     << "set multiplot layout " << panels.size() << ",1 title " << quoted(title)
+  std::ostringstream gp;  // after its first lines, which name the terminal and the output
+  gp << "set multiplot layout " << panels.size() << ",1 title " << quoted(title)
      << "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 28\n";
   for (const auto& p : panels) {
     gp << "set xlabel " << quoted(p.xlabel) << "\nset ylabel " << quoted(p.ylabel) << "\n";
@@ -170,8 +168,25 @@ void draw_panels(const std::vector<Panel>& panels, const std::string& title, con
   gp << "unset multiplot\n";
   d.close();
   if (!d) throw Failure("cannot write " + data.string());
-  std::ofstream(script) << gp.str();
-  run_gnuplot(script, log);
+  const auto head = [&](const fs::path& png) {
+    return "# fishkit plot: edit and redraw with 'gnuplot " + script.filename().string() + "'\n" +
+           "set terminal pngcairo size 1000," + std::to_string(80 + 360 * panels.size()) + " font 'DejaVu Sans,11' noenhanced\n" +
+           "set output " + quoted(fs::absolute(png).string()) + "\n";
+  };
+  std::ofstream(script) << head(file) << gp.str();
+  // Drawn by a copy of the script into a temporary, renamed when whole: a stopped fishpost leaves
+  // no torn image.
+  const fs::path drawing = script.string() + ".tmp", png = file.string() + ".tmp";
+  std::ofstream(drawing) << head(png) << gp.str();
+  try {
+    run_gnuplot(drawing, log, script);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(drawing, ignored), fs::remove(png, ignored);
+    throw;
+  }
+  fs::remove(drawing);
+  fs::rename(png, file);
   fs::remove(log);
 }
 
