@@ -63,10 +63,10 @@ add_test(NAME resume.light_cylinder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/k
 add_test(NAME resume.pufferfish_flexible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume/kill-and-resume examples/pufferfish-flexible/case.yaml
          -s output.series_every=5 ${pufferfish_span})
 # fishopt stopped by SIGINT, SIGTERM, SIGHUP or SIGKILL at random instants and resumed journals the
-# uninterrupted study's points in its order (the test study: 200 evaluations of about 7 ms; 100
-# under the sanitizers, where each takes about 50 ms).
+# uninterrupted study's points in its order (the test study: 200 evaluations of about 7 ms; 60
+# under the sanitizers, where each takes 50-170 ms).
 if(FISHKIT_SANITIZE)
-  set(fishopt_evaluations 100)
+  set(fishopt_evaluations 60)
 else()
   set(fishopt_evaluations 200)
 endif()
