@@ -1,5 +1,7 @@
 #include "fishmesh_lib.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -123,6 +125,24 @@ int mesh_case(const std::string& case_file, const std::string& output_dir, bool 
 }
 
 int check_file(const std::string& file, bool repair, const std::string& output, std::ostream& out, const cli::Log& log) {
+  // The options first, before any work: the repaired mesh is written as STL, so -o names one (an
+  // OUT.obj got STL text that no OBJ reader takes), and -o without --repair would be ignored.
+  if (repair && output.empty()) {
+    log.error("--repair needs -o OUT.stl for the repaired mesh");
+    return cli::exit_usage;
+  }
+  if (!output.empty()) {
+    std::string extension = fs::path(output).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    if (!repair) {
+      log.error("-o with --check names the repaired mesh: give --repair too, or leave -o out");
+      return cli::exit_usage;
+    }
+    if (extension != ".stl") {
+      log.error("--repair writes STL: -o must name a .stl file (got " + output + ")");
+      return cli::exit_usage;
+    }
+  }
   geometry::Mesh mesh;
   try {
     mesh = geometry::read_mesh(file);
@@ -135,10 +155,6 @@ int check_file(const std::string& file, bool repair, const std::string& output, 
   if (!repair) {
     if (!report.ok()) log.error(file + ": " + std::to_string(report.problems.size()) + " problems (see the report); --repair fixes what is safe");
     return report.ok() ? cli::exit_ok : cli::exit_usage;
-  }
-  if (output.empty()) {
-    log.error("--repair needs -o OUT.stl for the repaired mesh");
-    return cli::exit_usage;
   }
   std::vector<std::string> actions;
   try {
