@@ -10,6 +10,8 @@
 #include <csignal>
 #include <cstring>
 #include <filesystem>
+#include <optional>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -158,15 +160,21 @@ struct Driver {
   fish::cli::CommonOptions common;
   fish::backend::Registry registry = fish::cli::discover_plugins(common);
 
-  // Returns the signal the run stopped with (0: it finished).
-  int run(const fs::path& case_file, const fs::path& out, bool resume, long stop_after = -1) {
+  // Returns the signal the run stopped with (0: it finished). `until`: fishrun's --until; `poll`:
+  // called with each poll's count (after each step), to look at the folder mid-run.
+  int run(const fs::path& case_file, const fs::path& out, bool resume, long stop_after = -1, std::optional<double> until = {},
+          const std::function<void(long)>& poll = {}) {
     const fish::cases::Case c = fish::cli::load_case(case_file.string(), common, registry);
     fish::fsi::RunOptions o;
     o.output = out;
     o.resume = resume;
+    o.until = until;
     o.meta = fish::cli::build_info("fishrun", {});
     long polls = 0;
-    o.interrupt = [&] { return ++polls == stop_after ? SIGINT : 0; };
+    o.interrupt = [&] {
+      if (poll) poll(polls + 1);
+      return ++polls == stop_after ? SIGINT : 0;
+    };
     try {
       fish::fsi::run(c, registry.get(c.backend), fish::fsi::model_description(c), o);
     } catch (const fish::fsi::Interrupted& e) {
@@ -217,6 +225,34 @@ TEST(FsiCheckpoint, AnInterruptedRunResumesByteForByte) {
     EXPECT_TRUE(outputs(twice) == whole) << coupling;
     fs::remove_all(dir);
   }
+}
+
+// A run paused off every output's schedule (--until at step 12: rows every 7, fields every 25,
+// surfaces every 40) and resumed drops the pause's row and frames; a kill -9 just after (the
+// folder as it is on disk at the resumed run's first step, copied) leaves a checkpoint that
+// describes the folder, and resuming that copy gives the uninterrupted run's bytes too (before the
+// checkpoint was rewritten first, such a folder was "shorter than at the checkpoint": lost).
+TEST(FsiCheckpoint, AKillJustAfterAPausedRunGoesOnLeavesAResumableFolder) {
+  const fs::path dir = fresh_dir("reopened");
+  std::ofstream(dir / "case.yaml") << light_cylinder << "coupling: {scheme: implicit, tolerance: 1e-9}\n";
+  Driver d;
+  ASSERT_EQ(d.run(dir / "case.yaml", dir / "whole", false), 0);
+  const auto whole = outputs(dir / "whole");
+  const fs::path part = dir / "part", killed = dir / "killed";
+  ASSERT_EQ(d.run(dir / "case.yaml", part, false, -1, 0.012), 0);
+  ASSERT_EQ(d.run(part / "case.resolved.yaml", part, true, -1, 0.3, [&](long poll) {
+    if (poll != 1) return;
+    fs::copy(part, killed, fs::copy_options::recursive);
+    const auto stored = fish::fsi::latest_checkpoint(killed);
+    ASSERT_TRUE(stored);
+    EXPECT_EQ(stored->checkpoint.step, 12);
+    EXPECT_FALSE(stored->checkpoint.closing);
+  }), 0);
+  EXPECT_TRUE(outputs(part) == whole);
+  ASSERT_TRUE(fs::exists(killed));
+  ASSERT_EQ(d.run(killed / "case.resolved.yaml", killed, true, -1, 0.3), 0);
+  EXPECT_TRUE(outputs(killed) == whole);
+  fs::remove_all(dir);
 }
 
 // A write refused by the system (here a file-size limit, RLIMIT_FSIZE, standing in for a full

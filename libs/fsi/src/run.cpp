@@ -359,6 +359,13 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   // The loop's whole state is a checkpoint: cp.
   Checkpoint cp;
   std::ofstream series_file;
+  // series.csv's first line, as this fishkit writes it (a resumed run's folder must have it).
+  const auto series_header = [&] {
+    std::string header;
+    for (const Column& column : series_columns(model, c.dimension, backend.has_power()))
+      header += (header.empty() ? "" : ",") + column.name;
+    return header;
+  };
   if (stored) {
     cp = std::move(stored->checkpoint);
     std::ifstream case_in(dir / run_files::resolved_case, std::ios::binary);
@@ -372,12 +379,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     if (cp.build != build)
       warn("the checkpoint was written by fishkit " + cp.build + ", this is " + build +
            ": the resumed run is not guaranteed to match an uninterrupted one bit for bit");
-    std::string header;
-    for (const Column& column : series_columns(model, c.dimension, backend.has_power()))
-      header += (header.empty() ? "" : ",") + column.name;
     backend.load(stored->backend_file);
     if (added.on) added.last = cp.added_last;
-    rewind_folder(dir, cp, header);
+    rewind_folder(dir, cp, series_header());
     std::ifstream in(dir / run_files::meta);
     meta = nlohmann::json::parse(in, nullptr, false);
     if (meta.is_discarded() || !meta.is_object()) {
@@ -473,7 +477,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   };
   // A paused run that goes on: the row and frames its last invocation wrote off their schedule
   // at this step go (so that the folder ends as an uninterrupted run's: before 2026-12-24 a run
-  // paused by --until kept an extra row and an extra frame at the pause).
+  // paused by --until kept an extra row and an extra frame at the pause). The checkpoint is
+  // rewritten without them first and the folder then rewound to it, so that a kill at any point
+  // leaves a checkpoint that describes the folder (and its next resumption rewinds the rest).
   auto reopen = [&] {
     const auto off = [&](long every) { return every > 0 && cp.step % every != 0; };
     if (off(c.output.series_every)) {
@@ -482,18 +488,22 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       std::string text(cp.series_bytes, '\0');
       in.read(text.data(), static_cast<std::streamsize>(text.size()));
       const std::size_t row = text.size() >= 2 ? text.rfind('\n', text.size() - 2) : std::string::npos;
-      if (!in || row == std::string::npos) throw FolderError("'" + file.string() + "' is shorter than at the checkpoint of step " + std::to_string(cp.step));
-      in.close();
-      fs::resize_file(file, row + 1);  // the stream appends (O_APPEND): it writes at the new end
+      if (!in || row == std::string::npos)
+        throw FolderError("'" + file.string() + "' is shorter than at the checkpoint of step " + std::to_string(cp.step) +
+                          ": the run folder was changed, it cannot be resumed");
       cp.series_bytes = row + 1;
     }
     for (auto [frames, every] : {std::pair{&cp.surfaces, c.output.surfaces_every}, std::pair{&cp.fields, c.output.fields_every}})
       if (off(every) && !frames->empty() && frames->back().time == cp.time) {
-        for (const auto& f : frames->back().files) fs::remove(dir / f), known_fields.erase(f);
+        for (const auto& f : frames->back().files) known_fields.erase(f);
         frames->pop_back();
       }
-    collections(true);
     cp.closing = false;
+    write_checkpoint(dir, cp, [&](const fs::path& file) { backend.save(file); });
+    series_file.close();
+    rewind_folder(dir, cp, series_header());  // the row cut, the frames' files removed, the .pvd rewritten
+    series_file.open(dir / run_files::series, std::ios::binary | std::ios::app);  // at the new end
+    listed_surfaces = cp.surfaces.size(), listed_fields = cp.fields.size();
   };
   long checkpoint_step = stored ? cp.step : -1;
   auto checkpoint = [&] {
