@@ -87,8 +87,8 @@ Panel panel_of(const std::string& what, const std::vector<Summary>& summaries, c
   return p;
 }
 
-// Runs gnuplot on the script; its messages go to log.
-// Runs gnuplot on script; a failure names `named` (the script a user edits and redraws).
+// Runs gnuplot on script, its messages to log; a failure names `named` (the script a user edits
+// and redraws).
 void run_gnuplot(const fs::path& script, const fs::path& log, const fs::path& named) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
