@@ -130,10 +130,10 @@ TEST(Optimise, ResumeRepeatsNoEvaluation) {
   EXPECT_EQ(Journal(out / "journal.jsonl").read().size(), whole.evaluations.size());
 }
 
-// A signal (OptimiseOptions::interrupt, which fishopt ties to SIGINT and SIGTERM) arriving in the
-// middle of the 10th evaluation's run: that run stops at its next step and is dropped (no journal
-// line, no run folder), the study ends with the 9 finished ones (summary.json saying so, best.yaml
-// of those), and a resume gives the uninterrupted study's evaluations, none twice.
+// A signal (OptimiseOptions::interrupt, which fishopt ties to SIGINT, SIGTERM and SIGHUP) arriving
+// in the middle of the 10th evaluation's run: that run stops at its next step and is dropped (no
+// journal line, no run folder), the study ends with the 9 finished ones (summary.json saying so,
+// best.yaml of those), and a resume gives the uninterrupted study's evaluations, none twice.
 TEST(Optimise, ASignalStopsTheStudyAndDropsTheRunItStopped) {
   const Study s = load_study(study_file);
   const OptimiseResult whole = run(s, fresh("whole_signal"));
