@@ -598,10 +598,15 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   }
   if (stored && finished(next_dt) && options.warning) {
     const bool at_end = c.time.end - cp.time <= 0.5 * next_dt;
-    options.warning("nothing to run: the run already reached " +
-                    (at_end ? "time.end (t = " + format_number(cp.time) + " s)"
-                            : "the end it was given (t = " + format_number(cp.time) + " s, step " + std::to_string(cp.step) +
-                                  "); --until or --steps sets a new one"));
+    const std::string at = "t = " + format_number(cp.time) + " s, step " + std::to_string(cp.step);
+    if (at_end)
+      options.warning("nothing to run: the run already reached time.end (t = " + format_number(cp.time) + " s)");
+    else if (options.until || options.steps)  // this invocation's end, at or before where the run is
+      options.warning("nothing to run: the run is already at " + at + ", at or past the end given (" +
+                      (options.until ? "--until " + format_number(*options.until) : "--steps " + std::to_string(*options.steps)) +
+                      "); a run is not taken back: a later --until or more --steps goes on");
+    else
+      options.warning("nothing to run: the run already reached the end it was given (" + at + "); --until or --steps sets a new one");
   }
   const long first_step = cp.step;
   // The share of the run done: by time, or by steps where --steps stops it sooner.
