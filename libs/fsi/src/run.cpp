@@ -366,6 +366,11 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       header += (header.empty() ? "" : ",") + column.name;
     return header;
   };
+  // Where this invocation stops: time.end, or --until's time before it, or after --steps steps.
+  const auto end_from_options = [&] {
+    cp.end = options.until ? std::min(c.time.end, *options.until) : c.time.end;
+    cp.max_steps = options.steps;
+  };
   if (stored) {
     cp = std::move(stored->checkpoint);
     std::ifstream case_in(dir / run_files::resolved_case, std::ios::binary);
@@ -397,10 +402,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     // The end the run was given goes on, unless this invocation gives one: --until or --steps
     // then replaces both (a run paused with --steps 30 and resumed with --until 2 stops at t = 2,
     // not at step 30).
-    if (options.until || options.steps) {
-      cp.end = options.until ? std::min(c.time.end, *options.until) : c.time.end;
-      cp.max_steps = options.steps;
-    }
+    if (options.until || options.steps) end_from_options();
     series_file.open(dir / run_files::series, std::ios::binary | std::ios::app);
   } else {
     write_file_atomically(dir / run_files::resolved_case, resolved);
@@ -409,8 +411,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     meta["status"] = "running";
     cp.state = mbd::initial_state(model);
     cp.stretch_dt = c.time.dt;
-    cp.end = options.until ? std::min(c.time.end, *options.until) : c.time.end;
-    cp.max_steps = options.steps;
+    end_from_options();
     cp.case_hash = text_hash(resolved);
     cp.build = build;
     series_file.open(dir / run_files::series, std::ios::binary | std::ios::trunc);
@@ -482,13 +483,19 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   // leaves a checkpoint that describes the folder (and its next resumption rewinds the rest).
   auto reopen = [&] {
     const auto off = [&](long every) { return every > 0 && cp.step % every != 0; };
-    if (off(c.output.series_every)) {
+    if (off(c.output.series_every)) {  // the last row's start: read back from the end, a block at a time
       const fs::path file = dir / run_files::series;
       std::ifstream in(file, std::ios::binary);
-      std::string text(cp.series_bytes, '\0');
-      in.read(text.data(), static_cast<std::streamsize>(text.size()));
-      const std::size_t row = text.size() >= 2 ? text.rfind('\n', text.size() - 2) : std::string::npos;
-      if (!in || row == std::string::npos)
+      std::size_t row = std::string::npos;
+      for (std::uintmax_t block = 4096, end = cp.series_bytes > 0 ? cp.series_bytes - 1 : 0; end > 0 && row == std::string::npos; block *= 2) {
+        const std::uintmax_t from = end > block ? end - block : 0;
+        std::string text(end - from, '\0');
+        in.seekg(static_cast<std::streamoff>(from));
+        if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) break;
+        if (const std::size_t at = text.rfind('\n'); at != std::string::npos) row = from + at;
+        end = from;
+      }
+      if (row == std::string::npos)
         throw FolderError("'" + file.string() + "' is shorter than at the checkpoint of step " + std::to_string(cp.step) +
                           ": the run folder was changed, it cannot be resumed");
       cp.series_bytes = row + 1;
