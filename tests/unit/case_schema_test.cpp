@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 
 #include "fish/case/case.hpp"
 
@@ -35,7 +38,73 @@ void check_documented(const json& schema, const std::string& where, std::vector<
     for (auto it = schema["definitions"].begin(); it != schema["definitions"].end(); ++it)
       check_documented(it.value(), "definitions." + it.key(), problems);
 }
+// Every key name under "properties" anywhere in the schema (nested sections, list items, maps,
+// definitions, allOf/anyOf/oneOf branches), as key path -> name.
+void collect_keys(const json& schema, const std::string& where, std::map<std::string, std::string>& keys) {
+  if (!schema.is_object()) return;
+  if (schema.contains("properties"))
+    for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it) {
+      keys[where + "." + it.key()] = it.key();
+      collect_keys(it.value(), where + "." + it.key(), keys);
+    }
+  if (schema.contains("items")) collect_keys(schema["items"], where + "[]", keys);
+  if (schema.contains("additionalProperties")) collect_keys(schema["additionalProperties"], where + ".*", keys);
+  for (const char* k : {"allOf", "anyOf", "oneOf"})
+    if (schema.contains(k))
+      for (const auto& branch : schema[k]) collect_keys(branch, where, keys);
+  if (schema.contains("definitions"))
+    for (auto it = schema["definitions"].begin(); it != schema["definitions"].end(); ++it)
+      collect_keys(it.value(), "definitions." + it.key(), keys);
+}
+
+// Whether `word` occurs in `text` with no letter, digit or underscore on either side.
+bool has_word(const std::string& text, const std::string& word) {
+  auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
+    const bool before = at > 0 && is_word(text[at - 1]);
+    const bool after = at + word.size() < text.size() && is_word(text[at + word.size()]);
+    if (!before && !after) return true;
+  }
+  return false;
+}
 }  // namespace
+
+// Every key a schema defines is named in the man page that documents it (fishcase(5) for the case
+// and the backends, which lists ib's keys too; fishkit-ib(7) for ib's; fishopt(1) for a study): a
+// key added without its page fails here, as an option without its page fails man.options.
+TEST(Schema, EveryKeyIsInItsManPage) {
+  const fs::path root(FISHKIT_SOURCE_DIR);
+  auto read = [&](const std::string& page) {
+    std::ifstream in(root / "man" / page);
+    EXPECT_TRUE(in) << page;
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::vector<std::pair<std::string, std::vector<std::string>>> pages = {
+      {"case.schema.json", {"fishcase.5"}},
+      {"study.schema.json", {"fishopt.1"}},
+      {"backends/analytic.schema.json", {"fishcase.5"}},
+      {"backends/hydro.schema.json", {"fishcase.5"}},
+      {"backends/ib.schema.json", {"fishkit-ib.7", "fishcase.5"}},
+      {"backends/vacuum.schema.json", {"fishcase.5"}},
+  };
+  std::size_t schemas = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(root / "schemas"))
+    schemas += entry.path().extension() == ".json";
+  EXPECT_EQ(schemas, pages.size()) << "a schema without its man pages in this test";
+  std::size_t checked = 0;
+  for (const auto& [schema, man] : pages) {
+    std::map<std::string, std::string> keys;
+    collect_keys(load_json(root / "schemas" / schema), schema, keys);
+    for (const auto& page : man) {
+      const std::string text = read(page);
+      for (const auto& [path, name] : keys) {
+        ++checked;
+        EXPECT_TRUE(has_word(text, name)) << path << " is not in man/" << page;
+      }
+    }
+  }
+  EXPECT_GT(checked, 250u);  // the walk found the keys (about 300 in all)
+}
 
 TEST(Schema, EveryKeyHasTypeDescriptionAndUnit) {
   for (const auto& entry : fs::recursive_directory_iterator(fs::path(FISHKIT_SOURCE_DIR) / "schemas")) {

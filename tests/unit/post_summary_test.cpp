@@ -124,6 +124,43 @@ TEST(Summary, CurrentTimesOfZeroSpeedAndReturn) {
                                           {{"ref.vx", [](double t) { return t < 0.1 ? -0.001 : 0.1; }},
                                            {"ref.x", [](double t) { return t < 0.1 ? -0.001 * t : -1e-4 + 0.1 * (t - 0.1); }}});
   EXPECT_FALSE(summarise(two_bodies(), recoil).zero_crossing_time);
+  EXPECT_FALSE(summarise(two_bodies(), recoil).pushed_back);
+}
+
+// Pushed back for the whole run, its stroke making the speed blip above zero early on (U = 0.1 for
+// 0.2 < t < 0.3, else -0.5): the displacement never turns round, so the speed has not crossed zero
+// as the thesis means it (a 0.08 BL/s current's BC fish on hydro was reported crossing at 1.3 T,
+// where a blip crossed, though it went back for all 30 cycles).
+TEST(Summary, ASwimmerStillGoingBackAtTheEndHasNotCrossedZero) {
+  const auto u = [](double t) { return t > 0.2 && t < 0.3 ? 0.1 : -0.5; };
+  const auto x = [](double t) {
+    return t <= 0.2 ? -0.5 * t : t < 0.3 ? -0.1 + 0.1 * (t - 0.2) : -0.09 - 0.5 * (t - 0.3);
+  };
+  const Series s = test::make_series(4, 1e-3, {"body", "fin"}, {"J"}, {{"ref.vx", u}, {"ref.x", x}});
+  const Summary r = summarise(two_bodies(), s);
+  EXPECT_TRUE(r.pushed_back);
+  EXPECT_FALSE(r.zero_crossing_time);
+  EXPECT_FALSE(r.back_at_start_time);
+  EXPECT_EQ(to_json(r)["pushed_back"], true);
+  EXPECT_TRUE(to_json(r)["speed_crosses_zero"]["time"].is_null());
+  const std::string table = markdown({r});
+  EXPECT_NE(table.find("| speed crosses zero | not by the end |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| back at start | not by the end |"), std::string::npos) << table;
+  // Turned round before the end, the same run has its crossing where the displacement is least.
+  const auto u2 = [&](double t) { return t < 3 ? u(t) : 0.5; };
+  const auto x2 = [&](double t) { return t < 3 ? x(t) : x(3) + 0.5 * (t - 3); };
+  const Summary turned = summarise(two_bodies(), test::make_series(4, 1e-3, {"body", "fin"}, {"J"},
+                                                                   {{"ref.vx", u2}, {"ref.x", x2}}));
+  ASSERT_TRUE(turned.zero_crossing_time);
+  EXPECT_NEAR(*turned.zero_crossing_time, 3.0, 1e-3);
+  EXPECT_FALSE(turned.back_at_start_time);  // x(4) = -1.44 + 0.5 < 0
+  EXPECT_NE(markdown({turned}).find("| back at start | not by the end |"), std::string::npos);
+  // A swimmer never pushed back has neither row.
+  const Summary forward = summarise(two_bodies(), test::make_series(4, 1e-3, {"body", "fin"}, {"J"},
+                                                                    {{"ref.vx", [](double) { return 0.1; }},
+                                                                     {"ref.x", [](double t) { return 0.1 * t; }}}));
+  EXPECT_FALSE(forward.pushed_back);
+  EXPECT_EQ(markdown({forward}).find("speed crosses zero"), std::string::npos);
 }
 
 // The heading axis follows the reference body: a swimmer turned 90 deg swimming along +Y.

@@ -295,6 +295,8 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   // below -1 % of its length, the speed crosses zero where the displacement is least (the upward
   // crossing of U nearest before it) and the swimmer is back at its start when the displacement
   // is back at zero. Both over the ground: U here is the earth-frame speed, whatever post.current.
+  // A displacement least at the last row has not turned round: the swimmer is still going back,
+  // and an earlier upward crossing (a stroke's blip) is not the one the thesis means.
   {
     const Column &x = series.column("ref.x"), &y = series.column("ref.y"), &z = series.column("ref.z");
     Column travelled(rows), ground(rows);
@@ -303,8 +305,9 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
       ground[r] = speed[r] + dot(axis[r], setup.current[0], setup.current[1], setup.current[2]);
     }
     const std::size_t least = std::min_element(travelled.begin(), travelled.end()) - travelled.begin();
-    if (travelled[least] < -0.01 * setup.length) {
-      for (std::size_t r = std::min(least + 1, rows - 1); r > 0; --r)
+    out.pushed_back = travelled[least] < -0.01 * setup.length;
+    if (out.pushed_back && least + 1 < rows) {
+      for (std::size_t r = least + 1; r > 0; --r)
         if (ground[r - 1] < 0 && ground[r] >= 0) {
           out.zero_crossing_time = t[r - 1] + (t[r] - t[r - 1]) * (-ground[r - 1]) / (ground[r] - ground[r - 1]);
           break;
@@ -382,6 +385,7 @@ nlohmann::json to_json(const Summary& s) {
       {"reynolds", s.reynolds},
       {"strouhal", opt(s.strouhal)},
       {"heading_change_deg", s.heading_change_deg},
+      {"pushed_back", s.pushed_back},
       {"speed_crosses_zero", {{"time", opt(s.zero_crossing_time)}, {"periods", periods(s.zero_crossing_time)}}},
       {"back_at_start", {{"time", opt(s.back_at_start_time)}, {"periods", periods(s.back_at_start_time)}}},
       {"warnings", s.warnings},
@@ -405,8 +409,9 @@ std::vector<Row> rows_of(const std::vector<Summary>& runs) {
   };
   const int d = runs.front().setup.dimension;
   const std::string fu = force_unit(d), pu = power_unit(d);
-  const auto when = [](const std::optional<double>& v, double T) {
-    if (!v) return std::string("-");
+  const auto when = [](const Summary& s, const std::optional<double>& v) {
+    const double T = s.setup.period;
+    if (!v) return std::string(s.pushed_back ? "not by the end" : "-");
     return number(*v, "%.4g") + " s" + (T > 0 ? " (" + number(*v / T, "%.3g") + " T)" : std::string());
   };
   add("case", [](const Summary& s) { return s.setup.name; });
@@ -432,10 +437,9 @@ std::vector<Row> rows_of(const std::vector<Summary>& runs) {
   add("Re", [](const Summary& s) { return number(s.reynolds, "%.4g"); });
   add("St", [](const Summary& s) { return s.strouhal ? number(*s.strouhal, "%.3g") : "-"; });
   add("heading change (deg)", [](const Summary& s) { return number(s.heading_change_deg, "%.3g"); });
-  const bool pushed = std::any_of(runs.begin(), runs.end(), [](const Summary& s) { return s.zero_crossing_time || s.back_at_start_time; });
-  if (pushed) {
-    add("speed crosses zero", [&](const Summary& s) { return when(s.zero_crossing_time, s.setup.period); });
-    add("back at start", [&](const Summary& s) { return when(s.back_at_start_time, s.setup.period); });
+  if (std::any_of(runs.begin(), runs.end(), [](const Summary& s) { return s.pushed_back; })) {
+    add("speed crosses zero", [&](const Summary& s) { return when(s, s.zero_crossing_time); });
+    add("back at start", [&](const Summary& s) { return when(s, s.back_at_start_time); });
   }
   // Every body's mean force along the axis, by name over all runs.
   std::vector<std::string> names;

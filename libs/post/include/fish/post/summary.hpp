@@ -100,6 +100,9 @@ struct Summary {
   std::optional<double> efficiency, strouhal;
   double reynolds = 0;
   std::string consumed_power_source;
+  // Pushed back (a current): the displacement along the axis fell below -1 % of the length. The
+  // speed crosses zero where the displacement turns round, once it does before the run's end.
+  bool pushed_back = false;
   std::optional<double> zero_crossing_time, back_at_start_time;  // s
   double heading_change_deg = 0;
   std::vector<std::array<double, 3>> body_force_mean;  // per body, earth frame, over the window
