@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <span>
 
 #include "fish/backend/loader.hpp"
 
@@ -160,6 +162,47 @@ TEST(Case, TimeFunctionLawMapping) {
   EXPECT_EQ(c.reference.dofs[0].mode, DofMode::prescribed);
   EXPECT_DOUBLE_EQ(c.reference.dofs[0].motion.step(), 0.5e-3);  // derivative step from time.period
   EXPECT_NEAR(c.reference.dofs[0].motion.rate(0.0), 0.02 * 4 * M_PI, 1e-9);
+}
+
+// A fin-ray law may be a formula of theta (DESIGN: time functions of t, and theta for fin rays);
+// t is refused there (the law's time dependence is its sine), as is a formula that is not finite
+// on the fin's rays; a constant one is read as its number.
+TEST(Case, AFinRayLawMayBeAFormulaOfTheta) {
+  const std::string fin =
+      "name: f\ndimension: 3\ntime: {dt: 0.01, end: 1}\nparams: {A: 0.3}\n"
+      "bodies:\n  - name: fin\n    areal_density: 1\n"
+      "    shape: {fin: {root: [0, 0.01], angles: [-0.5, 0.5], length: 0.02}}\n"
+      "    deformation: {fin_rays: {amplitude: AMPLITUDE, phase: PHASE, omega: 6}}\n"
+      "reference: {body: fin}\n";
+  const auto with = [&](const std::string& amplitude, const std::string& phase) {
+    std::string t = fin;
+    t.replace(t.find("AMPLITUDE"), 9, amplitude);
+    t.replace(t.find("PHASE"), 5, phase);
+    return t;
+  };
+  const Case c = load_case(parse_yaml_document(with("'A + 0.1*cos(4*theta)'", "'A'"), "f.yaml"), with_plugins());
+  ASSERT_TRUE(c.bodies[0].deformation);
+  const auto& d = *c.bodies[0].deformation;
+  ASSERT_TRUE(d.amplitude.formula);
+  const double theta = 0.25;
+  EXPECT_DOUBLE_EQ((*d.amplitude.formula)(std::span<const double>(&theta, 1)), 0.3 + 0.1 * std::cos(1.0));
+  EXPECT_FALSE(d.phase.formula);  // a constant: read as the number
+  EXPECT_EQ(d.phase.coefficients, std::vector<double>{0.3});
+  EXPECT_EQ(error_of(with("'A*sin(t)'", "0")),
+            "t.yaml:9:48: bodies.0.deformation.fin_rays.amplitude: in expression 'A*sin(t)' at position 7: unknown "
+            "name 't' (variables: theta; constants: pi and the params)");
+  EXPECT_EQ(error_of(with("0.2", "'1/theta'")),
+            "t.yaml:9:53: bodies.0.deformation.fin_rays.phase: '1/theta' is inf at theta = 0 rad, on the fin's rays "
+            "(-0.5 to 0.5 rad)");
+  EXPECT_EQ(error_of(with("'sqrt(theta)'", "0")),
+            "t.yaml:9:41: bodies.0.deformation.fin_rays.amplitude: 'sqrt(theta)' is not a number (NaN) at theta = "
+            "-0.5 rad, on the fin's rays (-0.5 to 0.5 rad)");
+  // A shape's profile is not a function of time either (it was evaluated at t = 0).
+  std::string grows = with("0.2", "0");
+  grows.replace(grows.find("length: 0.02"), 12, "length: '0.02*(1 + t)'");
+  EXPECT_NE(error_of(grows).find("bodies.0.shape.fin.length: in expression '0.02*(1 + t)' at position 11: unknown name 't'"),
+            std::string::npos)
+      << error_of(grows);
 }
 
 // {held_until: t} keeps a DOF free but held until t (an expression of params); the time must be

@@ -112,3 +112,28 @@ TEST(TimeFunction, CopiesAreIndependent) {
   EXPECT_DOUBLE_EQ(c.value(9.0), 4.0);
   EXPECT_DOUBLE_EQ(c.rate(9.0), 0.0);
 }
+
+// A formula of named variables only: t is not one unless named (a shape's profile or a fin-ray
+// law is not a function of time); copies compile their own parser.
+TEST(Formula, OfItsVariablesOnly) {
+  ParamTable p;
+  p.add("a", 0.5);
+  const Formula f("a + theta^2", p, {"theta"});
+  const double theta[] = {3.0};
+  EXPECT_DOUBLE_EQ(f(theta), 9.5);
+  EXPECT_THROW(f(std::span<const double>()), std::invalid_argument);
+  try {
+    Formula("a*sin(t)", p, {"theta"});
+    ADD_FAILURE() << "t accepted";
+  } catch (const ExpressionError& e) {
+    EXPECT_EQ(std::string(e.what()), "unknown name 't'");
+    EXPECT_EQ(e.position(), 6);
+  }
+  EXPECT_THROW(Formula("a*theta", p, {"a"}), ExpressionError);  // a param hides the variable
+  Formula g = f;
+  const double other[] = {1.0};
+  EXPECT_DOUBLE_EQ(g(other), 1.5);
+  EXPECT_DOUBLE_EQ(f(theta), 9.5);
+  EXPECT_EQ(g.text(), "a + theta^2");
+  EXPECT_EQ(g.variables(), std::vector<std::string>{"theta"});
+}

@@ -70,4 +70,48 @@ TEST(FsiMotion, DeformingSurfaceVelocitiesAreTheDerivativeOfTheirPositions) {
   check_velocities("pufferfish-flexible", 1e-5, "deforming");
 }
 
+// The caudal fin's cosine laws (eq. 5.3) written as formulas of theta move the fin as the built-in
+// laws do: the same surfaces, point by point, to round-off (the formula's arithmetic is the
+// law's), and its velocities are still the derivative of its positions.
+TEST(FsiMotion, AFinRayLawWrittenAsAFormulaOfThetaMovesTheFinAsTheBuiltInLaw) {
+  const auto run = [](const std::string& name, std::vector<std::string> sets) {
+    const fs::path dir = fs::temp_directory_path() / ("fsi_motion_test_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(dir);
+    std::vector<std::string> args = {std::string(FISHKIT_SOURCE_DIR) + "/examples/pufferfish-flexible/case.yaml", "-q", "-o",
+                                     dir.string(), "--steps", "3", "--backend", "vacuum", "-s", "time.dt=1e-5",
+                                     "-s", "output.surfaces_every=1"};
+    for (auto& s : sets) args.insert(args.end(), {"-s", s});
+    std::ostringstream out, err;
+    EXPECT_EQ(fish::apps::fishrun_main(args, out, err), 0) << err.str();
+    std::vector<Frame> frames;
+    for (int k = 0; k < 3; ++k) {
+      char file[64];
+      std::snprintf(file, sizeof file, "surfaces_%06d.vtp", k);
+      frames.push_back(frame(dir / "surfaces" / file));
+    }
+    fs::remove_all(dir);
+    return frames;
+  };
+  const auto law = run("law", {});
+  const auto formula = run("formula", {"bodies.caudal.deformation.fin_rays.amplitude=gain_caudal*0.357 + gain_caudal*0.092*cos(theta*6.601)",
+                                       "bodies.caudal.deformation.fin_rays.phase=1.111 + shift_caudal - 0.843*cos(theta*4.087)"});
+  ASSERT_EQ(law.size(), formula.size());
+  double largest = 0, worst = 0, speed = 0, worst_rate = 0;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(law[k].x.size(), formula[k].x.size());
+    for (std::size_t i = 0; i < law[k].x.size(); ++i) {
+      largest = std::max(largest, std::abs(law[k].x[i]));
+      worst = std::max({worst, std::abs(law[k].x[i] - formula[k].x[i]), std::abs(law[k].v[i] - formula[k].v[i])});
+    }
+  }
+  for (std::size_t i = 0; i < formula[1].v.size(); ++i) {
+    speed = std::max(speed, std::abs(formula[1].v[i]));
+    worst_rate = std::max(worst_rate, std::abs((formula[2].x[i] - formula[0].x[i]) / 2e-5 - formula[1].v[i]));
+  }
+  EXPECT_GT(largest, 0.01);
+  EXPECT_LE(worst, 1e-14 * (1 + largest));  // the frames' numbers are written to round-trip
+  EXPECT_GT(speed, 1e-3);
+  EXPECT_LE(worst_rate, 1e-6 * (1 + speed));  // as DeformingSurfaceVelocities... above
+}
+
 }  // namespace

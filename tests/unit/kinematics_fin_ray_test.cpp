@@ -22,6 +22,21 @@ TEST(KinematicsFinRay, RayLawsAreTheThesisPolynomialAndCosine) {
   EXPECT_NEAR(C(th), 0.357 + 0.092 * std::cos(th * 6.601), 1e-15);
 }
 
+// Any function of theta (a case's formula): the law is that function, in the same law as a
+// polynomial of the same values.
+TEST(KinematicsFinRay, ARayLawMayBeAnyFunctionOfTheta) {
+  const RayLaw f = RayLaw::of([](double th) { return 0.2 + 0.3 * th; });
+  const RayLaw p = RayLaw::polynomial({0.2, 0.3});
+  for (double th : {-0.5, 0.0, 0.25, 1.0}) EXPECT_EQ(f(th), p(th)) << th;
+  const FinRayLaw a{f, RayLaw::of([](double th) { return th * th; }), 6.0, false, true};
+  const FinRayLaw b{p, RayLaw::polynomial({0, 0, 1}), 6.0, false, true};
+  for (double th : {-0.5, 0.3})
+    for (double t : {0.0, 0.1, 0.7}) {
+      EXPECT_DOUBLE_EQ(a.angle(th, t), b.angle(th, t));
+      EXPECT_DOUBLE_EQ(a.rate(th, t), b.rate(th, t));
+    }
+}
+
 TEST(KinematicsFinRay, CuppingLawInDegrees) {
   // Eq. 4.10 (Hu et al. 2016): A = a1 - a2 theta + a3 theta^2 with theta and A in degrees.
   FinRayLaw law{RayLaw::polynomial({16, -0.4677, 0.0068}), RayLaw::constant(0), 2 * pi, true, false};

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <set>
+#include <span>
 
 #include "fish/case/schema.hpp"
 #include "case_schema_text.h"
@@ -135,6 +137,10 @@ class Converter {
     return TimeFunction::sine(v["amplitude"].get<double>(), v["omega"].get<double>(),
                               v["phase"].get<double>(), v["offset"].get<double>());
   }
+  // A formula of the given variables (the schema walker has checked that it compiles).
+  Formula formula(const std::string& p, std::vector<std::string> variables) const {
+    return Formula(at(p).get<std::string>(), params_, std::move(variables));
+  }
   void error(const std::string& p, const std::string& message, bool at_key = false) {
     errors.push_back({at_key ? doc_.key_mark(p) : doc_.value_mark(p), key_path(p), message});
   }
@@ -145,6 +151,42 @@ class Converter {
   const ParamTable& params_;
   double time_scale_;
 };
+
+// A ray law written as a formula of theta must be finite on the fin's rays: it is sampled at 257
+// angles across their span (the laws see theta as deform does: |theta| when symmetric, degrees
+// with `degrees`). A sampling, not a proof; a singularity between samples shows as a run's NaN.
+void check_ray_formulas(Converter& cv, const std::string& q, const FinRayDeformation& d, const Json& fin) {
+  double lo = 0, hi = 0;
+  if (fin.contains("angles")) {
+    lo = fin["angles"][0].get<double>(), hi = fin["angles"][1].get<double>();
+  } else if (fin.contains("chords")) {
+    const auto& a = fin["chords"]["angles"];
+    lo = hi = a[0].get<double>();
+    for (const auto& x : a) lo = std::min(lo, x.get<double>()), hi = std::max(hi, x.get<double>());
+  }
+  const auto text = [](double x) {
+    if (std::isnan(x)) return std::string("not a number (NaN)");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", x);
+    return std::string(buf);
+  };
+  for (const auto& [key, law] : {std::pair{"amplitude", &d.amplitude}, std::pair{"phase", &d.phase}}) {
+    if (!law->formula) continue;
+    constexpr int samples = 257;
+    for (int i = 0; i < samples; ++i) {
+      const double ray = lo + (hi - lo) * i / (samples - 1);
+      double theta = d.symmetric ? std::abs(ray) : ray;
+      if (d.degrees) theta *= 180 / M_PI;
+      const double v = (*law->formula)(std::span<const double>(&theta, 1));
+      if (!std::isfinite(v)) {
+        cv.error(q + "/" + key, "'" + law->formula->text() + "' is " + text(v) + " at theta = " + text(theta) +
+                                    (d.degrees ? " deg" : " rad") + ", on the fin's rays (" + text(lo) + " to " +
+                                    text(hi) + " rad)");
+        break;
+      }
+    }
+  }
+}
 
 bool positive_semidefinite(const std::array<double, 6>& I) {
   // Sylvester on [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]], plus the triangle inequality
@@ -216,6 +258,8 @@ void convert(Case& c, const ParamTable& params) {
         const Json& v = cv.at(at);
         if (v.is_number()) {
           law.coefficients = {v.get<double>()};
+        } else if (v.is_string()) {
+          law.formula = cv.formula(at, {"theta"});
         } else if (v.contains("polynomial") == v.contains("cosine")) {
           cv.error(at, "a ray law is a number, {polynomial: [...]} or {cosine: {offset, amplitude, omega}}");
         } else if (v.contains("polynomial")) {
@@ -235,6 +279,8 @@ void convert(Case& c, const ParamTable& params) {
       d.symmetric = cv.at(q + "/symmetric").get<bool>();
       if (!b.shape.is_object() || !b.shape.contains("fin"))
         cv.error(q, "fin-ray deformation needs a fin shape (its rays and root direction)");
+      else
+        check_ray_formulas(cv, q, d, b.shape["fin"]);
       b.deformation = d;
     }
     // Mass properties: as given (mass and inertia), or from the shape with a density, an areal

@@ -86,33 +86,57 @@ double evaluate(const std::string& expression, const ParamTable& params) {
 
 // ---------------------------------------------------------------------------------------------
 
-struct TimeFunction::Compiled {
+struct Formula::Compiled {
   mu::Parser parser;
-  double t = 0;
-  std::vector<double> context;  // storage the parser reads; sized once, never reallocated
+  std::vector<double> values;  // storage the parser reads; sized once, never reallocated
 };
 
-TimeFunction::TimeFunction() = default;
-TimeFunction::~TimeFunction() = default;
-TimeFunction::TimeFunction(TimeFunction&&) noexcept = default;
-TimeFunction& TimeFunction::operator=(TimeFunction&&) noexcept = default;
-
-TimeFunction::TimeFunction(const TimeFunction& other)
-    : law_(other.law_), a_(other.a_), omega_(other.omega_), phase_(other.phase_),
-      offset_(other.offset_), text_(other.text_), context_(other.context_),
-      params_(other.params_), h_(other.h_) {
-  if (law_ == Law::expression) {
-    ParamTable table;
-    for (const auto& [n, v] : params_) table.add(n, v);
-    *this = expression(text_, table, context_);
-    h_ = other.h_;
+Formula::Formula(const std::string& text, const ParamTable& params, std::vector<std::string> variables)
+    : text_(text), variables_(std::move(variables)), params_(params.entries()), compiled_(std::make_unique<Compiled>()) {
+  auto& c = *compiled_;
+  c.values.assign(variables_.size(), 0.0);
+  try {
+    define_common(c.parser, params_);
+    for (std::size_t i = 0; i < variables_.size(); ++i) {
+      if (params.contains(variables_[i]))
+        throw ExpressionError("parameter '" + variables_[i] + "' hides the variable of the same name", 0);
+      c.parser.DefineVar(variables_[i], &c.values[i]);
+    }
+    c.parser.SetExpr(text);
+    c.parser.Eval();  // parses now, so syntax errors and unknown names surface at load
+  } catch (const mu::Parser::exception_type& e) {
+    throw translate(e);
   }
 }
 
-TimeFunction& TimeFunction::operator=(const TimeFunction& other) {
-  if (this != &other) *this = TimeFunction(other);
+Formula::~Formula() = default;
+Formula::Formula(Formula&&) noexcept = default;
+Formula& Formula::operator=(Formula&&) noexcept = default;
+
+// A copy compiles its own parser (the parser holds pointers to this instance's variables).
+Formula::Formula(const Formula& other) : Formula(other.text_, [&] {
+  ParamTable table;
+  for (const auto& [n, v] : other.params_) table.add(n, v);
+  return table;
+}(), other.variables_) {}
+
+Formula& Formula::operator=(const Formula& other) {
+  if (this != &other) *this = Formula(other);
   return *this;
 }
+
+double Formula::operator()(std::span<const double> values) const {
+  auto& c = *compiled_;
+  if (values.size() != c.values.size())
+    throw std::invalid_argument("formula '" + text_ + "' takes " + std::to_string(c.values.size()) + " values, got " +
+                                std::to_string(values.size()));
+  std::copy(values.begin(), values.end(), c.values.begin());
+  return c.parser.Eval();
+}
+
+// ---------------------------------------------------------------------------------------------
+
+TimeFunction::TimeFunction() = default;
 
 TimeFunction TimeFunction::constant(double value) {
   TimeFunction f;
@@ -139,24 +163,11 @@ TimeFunction TimeFunction::expression(const std::string& text, const ParamTable&
   f.law_ = Law::expression;
   f.text_ = text;
   f.context_ = std::move(context);
-  f.params_ = params.entries();
   f.h_ = 1e-3 * step_scale;
-  f.compiled_ = std::make_unique<Compiled>();
-  auto& c = *f.compiled_;
-  c.context.assign(f.context_.size(), 0.0);
-  try {
-    define_common(c.parser, f.params_);
-    c.parser.DefineVar("t", &c.t);
-    for (std::size_t i = 0; i < f.context_.size(); ++i) {
-      if (params.contains(f.context_[i]))
-        throw ExpressionError("parameter '" + f.context_[i] + "' hides the variable of the same name", 0);
-      c.parser.DefineVar(f.context_[i], &c.context[i]);
-    }
-    c.parser.SetExpr(text);
-    c.parser.Eval();  // parses now, so syntax errors and unknown names surface at load
-  } catch (const mu::Parser::exception_type& e) {
-    throw translate(e);
-  }
+  std::vector<std::string> variables{"t"};
+  variables.insert(variables.end(), f.context_.begin(), f.context_.end());
+  f.formula_.emplace(text, params, std::move(variables));
+  f.values_.assign(1 + f.context_.size(), 0.0);
   return f;
 }
 
@@ -169,14 +180,12 @@ double TimeFunction::value(double t, std::span<const double> ctx) const {
     case Law::expression:
       break;
   }
-  auto& c = *compiled_;
-  if (ctx.size() != c.context.size())
-    throw std::invalid_argument("time function '" + text_ + "' takes " +
-                                std::to_string(c.context.size()) + " context values, got " +
-                                std::to_string(ctx.size()));
-  c.t = t;
-  std::copy(ctx.begin(), ctx.end(), c.context.begin());
-  return c.parser.Eval();
+  if (ctx.size() != context_.size())
+    throw std::invalid_argument("time function '" + text_ + "' takes " + std::to_string(context_.size()) +
+                                " context values, got " + std::to_string(ctx.size()));
+  values_[0] = t;
+  std::copy(ctx.begin(), ctx.end(), values_.begin() + 1);
+  return (*formula_)(values_);
 }
 
 double TimeFunction::rate(double t, std::span<const double> ctx) const {

@@ -78,6 +78,11 @@ std::string describe_type(const json& schema) {
   const bool expression = schema.value("x-expression", false);
   const bool time_function = schema.contains("x-time-function");
   if (time_function) return "a time function (a number, an expression of t, or a law mapping)";
+  if (schema.contains("x-function-of")) {
+    std::vector<std::string> of;
+    for (const auto& v : schema["x-function-of"]) of.push_back(v);
+    return "a number or an expression of " + join(of, ", ") + (schema.contains("properties") ? ", or a mapping" : "");
+  }
   auto has = [&](const char* t) { return std::find(types.begin(), types.end(), t) != types.end(); };
   if (expression && has("integer")) return "a whole number (or an expression of params)";
   if (expression) return "a number (or an expression of params)";
@@ -147,6 +152,27 @@ void SchemaWalker::walk(Document& doc, std::vector<Diagnostic>& errors) {
 void SchemaWalker::walk_node(Document& doc, Json& node, const json& schema, const std::string& pointer,
                              std::vector<Diagnostic>& errors) {
   const json eff = resolve(schema, node);
+
+  // A function of variables (a profile w(s), a ray law A(theta)): checked here, compiled where it
+  // is used; with x-expression too, a constant one is evaluated to its number.
+  if (node.is_string() && eff.contains("x-function-of")) {
+    const std::string text = node.get<std::string>();
+    std::vector<std::string> variables;
+    for (const auto& v : eff["x-function-of"]) variables.push_back(v);
+    try {
+      Formula(text, params_, variables);
+      if (eff.value("x-expression", false)) try {
+          node = evaluate(text, params_);
+        } catch (const ExpressionError&) {
+          // not constant: it stays the formula's text
+        }
+    } catch (const ExpressionError& e) {
+      errors.push_back({doc.offset_mark(pointer, e.position()), key_path(pointer),
+                        "in expression '" + text + "' at position " + std::to_string(e.position() + 1) + ": " +
+                            e.what() + " (variables: " + join(variables, ", ") + "; constants: pi and the params)"});
+    }
+    return;
+  }
 
   if (node.is_string() && eff.value("x-expression", false)) {
     const std::string text = node.get<std::string>();

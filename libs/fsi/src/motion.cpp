@@ -10,7 +10,11 @@ namespace fish::fsi {
 
 namespace {
 
+// A formula is copied into the law (each copy compiles its own parser: a run's laws share no
+// state with the case or with another run's).
 kinematics::RayLaw ray_law(const cases::RayLawSpec& s) {
+  if (s.formula)
+    return kinematics::RayLaw::of([f = *s.formula](double theta) { return f(std::span<const double>(&theta, 1)); });
   return s.cosine ? kinematics::RayLaw::cosine(s.offset, s.amplitude, s.omega) : kinematics::RayLaw::polynomial(s.coefficients);
 }
 

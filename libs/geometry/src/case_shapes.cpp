@@ -20,11 +20,8 @@ Profile profile(const Json& v, const cases::ParamTable& params, const std::strin
     const double x = v.get<double>();
     return [x](double) { return x; };
   }
-  const cases::TimeFunction f = cases::TimeFunction::expression(v.get<std::string>(), params, {variable});
-  return [f](double x) {
-    const double context[1] = {x};
-    return f.value(0, context);
-  };
+  const cases::Formula f(v.get<std::string>(), params, {variable});
+  return [f](double x) { return f(std::span<const double>(&x, 1)); };
 }
 
 // Linear interpolation in a table, constant beyond its ends.

@@ -9,6 +9,7 @@ namespace fish::kinematics {
 
 double RayLaw::operator()(double theta) const {
   if (kind == Kind::cosine) return offset + amplitude * std::cos(theta * omega);
+  if (kind == Kind::function) return function(theta);
   double v = 0;  // Horner, highest power first
   for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it) v = v * theta + *it;
   return v;

@@ -35,12 +35,13 @@ struct Time {
   std::optional<double> period;  // s, the motion's period when it has one
 };
 
-// A(theta) or psi(theta) of a fin-ray law: a polynomial in theta (ascending powers) or
-// offset + amplitude cos(theta omega).
+// A(theta) or psi(theta) of a fin-ray law: a polynomial in theta (ascending powers),
+// offset + amplitude cos(theta omega), or a formula of theta.
 struct RayLawSpec {
   bool cosine = false;
   std::vector<double> coefficients{0.0};
   double offset = 0, amplitude = 0, omega = 0;
+  std::optional<Formula> formula;  // of theta (its units: degrees with `degrees`)
 };
 
 // Fin rays turning by phi(theta, t) = A(theta) sin(omega t + psi(theta)) (eqs. 4.9, 5.1).

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,32 @@ class ParamTable {
 // Evaluates a constant expression of params (no t). Throws ExpressionError.
 double evaluate(const std::string& expression, const ParamTable& params);
 
+// A formula of named variables (no t unless named), pi and the params, compiled once: a shape's
+// profile w(s), a fin-ray law A(theta), and the expression of a TimeFunction. Not thread-safe:
+// evaluation writes this instance's variables (copies are independent, each compiled anew).
+class Formula {
+ public:
+  // Compiles text over `variables`; throws ExpressionError (an unknown name, such as t where it is
+  // not a variable, or a variable a param hides).
+  Formula(const std::string& text, const ParamTable& params, std::vector<std::string> variables);
+  Formula(const Formula& other);
+  Formula& operator=(const Formula& other);
+  Formula(Formula&&) noexcept;
+  Formula& operator=(Formula&&) noexcept;
+  ~Formula();
+
+  double operator()(std::span<const double> values) const;  // one value per variable, in order
+  const std::string& text() const { return text_; }
+  const std::vector<std::string>& variables() const { return variables_; }
+
+ private:
+  struct Compiled;
+  std::string text_;
+  std::vector<std::string> variables_;
+  std::vector<std::pair<std::string, double>> params_;
+  std::unique_ptr<Compiled> compiled_;
+};
+
 // A function of time t (and of context variables such as theta), compiled once.
 // Derivatives: exact for the built-in laws; for expressions, fourth-order central differences
 //   f'  = [8 (f(t+h) - f(t-h)) - (f(t+2h) - f(t-2h))] / (12 h)
@@ -56,11 +83,6 @@ class TimeFunction {
   static TimeFunction expression(const std::string& text, const ParamTable& params,
                                  std::vector<std::string> context = {}, double step_scale = 1.0);
 
-  TimeFunction(const TimeFunction& other);
-  TimeFunction& operator=(const TimeFunction& other);
-  TimeFunction(TimeFunction&&) noexcept;
-  TimeFunction& operator=(TimeFunction&&) noexcept;
-  ~TimeFunction();
 
   double value(double t, std::span<const double> context = {}) const;
   double rate(double t, std::span<const double> context = {}) const;          // d/dt
@@ -72,14 +94,13 @@ class TimeFunction {
   double step() const { return h_; }
 
  private:
-  struct Compiled;
   Law law_ = Law::constant;
   double a_ = 0, omega_ = 0, phase_ = 0, offset_ = 0;  // constant: offset_; sine: all
   std::string text_;
   std::vector<std::string> context_;
-  std::vector<std::pair<std::string, double>> params_;
   double h_ = 1e-3;
-  std::unique_ptr<Compiled> compiled_;
+  std::optional<Formula> formula_;  // expression: of t and the context, in that order
+  mutable std::vector<double> values_;  // the formula's arguments, t first
 };
 
 }  // namespace fish::cases

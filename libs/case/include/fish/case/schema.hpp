@@ -16,6 +16,8 @@ namespace fish::cases {
 //   "x-unit": "m/s"            the SI unit of a number
 //   "x-expression": true       a number that may be written as an expression of params
 //   "x-time-function": [..]    a time function of t and the listed context variables
+//   "x-function-of": [..]      a number or a formula of the listed variables (no t), such as a
+//                              profile w(s); with x-expression, a constant formula is evaluated
 class SchemaWalker {
  public:
   SchemaWalker(const nlohmann::json& root_schema, const ParamTable& params, double time_scale);

@@ -8,23 +8,27 @@
 // of the rest shape (the MBD model treats the body as rigid).
 #pragma once
 
+#include <functional>
 #include <span>
 #include <vector>
 
 namespace fish::kinematics {
 
-// A(theta) or psi(theta): a polynomial in theta, or a + b cos(theta * omega) (eq. 5.3).
+// A(theta) or psi(theta): a polynomial in theta, a + b cos(theta * omega) (eq. 5.3), or any
+// function of theta (a case's formula).
 struct RayLaw {
-  enum class Kind { polynomial, cosine } kind = Kind::polynomial;
+  enum class Kind { polynomial, cosine, function } kind = Kind::polynomial;
   std::vector<double> coefficients;  // polynomial: c0 + c1 theta + c2 theta^2 + ... (ascending)
   double offset = 0, amplitude = 0, omega = 0;  // cosine: offset + amplitude cos(theta * omega)
+  std::function<double(double)> function;       // function
 
-  static RayLaw constant(double value) { return {Kind::polynomial, {value}, 0, 0, 0}; }
+  static RayLaw constant(double value) { return {Kind::polynomial, {value}, 0, 0, 0, {}}; }
   // Eq. 5.2 writes aI th^3 + aII th^2 + aIII th + aIV: pass {aIV, aIII, aII, aI}.
-  static RayLaw polynomial(std::vector<double> ascending) { return {Kind::polynomial, std::move(ascending), 0, 0, 0}; }
+  static RayLaw polynomial(std::vector<double> ascending) { return {Kind::polynomial, std::move(ascending), 0, 0, 0, {}}; }
   static RayLaw cosine(double offset, double amplitude, double omega) {
-    return {Kind::cosine, {}, offset, amplitude, omega};
+    return {Kind::cosine, {}, offset, amplitude, omega, {}};
   }
+  static RayLaw of(std::function<double(double)> f) { return {Kind::function, {}, 0, 0, 0, std::move(f)}; }
   double operator()(double theta) const;
 };
 
