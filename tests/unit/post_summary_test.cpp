@@ -179,6 +179,31 @@ TEST(Summary, HeadingAxisFollowsTheReferenceBody) {
   EXPECT_NEAR(r.propulsive_force, 0.01, 1e-12);
 }
 
+// A swimmer turning round at a steady 0.1 m/s along its own heading (yaw pi t / 4: three
+// quarters of a turn over the run) goes back along its first heading, but it is not pushed back:
+// along the heading its path is the speed's integral. Along earth's x it is (its x falls to
+// -u / w = -0.127 m at the end, against a length of 0.1 m), and still going back there.
+TEST(Summary, ASwimmerTurningRoundIsNotPushedBackAlongItsHeading) {
+  const double w = M_PI / 4, u = 0.1;
+  const Series s = test::make_series(6, 1e-3, {"body", "fin"}, {"J"},
+                                     {{"ref.qw", [&](double t) { return std::cos(w * t / 2); }},
+                                      {"ref.qz", [&](double t) { return std::sin(w * t / 2); }},
+                                      {"ref.vx", [&](double t) { return u * std::cos(w * t); }},
+                                      {"ref.vy", [&](double t) { return u * std::sin(w * t); }},
+                                      {"ref.x", [&](double t) { return u / w * std::sin(w * t); }},
+                                      {"ref.y", [&](double t) { return u / w * (1 - std::cos(w * t)); }}});
+  SummarySetup setup = two_bodies();
+  setup.axis = Axis::heading;
+  const Summary heading = summarise(setup, s);
+  EXPECT_NEAR(heading.speed, u, 1e-9);
+  EXPECT_FALSE(heading.pushed_back);
+  EXPECT_EQ(markdown({heading}).find("speed crosses zero"), std::string::npos);
+  setup.axis = Axis::earth_x;
+  const Summary x = summarise(setup, s);
+  EXPECT_TRUE(x.pushed_back);
+  EXPECT_FALSE(x.zero_crossing_time);
+}
+
 // Deforming fins: P_c adds the power their deformation puts into the fluid, from the backend's
 // per-body power frames; without them the summary says P_c leaves it out.
 TEST(Summary, DeformingBodiesPowerComesFromTheBackendsFrames) {

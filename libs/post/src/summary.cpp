@@ -296,13 +296,17 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   // crossing of U nearest before it) and the swimmer is back at its start when the displacement
   // is back at zero. Both over the ground: U here is the earth-frame speed, whatever post.current.
   // A displacement least at the last row has not turned round: the swimmer is still going back,
-  // and an earlier upward crossing (a stroke's blip) is not the one the thesis means.
+  // and an earlier upward crossing (a stroke's blip) is not the one the thesis means. Along the
+  // heading the displacement is the speed's integral (the path along the swimmer's own axis), so
+  // that a swimmer turning round is not taken as one pushed back along its first heading.
   {
-    const Column &x = series.column("ref.x"), &y = series.column("ref.y"), &z = series.column("ref.z");
+    const Column& x = series.column("ref.x");
     Column travelled(rows), ground(rows);
     for (std::size_t r = 0; r < rows; ++r) {
-      travelled[r] = dot(axis.front(), x[r] - x[0], y[r] - y[0], z[r] - z[0]);
       ground[r] = speed[r] + dot(axis[r], setup.current[0], setup.current[1], setup.current[2]);
+      travelled[r] = setup.axis == Axis::earth_x ? x[r] - x[0]
+                     : r == 0              ? 0.0
+                                           : travelled[r - 1] + 0.5 * (ground[r - 1] + ground[r]) * (t[r] - t[r - 1]);
     }
     const std::size_t least = std::min_element(travelled.begin(), travelled.end()) - travelled.begin();
     out.pushed_back = travelled[least] < -0.01 * setup.length;
