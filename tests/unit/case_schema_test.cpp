@@ -103,7 +103,7 @@ TEST(Schema, EveryKeyIsInItsManPage) {
       }
     }
   }
-  EXPECT_GT(checked, 250u);  // the walk found the keys (about 300 in all)
+  EXPECT_GT(checked, 250u);  // the walk found the keys (259 checks on 2026-12-24)
 }
 
 TEST(Schema, EveryKeyHasTypeDescriptionAndUnit) {

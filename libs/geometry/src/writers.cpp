@@ -10,8 +10,13 @@ namespace fish::geometry {
 
 namespace {
 
+// Each file is written to a temporary beside it and renamed over it when whole, so that a stopped
+// fishmesh (or a full disk) leaves the earlier file, not a torn one: `--repair -o` may name the
+// mesh it repairs.
+std::filesystem::path temporary(const std::filesystem::path& file) { return file.string() + ".tmp"; }
+
 std::ofstream open(const std::filesystem::path& file) {
-  std::ofstream out(file);
+  std::ofstream out(temporary(file));
   if (!out) throw cases::write_error(file);
   out << std::setprecision(9);
   return out;
@@ -19,7 +24,12 @@ std::ofstream open(const std::filesystem::path& file) {
 
 void closed_ok(std::ofstream& out, const std::filesystem::path& file) {
   out.close();
-  if (!out) throw cases::write_error(file);
+  std::error_code ec;
+  if (out) std::filesystem::rename(temporary(file), file, ec);
+  if (!out || ec) {
+    std::filesystem::remove(temporary(file), ec);
+    throw cases::write_error(file);
+  }
 }
 
 }  // namespace
