@@ -83,7 +83,6 @@ class TimeFunction {
   static TimeFunction expression(const std::string& text, const ParamTable& params,
                                  std::vector<std::string> context = {}, double step_scale = 1.0);
 
-
   double value(double t, std::span<const double> context = {}) const;
   double rate(double t, std::span<const double> context = {}) const;          // d/dt
   double acceleration(double t, std::span<const double> context = {}) const;  // d2/dt2
