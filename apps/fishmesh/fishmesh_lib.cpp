@@ -63,6 +63,22 @@ std::string outline_report(const geometry::Mesh& m, double area) {
   return s.str();
 }
 
+// With --force, the files an earlier fishmesh wrote into the mesh folder go first (its meshes,
+// mass.csv, report.txt, preview.png and a stopped write's temporaries), so that a body renamed or
+// taken out of the case leaves no mesh behind that mass.csv does not list; other files stay.
+void remove_earlier_meshes(const fs::path& dir, const cli::Log& log) {
+  std::size_t removed = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const fs::path& p = entry.path();
+    const std::string name = p.filename().string(), ext = p.extension().string();
+    if (!entry.is_regular_file()) continue;
+    if (ext == ".vtp" || ext == ".stl" || ext == ".tmp" || name == "mass.csv" || name == "report.txt" ||
+        name == "preview.png")
+      removed += fs::remove(p);
+  }
+  if (removed) log.info("removed the " + std::to_string(removed) + " files of an earlier fishmesh in " + dir.string());
+}
+
 int mesh_case(const std::string& case_file, const std::string& output_dir, bool force, const cli::CommonOptions& common,
               const cli::Log& log) {
   const backend::Registry registry = cli::discover_plugins(common);
@@ -73,6 +89,7 @@ int mesh_case(const std::string& case_file, const std::string& output_dir, bool 
     log.error("'" + dir.string() + "' is not empty (use --force to write into it)");
     return cli::exit_usage;
   }
+  if (fs::exists(dir)) remove_earlier_meshes(dir, log);
   fs::create_directories(dir);
 
   // Poses at t = 0 from the multibody model, to assemble the preview.
@@ -187,7 +204,7 @@ int fishmesh_main(const std::vector<std::string>& args, std::ostream& out, std::
   app->add_option("-o,--output", output_dir, "The run folder to write into (with --repair: the repaired mesh file)")->type_name("DIR");
   app->add_option("--check", check, "Check a mesh file (STL, OFF, PLY, OBJ) and print its report")->type_name("FILE");
   app->add_flag("--repair", repair, "With --check: repair what is safe and write the result to -o");
-  app->add_flag("--force", force, "Write into a mesh folder that is not empty");
+  app->add_flag("--force", force, "Write into a mesh folder that is not empty, an earlier fishmesh's files removed first");
   cli::add_common_options(*app, common);
   if (int code = cli::parse(*app, args, out, err); code >= 0) return code;
   cli::Log log("fishmesh", err, common.quiet);
