@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "cli.hpp"
@@ -63,20 +64,41 @@ std::string outline_report(const geometry::Mesh& m, double area) {
   return s.str();
 }
 
-// With --force, the files an earlier fishmesh wrote into the mesh folder go first (its meshes,
-// mass.csv, report.txt, preview.png and a stopped write's temporaries), so that a body renamed or
-// taken out of the case leaves no mesh behind that mass.csv does not list; other files stay.
+// With --force, the files an earlier fishmesh wrote into the mesh folder go first: the meshes of
+// the bodies its mass.csv lists, mass.csv, report.txt, preview.png, and a stopped write's
+// temporaries of those; so that a body renamed or taken out of the case leaves no mesh behind
+// that mass.csv does not list. Any other file stays (a mesh of the user's, say).
 void remove_earlier_meshes(const fs::path& dir, const cli::Log& log) {
-  std::size_t removed = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const fs::path& p = entry.path();
-    const std::string name = p.filename().string(), ext = p.extension().string();
-    if (!entry.is_regular_file()) continue;
-    if (ext == ".vtp" || ext == ".stl" || ext == ".tmp" || name == "mass.csv" || name == "report.txt" ||
-        name == "preview.png")
-      removed += fs::remove(p);
+  std::vector<std::string> names = {"mass.csv", "report.txt", "preview.png"};
+  std::ifstream mass(dir / "mass.csv");
+  for (std::string line; std::getline(mass, line);) {
+    const std::string body = line.substr(0, line.find(','));
+    if (body.empty() || body == "body" || body[0] == '#' || body.find('/') != std::string::npos) continue;
+    names.push_back(body + ".vtp"), names.push_back(body + ".stl");
   }
+  std::size_t removed = 0;
+  for (const std::string& name : names)
+    for (const fs::path& p : {dir / name, dir / (name + ".tmp")})
+      if (fs::is_regular_file(p)) removed += fs::remove(p);
   if (removed) log.info("removed the " + std::to_string(removed) + " files of an earlier fishmesh in " + dir.string());
+}
+
+// A body's mesh file is written as <body>.vtp and .stl into the mesh folder: one that is a shape
+// file the case reads would be written over by its own (scaled, repaired) copy.
+std::optional<std::string> written_over_input(const cases::Case& c, const fs::path& dir) {
+  for (const cases::Body& reader : c.bodies) {
+    if (!reader.shape.is_object() || !reader.shape.contains("file")) continue;
+    fs::path input = reader.shape["file"]["path"].get<std::string>();
+    if (input.is_relative()) input = c.source.parent_path() / input;
+    for (const cases::Body& b : c.bodies)
+      for (const char* ext : {".vtp", ".stl"}) {
+        std::error_code ec;
+        if (fs::equivalent(input, dir / (b.name + ext), ec))
+          return "fishmesh would write the mesh of body '" + b.name + "' over " + (dir / (b.name + ext)).string() +
+                 ", the shape file of body '" + reader.name + "': give another -o";
+      }
+  }
+  return std::nullopt;
 }
 
 int mesh_case(const std::string& case_file, const std::string& output_dir, bool force, const cli::CommonOptions& common,
@@ -87,6 +109,10 @@ int mesh_case(const std::string& case_file, const std::string& output_dir, bool 
   const fs::path dir = fs::path(output_dir) / run_files::mesh;
   if (fs::exists(dir) && !fs::is_empty(dir) && !force) {
     log.error("'" + dir.string() + "' is not empty (use --force to write into it)");
+    return cli::exit_usage;
+  }
+  if (const auto clash = written_over_input(c, dir)) {
+    log.error(*clash);
     return cli::exit_usage;
   }
   if (fs::exists(dir)) remove_earlier_meshes(dir, log);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,8 +25,8 @@ int fishmesh(std::vector<std::string> args) {
 }
 
 // The three-link swimmer's folder (bodies B0, B1, B2), then the light cylinder's (one body,
-// cylinder) forced into it: the earlier bodies' meshes, a stopped write's temporary and the earlier preview go, a file of the
-// user's stays, and the folder holds the new case's files only.
+// cylinder) forced into it: the earlier bodies' meshes (those its mass.csv lists), a stopped
+// write's temporary and the earlier preview go; files of the user's stay, a mesh among them.
 TEST(Fishmesh, ForceReplacesTheEarlierMeshesAndKeepsOtherFiles) {
   const fs::path dir = fs::temp_directory_path() / ("fishmesh_lib_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -35,6 +36,7 @@ TEST(Fishmesh, ForceReplacesTheEarlierMeshesAndKeepsOtherFiles) {
   ASSERT_TRUE(fs::exists(mesh / "B2.stl"));
   std::ofstream(mesh / "B0.stl.tmp") << "solid torn\n";
   std::ofstream(mesh / "notes.md") << "mine\n";
+  fs::copy_file(source + "/tests/data/meshes/cube.stl", mesh / "scan.stl");
   EXPECT_EQ(fishmesh({source + "/examples/light-cylinder/case.yaml", "-o", dir.string()}), 2);  // not empty
   EXPECT_TRUE(fs::exists(mesh / "B2.stl"));
   ASSERT_EQ(fishmesh({source + "/examples/light-cylinder/case.yaml", "-o", dir.string(), "--force"}), 0);
@@ -43,7 +45,32 @@ TEST(Fishmesh, ForceReplacesTheEarlierMeshesAndKeepsOtherFiles) {
   std::sort(names.begin(), names.end());
   std::string listed;
   for (const auto& n : names) listed += n + " ";
-  EXPECT_EQ(listed, "cylinder.stl cylinder.vtp mass.csv notes.md preview.png report.txt ");
+  EXPECT_EQ(listed, "cylinder.stl cylinder.vtp mass.csv notes.md preview.png report.txt scan.stl ");
+  fs::remove_all(dir);
+}
+
+// A case whose body reads its shape from the mesh folder, under the name fishmesh would write the
+// body's mesh to, is refused (exit 2) before anything is written: the file would be replaced by
+// its own scaled copy, and a second fishmesh would scale it again.
+TEST(Fishmesh, AMeshThatWouldBeWrittenOverTheShapeFileItIsReadFromIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("fishmesh_lib_test_" + std::to_string(::getpid()) + "_input");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "mesh");
+  fs::copy_file(std::string(FISHKIT_SOURCE_DIR) + "/tests/data/meshes/cube.stl", dir / "mesh" / "cube.stl");
+  std::ofstream(dir / "case.yaml") << "name: c\ndimension: 3\ntime: {dt: 0.1, end: 1}\n"
+                                      "bodies: [{name: cube, density: 1000, shape: {file: {path: mesh/cube.stl, scale: 0.01}}}]\n"
+                                      "reference: {body: cube}\n";
+  const std::string before = [&] {
+    std::ifstream in(dir / "mesh" / "cube.stl");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  std::vector<std::string> args = {(dir / "case.yaml").string(), "-o", dir.string(), "--force"};
+  std::ostringstream out, err;
+  EXPECT_EQ(fish::apps::fishmesh_main(args, out, err), 2);
+  EXPECT_NE(err.str().find("fishmesh would write the mesh of body 'cube' over"), std::string::npos) << err.str();
+  std::ifstream in(dir / "mesh" / "cube.stl");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
+  EXPECT_EQ(fishmesh({(dir / "case.yaml").string(), "-o", (dir / "elsewhere").string()}), 0);
   fs::remove_all(dir);
 }
 

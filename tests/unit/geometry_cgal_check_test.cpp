@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "fish/geometry/mass.hpp"
+#include "temp_path.hpp"
 
 namespace fish::geometry {
 namespace {
@@ -61,7 +62,7 @@ TEST(GeometryCheck, RepairGivesAClosedOutwardMesh) {
 // A face naming a vertex the file lacks (an OBJ face's 0, which CGAL reads as a huge number) is
 // refused on reading, naming the face (it was read out of bounds).
 TEST(GeometryCheck, AFaceNamingAMissingVertexIsRefused) {
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "geometry_missing_vertex.obj";
+  const std::filesystem::path file = fish::test::temp_path("geometry_missing_vertex.obj");
   for (const char* face : {"f 1 2 0", "f 0 1 2 3"}) {  // (CGAL refuses a number past the count itself)
     std::ofstream(file) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\n" << face << "\nf 2 3 4\n";
     try {
@@ -77,7 +78,7 @@ TEST(GeometryCheck, AFaceNamingAMissingVertexIsRefused) {
 // crashed), a vertex at infinity or NaN (its exact predicates assert), a count too large to
 // allocate (std::bad_alloc). Each is an error naming the file.
 TEST(GeometryCheck, AFileCGALWouldMisreadIsRefused) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::filesystem::path dir = fish::test::temp_folder("geometry_check");
   const auto refused = [](const std::filesystem::path& file, const std::string& says) {
     try {
       read_mesh(file);

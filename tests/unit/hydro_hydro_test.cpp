@@ -9,6 +9,7 @@
 
 #include "fish/geometry/shapes.hpp"
 #include "hydro_fixture.hpp"
+#include "temp_path.hpp"
 
 namespace {
 
@@ -109,7 +110,7 @@ TEST(Hydro, ACheckpointRestoresTheImpulses) {
     std::vector<fish_wrench> la, lb;
     a->solve(0, 0, {m0}, la);
     a->accept();
-    const auto file = std::filesystem::temp_directory_path() / ("hydro_checkpoint_" + std::string(s.what));
+    const auto file = fish::test::temp_path("hydro_checkpoint_" + std::string(s.what));
     a->save(file);
     auto b = fish::test::hydro(d, config);
     b->load(file);

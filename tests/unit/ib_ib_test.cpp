@@ -13,6 +13,7 @@
 
 #include "fish/backend/loader.hpp"
 #include "fish/post/image_data.hpp"
+#include "temp_path.hpp"
 
 namespace fs = std::filesystem;
 using fish::backend::ModelDescription;
@@ -164,7 +165,7 @@ TEST(IbBackend, TheWeightedProjectionGivesTheAddedMassToo) {
 // too from the checkpoint before the first step (the stream already leaving by the outlet).
 // Output and checkpoints are of the accepted state: refused while a trial is pending.
 TEST(IbBackend, ARestartIsBitForBit) {
-  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_restart";
+  const fs::path dir = fish::test::temp_path("ib_restart");
   fs::remove_all(dir);
   fs::create_directories(dir / "a"), fs::create_directories(dir / "b");
   for (int dimension : {2, 3}) {
@@ -237,7 +238,7 @@ TEST(IbBackend, ARestartIsBitForBit) {
 // swings by about 10 % as the plate crosses a cell (h = 15.6 U dt here), so the two are compared
 // over the 31 steps in which it crosses two cells, within 1 % (measured: 0.02 %).
 TEST(IbBackend, EachBodysPowerIntoTheFluidAndItsDeformationsPart) {
-  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_power";
+  const fs::path dir = fish::test::temp_path("ib_power");
   fs::remove_all(dir);
   const double U = 0.02, dt = 0.05, r = 0.1;
   const int steps = 40, crossing = 31;  // 31 U dt = 1.98 h
@@ -333,7 +334,7 @@ TEST(IbBackend, AGridTooLargeForTheMachineIsRefused) {
 // one's state; one of format 2 (no counts of what the run warned of) is read; a torn one is
 // refused as not a checkpoint.
 TEST(IbBackend, ACheckpointOfAnotherFormatIsRefused) {
-  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_format";
+  const fs::path dir = fish::test::temp_path("ib_format");
   fs::remove_all(dir);
   fs::create_directories(dir);
   fish::backend::Instance a(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.2));
@@ -551,7 +552,7 @@ TEST(IbBackend, AnOutletThatRefusesAStrongInflowIsWarnedOf) {
 // run not stopped does, and nothing before; a wall's cut told before the checkpoint is not told
 // again.
 TEST(IbBackend, AResumedRunGoesOnCountingWhatItWarnsOf) {
-  const fs::path dir = fs::temp_directory_path() / "fishkit_ib_warned";
+  const fs::path dir = fish::test::temp_path("ib_warned");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const nlohmann::json c = config(32, 1.0 / 32, {{"boundaries", {{"x", {"inlet", "outlet"}}, {"y", {"slip", "slip"}}}}, {"inlet_velocity", {-0.5, 0}}});

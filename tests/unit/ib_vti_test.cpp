@@ -6,9 +6,10 @@
 
 #include "fish/post/image_data.hpp"
 #include "vti.hpp"
+#include "temp_path.hpp"
 
 TEST(IbVti, ArraysReadBackExactly) {
-  const auto file = std::filesystem::temp_directory_path() / "fishkit_ib_vti_test.vti";
+  const auto file = fish::test::temp_path("ib_vti_test.vti");
   fish::ib::VtiArray scalar{"p", 1, {}}, vector{"u", 3, {}};
   for (int k = 0; k < 6; ++k) {
     scalar.values.push_back(0.25f * static_cast<float>(k) - 1);

@@ -19,6 +19,7 @@
 #include "fish/case/case.hpp"
 #include "fish/case/diagnostic.hpp"
 #include "fish/opt/journal.hpp"
+#include "temp_path.hpp"
 
 namespace fish::opt {
 namespace {
@@ -32,7 +33,7 @@ backend::Registry& registry() {
 }
 
 fs::path fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("opt_test_" + name);
+  const fs::path d = fish::test::temp_path("opt_test_" + name);
   fs::remove_all(d);
   return d;
 }

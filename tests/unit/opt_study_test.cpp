@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "fish/case/diagnostic.hpp"
+#include "temp_path.hpp"
 
 namespace fish::opt {
 namespace {
@@ -38,8 +39,8 @@ TEST(Study, ReadsTheTestStudyWithDefaults) {
 // The study's `set` entries keep where they are written, so that a bad value is reported at its
 // line and column in the study (they read "<-s key=value>:1:1" before 2026-12-24).
 TEST(Study, ItsSetEntriesAreMarkedInTheStudyFile) {
-  const fs::path file = fs::temp_directory_path() / "opt_set.study.yaml";
-  const fs::path base = fs::temp_directory_path() / "opt_set.base.yaml";
+  const fs::path dir = fish::test::temp_folder("opt_set");
+  const fs::path file = dir / "opt_set.study.yaml", base = dir / "opt_set.base.yaml";
   std::ofstream(base) << "name: b\n";  // read, not validated, by load_study
   std::ofstream(file) << "name: s\ncase: opt_set.base.yaml\nset:\n  - time.dt=0.01\n  - \"backends.ib.cells=[8, 8]\"\n"
                          "parameters:\n  - {name: a, key: params.a, lower: 0, upper: 1}\n"
@@ -53,8 +54,7 @@ TEST(Study, ItsSetEntriesAreMarkedInTheStudyFile) {
   EXPECT_EQ(s.set[0].at->column, 5);
   EXPECT_EQ(s.set[1].at->line, 5);
   EXPECT_EQ(s.set[1].at->column, 6);  // after the quote
-  fs::remove(file);
-  fs::remove(base);
+  fs::remove_all(dir);
 }
 
 TEST(Study, ParametersMapToTheUnitIntervalAndBack) {
@@ -80,7 +80,7 @@ TEST(Study, BadStudiesAreRefusedWithTheirPlace) {
   EXPECT_NE(unknown.find("did you mean 'evaluations'"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("<-s budget.evaluation=3>"), std::string::npos) << unknown;  // where it came from
   // In a file: file:line:col.
-  const fs::path bad = fs::temp_directory_path() / "opt_bad.study.yaml";
+  const fs::path bad = fish::test::temp_path("opt_bad.study.yaml");
   std::ofstream(bad) << "name: b\ncase: base.yaml\nparameters:\n  - {name: a, key: params.a, lower: 0, upper: 1}\n"
                         "objective: {metric: speed, goal: maximize}\n";
   try {

@@ -12,6 +12,7 @@
 
 #include "fish/case/diagnostic.hpp"
 #include "post_fixture.hpp"
+#include "temp_path.hpp"
 
 namespace fish::post {
 namespace {
@@ -24,7 +25,7 @@ TEST(ImageData, ReadsAsciiAndCompressedAppended) {
     return std::vector<double>{std::sin(x) * y, z - x, 0.25 * y};
   });
   for (bool compressed : {false, true}) {
-    const fs::path file = fs::temp_directory_path() / (compressed ? "post_zlib.vti" : "post_ascii.vti");
+    const fs::path file = fish::test::temp_path(compressed ? "post_zlib.vti" : "post_ascii.vti");
     test::write_vti(file, {{"velocity", u}}, compressed);
     const ImageData d = read_vti(file);
     ASSERT_EQ(d.count("velocity"), 1u);
@@ -41,12 +42,12 @@ TEST(ImageData, ReadsAsciiAndCompressedAppended) {
 }
 
 TEST(ImageData, RefusesWhatItCannotRead) {
-  const fs::path file = fs::temp_directory_path() / "post_not_image.vti";
+  const fs::path file = fish::test::temp_path("post_not_image.vti");
   std::ofstream(file) << "<?xml version=\"1.0\"?><VTKFile type=\"PolyData\"></VTKFile>";
   EXPECT_THROW(read_vti(file), cases::InputError);
   std::ofstream(file) << "not xml at all <";
   EXPECT_THROW(read_vti(file), cases::InputError);
-  EXPECT_THROW(read_vti(fs::temp_directory_path() / "post_absent.vti"), cases::InputError);
+  EXPECT_THROW(read_vti(fish::test::temp_path("post_absent.vti")), cases::InputError);
 }
 
 // A frame whose geometry is not a grid (a spacing of 0, inf or below 0, an origin that is not a
@@ -55,7 +56,7 @@ TEST(ImageData, RefusesAGeometryThatIsNotAGrid) {
   const Field u = test::sampled({4, 3, 1}, {0, 0, 0}, {1, 1, 1}, 1, [](double x, double y, double) {
     return std::vector<double>{x + y};
   });
-  const fs::path good = fs::temp_directory_path() / "post_geometry_good.vti", bad = fs::temp_directory_path() / "post_geometry.vti";
+  const fs::path good = fish::test::temp_path("post_geometry_good.vti"), bad = fish::test::temp_path("post_geometry.vti");
   test::write_vti(good, {{"pressure", u}}, false);
   std::stringstream text;
   text << std::ifstream(good).rdbuf();
@@ -91,7 +92,7 @@ TEST(ImageData, RefusesAnArrayOfAnotherSize) {
   const Field u = test::sampled({4, 3, 1}, {0, 0, 0}, {1, 1, 1}, 1, [](double x, double y, double) {
     return std::vector<double>{x + y};
   });
-  const fs::path dir = fs::temp_directory_path();
+  const fs::path dir = fish::test::temp_folder("post_image_data");
   const auto text_of = [](const fs::path& f) {
     std::stringstream t;
     t << std::ifstream(f, std::ios::binary).rdbuf();

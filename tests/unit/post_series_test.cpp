@@ -7,12 +7,13 @@
 #include <fstream>
 
 #include "fish/case/diagnostic.hpp"
+#include "temp_path.hpp"
 
 namespace fish::post {
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / name;
+  const auto p = fish::test::temp_path(name);
   std::ofstream(p) << text;
   return p;
 }

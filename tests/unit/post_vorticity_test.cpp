@@ -13,6 +13,7 @@
 
 #include "fish/case/diagnostic.hpp"
 #include "post_fixture.hpp"
+#include "temp_path.hpp"
 
 namespace fish::post {
 namespace {
@@ -23,7 +24,7 @@ using L = FrameLayout;
 // A run folder with frames of solid rotation u = (-W y, W x) (omega_z = 2 W) on [-1, 1] x [-0.5, 0.5]
 // and a disk mask of radius 0.25 at the centre.
 fs::path rotation_run(const std::string& name, double W, bool three_d = false) {
-  const fs::path run = fs::temp_directory_path() / name;
+  const fs::path run = fish::test::temp_path(name);
   fs::remove_all(run);
   fs::create_directories(run / "fields");
   const std::array<int, 3> n = three_d ? std::array<int, 3>{41, 21, 5} : std::array<int, 3>{81, 41, 1};
@@ -156,7 +157,7 @@ TEST(Vorticity, ThreeDimensionalSliceAndProjection) {
 }
 
 TEST(Vorticity, RunsWithoutImagesSaySo) {
-  const fs::path run = fs::temp_directory_path() / "post_vorticity_none";
+  const fs::path run = fish::test::temp_path("post_vorticity_none");
   fs::remove_all(run);
   fs::create_directories(run);
   try {
