@@ -67,8 +67,9 @@ std::string outline_report(const geometry::Mesh& m, double area) {
 // With --force, the files an earlier fishmesh wrote into the mesh folder go first: the meshes of
 // the bodies its mass.csv lists, mass.csv, report.txt, preview.png, and a stopped write's
 // temporaries of those; so that a body renamed or taken out of the case leaves no mesh behind
-// that mass.csv does not list. Any other file stays (a mesh of the user's, say).
-void remove_earlier_meshes(const fs::path& dir, const cli::Log& log) {
+// that mass.csv does not list. Any other file stays (a mesh of the user's, say), and so does a
+// shape file the case reads.
+void remove_earlier_meshes(const fs::path& dir, const std::vector<fs::path>& inputs, const cli::Log& log) {
   std::vector<std::string> names = {"mass.csv", "report.txt", "preview.png"};
   std::ifstream mass(dir / "mass.csv");
   for (std::string line; std::getline(mass, line);) {
@@ -77,25 +78,39 @@ void remove_earlier_meshes(const fs::path& dir, const cli::Log& log) {
     names.push_back(body + ".vtp"), names.push_back(body + ".stl");
   }
   std::size_t removed = 0;
+  const auto an_input = [&](const fs::path& p) {
+    return std::any_of(inputs.begin(), inputs.end(), [&](const fs::path& i) {
+      std::error_code ec;
+      return fs::equivalent(i, p, ec);
+    });
+  };
   for (const std::string& name : names)
     for (const fs::path& p : {dir / name, dir / (name + ".tmp")})
-      if (fs::is_regular_file(p)) removed += fs::remove(p);
+      if (fs::is_regular_file(p) && !an_input(p)) removed += fs::remove(p);
   if (removed) log.info("removed the " + std::to_string(removed) + " files of an earlier fishmesh in " + dir.string());
+}
+
+// The shape files the case's bodies read, by body.
+std::vector<std::pair<std::string, fs::path>> shape_files(const cases::Case& c) {
+  std::vector<std::pair<std::string, fs::path>> out;
+  for (const cases::Body& b : c.bodies) {
+    if (!b.shape.is_object() || !b.shape.contains("file")) continue;
+    fs::path input = b.shape["file"]["path"].get<std::string>();
+    out.emplace_back(b.name, input.is_relative() ? c.source.parent_path() / input : input);
+  }
+  return out;
 }
 
 // A body's mesh file is written as <body>.vtp and .stl into the mesh folder: one that is a shape
 // file the case reads would be written over by its own (scaled, repaired) copy.
 std::optional<std::string> written_over_input(const cases::Case& c, const fs::path& dir) {
-  for (const cases::Body& reader : c.bodies) {
-    if (!reader.shape.is_object() || !reader.shape.contains("file")) continue;
-    fs::path input = reader.shape["file"]["path"].get<std::string>();
-    if (input.is_relative()) input = c.source.parent_path() / input;
+  for (const auto& [reader, input] : shape_files(c)) {
     for (const cases::Body& b : c.bodies)
       for (const char* ext : {".vtp", ".stl"}) {
         std::error_code ec;
         if (fs::equivalent(input, dir / (b.name + ext), ec))
           return "fishmesh would write the mesh of body '" + b.name + "' over " + (dir / (b.name + ext)).string() +
-                 ", the shape file of body '" + reader.name + "': give another -o";
+                 ", the shape file of body '" + reader + "': give another -o";
       }
   }
   return std::nullopt;
@@ -115,7 +130,11 @@ int mesh_case(const std::string& case_file, const std::string& output_dir, bool 
     log.error(*clash);
     return cli::exit_usage;
   }
-  if (fs::exists(dir)) remove_earlier_meshes(dir, log);
+  if (fs::exists(dir)) {
+    std::vector<fs::path> inputs;
+    for (const auto& [body, input] : shape_files(c)) inputs.push_back(input);
+    remove_earlier_meshes(dir, inputs, log);
+  }
   fs::create_directories(dir);
 
   // Poses at t = 0 from the multibody model, to assemble the preview.

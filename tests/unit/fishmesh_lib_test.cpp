@@ -71,6 +71,15 @@ TEST(Fishmesh, AMeshThatWouldBeWrittenOverTheShapeFileItIsReadFromIsRefused) {
   std::ifstream in(dir / "mesh" / "cube.stl");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
   EXPECT_EQ(fishmesh({(dir / "case.yaml").string(), "-o", (dir / "elsewhere").string()}), 0);
+  // An earlier fishmesh's mesh that the case now reads as a body's shape stays, --force or not.
+  std::ofstream(dir / "mesh" / "mass.csv") << "body,source,mass\ncube,shape,1\n";
+  std::ofstream(dir / "case.yaml") << "name: c\ndimension: 3\ntime: {dt: 0.1, end: 1}\n"
+                                      "bodies: [{name: scan, density: 1000, shape: {file: {path: mesh/cube.stl, scale: 0.01}}}]\n"
+                                      "reference: {body: scan}\n";
+  EXPECT_EQ(fishmesh({(dir / "case.yaml").string(), "-o", dir.string(), "--force"}), 0);
+  std::ifstream again(dir / "mesh" / "cube.stl");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(again), {}), before);
+  EXPECT_TRUE(fs::exists(dir / "mesh" / "scan.stl"));
   fs::remove_all(dir);
 }
 
