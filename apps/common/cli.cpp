@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <csignal>
+#include <signal.h>  // sigaction
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -22,13 +23,23 @@ extern "C" void on_signal(int signal) {
 }
 }  // namespace
 
+namespace {
+// Catches sig unless it is ignored: a command started with a signal ignored (nohup's SIGHUP, the
+// SIGINT and SIGQUIT a shell without job control leaves to its background commands, so that a
+// Control-C meant for the foreground does not reach them) keeps ignoring it. Returns the
+// disposition to restore.
+void (*catch_unless_ignored(int sig))(int) {
+  struct sigaction now {};
+  if (sigaction(sig, nullptr, &now) == 0 && !(now.sa_flags & SA_SIGINFO) && now.sa_handler == SIG_IGN) return SIG_IGN;
+  return std::signal(sig, on_signal);
+}
+}  // namespace
+
 SignalGuard::SignalGuard() {
   last_signal = 0;
-  int_ = std::signal(SIGINT, on_signal);
-  term_ = std::signal(SIGTERM, on_signal);
-  // A hang-up (the terminal or the ssh session gone) too, unless it is ignored (nohup).
-  hup_ = std::signal(SIGHUP, on_signal);
-  if (hup_ == SIG_IGN) std::signal(SIGHUP, SIG_IGN);
+  int_ = catch_unless_ignored(SIGINT);
+  term_ = catch_unless_ignored(SIGTERM);
+  hup_ = catch_unless_ignored(SIGHUP);  // the terminal or the ssh session gone
 }
 
 SignalGuard::~SignalGuard() {

@@ -64,7 +64,8 @@ int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out
 // Runs body, turning exceptions into messages and exit codes: input errors 2, run failures 1.
 int guarded(const Log& log, std::ostream& err, const std::function<int()>& body);
 
-// SIGINT, SIGTERM and SIGHUP (unless ignored, as nohup leaves it) while a guard lives: remembered
+// SIGINT, SIGTERM and SIGHUP while a guard lives, each unless it is ignored when the guard is made
+// (nohup's SIGHUP; the SIGINT of a command a script runs in the background): remembered
 // (received_signal() gives the signal's number, 0 for none) for the command's loop to poll, so
 // that it can stop where nothing is lost. The handler puts the default back, so a second signal
 // stops the process at once. The guard restores the handlers it found when it goes.
