@@ -204,7 +204,9 @@ void Multigrid<D>::set_solid(const std::array<Field, D>* chi) {
       for (const std::size_t k : l.irregular[colour]) ++starts[static_cast<std::size_t>(k / static_cast<std::size_t>(g.stride[D - 1])) - Grid<D>::ghosts + 1];
       for (int m = 0; m < planes; ++m) starts[static_cast<std::size_t>(m) + 1] += starts[static_cast<std::size_t>(m)];
     }
-    l.update.resize(std::max(l.irregular[0].size(), l.irregular[1].size()));
+    // One slot per irregular cell of either colour: a thread's red half-sweep and another's
+    // black one run at once (smooth), so the colours must not share slots.
+    l.update.resize(l.irregular[0].size() + l.irregular[1].size());
     // Into the split layout. A cell open in double stays open in single (a positive sum of beta
     // below float's range would round to a closed cell).
     l.diag.resize(g.size);
@@ -381,10 +383,11 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
   constexpr Real w = static_cast<Real>(omega<D>);
   const std::size_t c = static_cast<std::size_t>(colour), plane = static_cast<std::size_t>(m);
   const std::size_t first = variable_ ? l.irregular_plane[c][plane] : 0, last = variable_ ? l.irregular_plane[c][plane + 1] : 0;
+  Real* update = l.update.data() + (c ? l.irregular[0].size() : 0);  // this colour's slots
   for (std::size_t i = first; i < last; ++i) {
     const std::size_t q = l.irregular[c][i];
     const Real diag = l.diag[q];
-    l.update[i] = diag > 0 ? p[q] + w * ((flux(g, l.beta, p, q) - h2 * b[q]) / diag - p[q]) : Real(0);
+    update[i] = diag > 0 ? p[q] + w * ((flux(g, l.beta, p, q) - h2 * b[q]) / diag - p[q]) : Real(0);
   }
   // The colour's cells of a row: x of parity x0, so X = x + ghosts too (ghosts is even): the
   // half x0 of the split row from its second sample (X = 2 + x0), their x neighbours the other
@@ -403,7 +406,7 @@ void Multigrid<D>::half_sweep(Level& l, int m, int colour) const {
     const int n = x0 ? g.n[0] / 2 : (g.n[0] + 1) / 2;
     sweep_row<D, Real>(p + me, p + side, p + me + s1, p + me - s1, p + me + s2, p + me - s2, b + me, n, h2);
   }
-  for (std::size_t i = first; i < last; ++i) p[l.irregular[c][i]] = l.update[i];
+  for (std::size_t i = first; i < last; ++i) p[l.irregular[c][i]] = update[i];
   const std::size_t group = 2 * plane + c;
   for (std::size_t i = l.shell_group[group]; i < l.shell_group[group + 1]; ++i) p[l.shell[i].ghost] = static_cast<Real>(l.shell[i].sign) * p[l.shell[i].source];
 }

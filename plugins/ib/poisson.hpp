@@ -113,7 +113,7 @@ class Multigrid {
     std::array<Fine, D> beta;                 // variable coefficients (or empty)
     // Variable coefficients: per cell the sum of its faces' beta (0: a closed cell); per colour
     // of the red-black ordering the cells with a face whose beta is not 1 (the rest take the
-    // constant-coefficient stencil), and room for their new values.
+    // constant-coefficient stencil), and room for their new values (colour 0's, then colour 1's).
     Fine diag;
     std::array<std::vector<std::size_t>, 2> irregular;
     std::array<std::vector<std::size_t>, 2> irregular_plane;  // plane m: [m] .. [m + 1] of irregular

@@ -57,7 +57,8 @@ Coast run_fishrun(const std::string& name, std::vector<std::string> args, const 
 
 const std::string three_link = std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml";
 
-Coast coast(double ratio, const std::string& coupling, const std::string& name, double end = 0.2) {
+// ib_settings: more keys of the ib backend's mapping (", key: value").
+Coast coast(double ratio, const std::string& coupling, const std::string& name, double end = 0.2, const std::string& ib_settings = "") {
   const fs::path file = fs::temp_directory_path() / ("ib_coupling_test_" + std::to_string(::getpid()) + "_" + name + ".yaml");
   std::ofstream(file)
       << "name: coast\ndimension: 2\nfluid: {density: 1000, viscosity: 1.0e-4}\n"
@@ -66,7 +67,7 @@ Coast coast(double ratio, const std::string& coupling, const std::string& name, 
       << ", shape: {ellipse: {length: 0.1, width: 0.1}, resolution: 128}}\n"
       << "reference: {body: B, initial: {position: [0.2, 0.2, 0], velocity: [0.05, 0, 0]}, dofs: {yaw: locked}}\n"
       << "backend: ib\nbackends: {ib: {cells: [64, 64], cell_size: 0.00625, threads: 1,"
-      << " boundaries: {x: [wall, wall], y: [wall, wall]}}}\n"
+      << " boundaries: {x: [wall, wall], y: [wall, wall]}" << ib_settings << "}}\n"
       << "coupling: " << coupling << "\n";
   const Coast s = run_fishrun(name, {file.string()});
   fs::remove(file);
@@ -135,6 +136,35 @@ TEST(IbCoupling, StabilisedExplicitCouplingHoldsFromHalfToTenTimesTheFluidsDensi
     EXPECT_LT(worst, 0.01 * 0.05) << ratio;
     EXPECT_GT(ca, 1.37 * 0.9) << ratio;
     EXPECT_LT(ca, 1.37 * 1.1) << ratio;
+  }
+}
+
+// A body far lighter than the fluid it displaces (density ratio 0.03, m_a / m about 45) needs
+// implicit coupling with the weighted projection. The plain projection gives the pressure's
+// impulse on a moving body a step late (man fishkit-ib), so implicit sub-iterations cannot see
+// that part of the added mass, and the converged steps are explicit in it: measured, the speed
+// alternates in sign and grows 1.37 times a step until the CFL step falls below time.min_dt. With
+// the weighted projection the impulse comes within the step and the run holds: the speed after
+// the start follows the momentum balance (C_a within 10 % of 1.37 at t = 0.04 s, as above;
+// measured 1.41, the viscous drag having taken a little of the small momentum by then) and then
+// only decays, never changing sign (measured 11.5 sub-iterations a step).
+TEST(IbCoupling, AVeryLightBodyHoldsWithImplicitCouplingAndTheWeightedProjection) {
+  const double ratio = 0.03;
+  const Coast plain = coast(ratio, "{scheme: implicit, tolerance: 1.0e-6}", "light-plain", 0.2);
+  bool diverged = plain.code == 1;
+  for (std::size_t i = 0; i < plain.rows(); ++i) diverged = diverged || std::abs(plain.at(i, "ref.vx")) > 0.05;
+  EXPECT_TRUE(diverged) << plain.err;
+  const Coast weighted = coast(ratio, "{scheme: implicit, tolerance: 1.0e-6}", "light-weighted", 0.2, ", projection: weighted");
+  ASSERT_EQ(weighted.code, 0) << weighted.err;
+  ASSERT_EQ(weighted.rows(), 21u);
+  const double ca = added_mass_coefficient(weighted, ratio, 4);
+  std::printf("density ratio %.2f, weighted projection: C_a %.3f (%.2f sub-iterations per step), v(0.2 s)/v0 %.4f\n", ratio, ca,
+              mean_iterations(weighted), weighted.at(20, "ref.vx") / 0.05);
+  EXPECT_GT(ca, 1.37 * 0.9);
+  EXPECT_LT(ca, 1.37 * 1.1);
+  for (std::size_t i = 2; i < weighted.rows(); ++i) {
+    EXPECT_GT(weighted.at(i, "ref.vx"), 0) << i;
+    EXPECT_LE(weighted.at(i, "ref.vx"), weighted.at(i - 1, "ref.vx")) << i;
   }
 }
 

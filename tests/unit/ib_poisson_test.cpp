@@ -5,6 +5,8 @@
 #include "ib_poisson_fixture.hpp"
 
 #include "body.hpp"
+#include "fishrun_lib.hpp"
+#include "temp_path.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +15,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
 
 namespace fish::ib {
 namespace {
@@ -212,6 +219,31 @@ TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
       EXPECT_EQ(one3, solved_on<3>(3, g3, {true, false, wrap}, with_solid)) << with_solid << wrap;
       EXPECT_EQ(one3, solved_on<3>(5, g3, {true, false, wrap}, with_solid)) << with_solid << wrap;
     }
+}
+
+// The same through a run: the passive flapping wing (examples/passive-flapping, two thin moving
+// ellipses near the thread split of the planes) on the weighted projection, 25 steps on two
+// threads, four times, each byte for byte the one-thread run's series. A thread's red half-sweep
+// runs while another's black one does, and until 2026-12-24 the two colours' cells next to a solid
+// kept their new values in the same slots: when one thread lagged behind the other they wrote each
+// other's, and every run on two threads came out different in the last digits (measured: 8 runs, 8
+// different series). The lag is the machine's (a thread woken late), so a test can only make it
+// likely; on two cores it came every run.
+TEST(Multigrid, TheWeightedProjectionGivesTheSameBitsOnTwoThreadsRunAfterRun) {
+  const std::string example = std::string(FISHKIT_SOURCE_DIR) + "/examples/passive-flapping/case.yaml";
+  const auto series = [&](int threads, int run) {
+    const std::filesystem::path dir = fish::test::temp_folder("weighted_bits_" + std::to_string(threads) + "_" + std::to_string(run));
+    std::ostringstream out, err;
+    const int code = apps::fishrun_main({example, "-q", "--force", "-o", dir.string(), "--steps", "25", "-s",
+                                         "backends.ib.projection=weighted", "-s", "backends.ib.threads=" + std::to_string(threads)},
+                                        out, err);
+    EXPECT_EQ(code, 0) << err.str();
+    std::ifstream in(dir / "series.csv", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string one = series(1, 0);
+  ASSERT_GT(one.size(), 1000u);
+  for (int run = 1; run <= 4; ++run) EXPECT_EQ(one, series(2, run)) << "run " << run;
 }
 
 // A thin ellipse as the backend rasterises it (0.08 m by 0.008 m, 5.3 cells thick, centred in a

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <exception>
 #include <fstream>
 #include <stdexcept>
@@ -629,6 +630,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   JitterWatch jitter(model.bodies.size());
   auto last_report = start;
   bool warned_cap = false;
+  std::deque<long> capped_steps;  // the recent steps implicit coupling stopped at coupling.max_iterations
   try {
     while (!finished(next_dt)) {
       const double h = next_dt;
@@ -659,6 +661,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       cp.time = next;
       if (r.iterations >= c.coupling.max_iterations && c.coupling.scheme == "implicit" && r.residual > c.coupling.tolerance) {
         ++cp.capped;
+        capped_steps.push_back(cp.step);
         if (!warned_cap)
           warn("step " + std::to_string(cp.step) + ": implicit coupling stopped at coupling.max_iterations = " +
                std::to_string(c.coupling.max_iterations) + " with the accelerations still changing by " + format_number(r.residual) +
@@ -667,6 +670,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       }
       check_finite(model, cp.state, cp.loads, cp.step, cp.time);
       if (const auto j = jitter.add(cp.loads)) {
+        while (!capped_steps.empty() && capped_steps.front() <= cp.step - j->steps) capped_steps.pop_front();
+        const bool converging = 2 * static_cast<long>(capped_steps.size()) < j->steps;  // most steps of the growth did
         char figures[160];
         std::snprintf(figures, sizeof figures, "%.2g times in %d steps, its changes from step to step %.2g times its size",
                       j->growth, j->steps, j->share);
@@ -674,9 +679,14 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
              "' swings over a few steps and grows (" + figures + "): an instability of the coupling, not of the flow; " +
              (c.coupling.scheme == "explicit"
                   ? "explicit coupling diverges where the fluid's added mass outweighs a body (a light body, or a thin fin "
-                    "immersed several cells thick on a coarse grid), and coupling.scheme: implicit holds it"
-                  : "implicit coupling that does not converge in its coupling.max_iterations, or a time.dt too long "
-                    "for the backend"));
+                    "immersed several cells thick on a coarse grid), and coupling.scheme: implicit holds it where the backend "
+                    "gives a step's whole reaction within the step (the ib backend: with projection: weighted, fishkit-ib(7))"
+              : !converging
+                  ? "implicit coupling that does not converge in its coupling.max_iterations, or a time.dt too long for the "
+                    "backend"
+                  : "most implicit steps converge, so the coupled scheme itself is unstable: a backend that gives part of a "
+                    "body's reaction a step late leaves that part explicit (the ib backend's plain projection, the "
+                    "pressure's impulse: projection: weighted holds it, fishkit-ib(7)), or time.dt is too long for the backend"));
       }
       next_dt = step_size();
       const bool last = finished(next_dt);
