@@ -110,14 +110,17 @@ double decay_rate() {
 }
 
 // ... and the loop says why before the numbers overflow: the load swings from step to step and
-// grows (libs/fsi/src/jitter.cpp), a warning kept in meta.json. The stable runs below warn of
-// nothing of the kind.
+// grows (libs/fsi/src/jitter.cpp), a warning kept in meta.json, and the failure names it. The
+// stable runs below warn of nothing of the kind.
 TEST(FsiRun, ExplicitCouplingOfALightBodyDiverges) {
   const RunResult r = run_case("{scheme: explicit, added_mass: none}", 1e-3, "explicit");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
   EXPECT_NE(r.meta.find(": the load on body 'B' swings over a few steps and grows"), std::string::npos) << r.meta;
   EXPECT_NE(r.meta.find("coupling.scheme: implicit holds it"), std::string::npos) << r.meta;
+  const std::size_t named = r.err.find("; the coupling instability warned of at step ");
+  EXPECT_NE(named, std::string::npos) << r.err;
+  EXPECT_LT(r.err.find("not finite"), named) << r.err;
 }
 
 TEST(FsiRun, ImplicitCouplingConvergesToTheAnalyticSolution) {

@@ -527,6 +527,14 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     return checkpoint_step < 0 ? std::string("; no checkpoint was written")
                                : "; the last good checkpoint (step " + std::to_string(checkpoint_step) + ") stays in checkpoint/";
   };
+  // A failure after fishrun's warning of a coupling instability names it: the failure (a load
+  // not finite, a step below time.min_dt) is then most likely that instability's end.
+  long unstable_since = -1;
+  auto failed = [&] {
+    return (unstable_since < 0 ? std::string()
+                               : "; the coupling instability warned of at step " + std::to_string(unstable_since) + " came first") +
+           kept();
+  };
   auto fail = [&](const std::string& what) {
     collections(true);
     meta["status"] = "failed";
@@ -542,11 +550,11 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     double h = c.time.dt;
     if (backend.has_max_dt()) {
       const double limit = backend.max_dt();
-      if (std::isnan(limit)) throw fail(where(cp.step, cp.time) + ": the backend reports max_dt = nan" + kept());
+      if (std::isnan(limit)) throw fail(where(cp.step, cp.time) + ": the backend reports max_dt = nan" + failed());
       if (limit < h) {  // 0 where its limit underflowed (a viscosity of 1e308 m^2/s, say)
         if (limit < c.time.min_dt)
           throw fail(where(cp.step, cp.time) + ": the backend needs dt <= " + format_number(limit) + " s, below time.min_dt = " +
-                     format_number(c.time.min_dt) + " s" + kept());
+                     format_number(c.time.min_dt) + " s" + failed());
         h = limit;
       }
     }
@@ -574,7 +582,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       std::rethrow_exception(error);
     } catch (const RunFailure& e) {
       if (meta.value("status", "") == "failed") throw;
-      throw fail(std::string(e.what()) + kept());
+      throw fail(std::string(e.what()) + failed());
     } catch (const Interrupted&) {
       throw;
     } catch (const cases::WriteError& e) {
@@ -649,7 +657,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
         for (const std::string& w : backend.warnings()) warn("step " + std::to_string(cp.step + 1) + ": " + w);
       } catch (const backend::BackendError& e) {
         if (e.code() != FISH_UNSTABLE) throw;
-        throw fail(where(cp.step + 1, next) + ": the backend reports an instability: " + e.what() + kept());
+        throw fail(where(cp.step + 1, next) + ": the backend reports an instability: " + e.what() + failed());
       }
       if (added.on) {
         mbd::forward_kinematics(model, data, cp.state, next);
@@ -670,6 +678,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       }
       check_finite(model, cp.state, cp.loads, cp.step, cp.time);
       if (const auto j = jitter.add(cp.loads)) {
+        unstable_since = cp.step;
         while (!capped_steps.empty() && capped_steps.front() <= cp.step - j->steps) capped_steps.pop_front();
         const bool converging = 2 * static_cast<long>(capped_steps.size()) < j->steps;  // most steps of the growth did
         char figures[160];
