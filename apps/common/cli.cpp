@@ -21,13 +21,10 @@ extern "C" void on_signal(int signal) {
   last_signal = signal;
   std::signal(signal, SIG_DFL);
 }
-}  // namespace
 
-namespace {
 // Catches sig unless it is ignored: a command started with a signal ignored (nohup's SIGHUP, the
-// SIGINT and SIGQUIT a shell without job control leaves to its background commands, so that a
-// Control-C meant for the foreground does not reach them) keeps ignoring it. Returns the
-// disposition to restore.
+// SIGINT a shell without job control gives its background commands, so that a Control-C meant for
+// the foreground does not reach them) keeps ignoring it. Returns the disposition to restore.
 void (*catch_unless_ignored(int sig))(int) {
   struct sigaction now {};
   if (sigaction(sig, nullptr, &now) == 0 && !(now.sa_flags & SA_SIGINFO) && now.sa_handler == SIG_IGN) return SIG_IGN;

@@ -638,7 +638,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   JitterWatch jitter(model.bodies.size());
   auto last_report = start;
   bool warned_cap = false;
-  std::deque<long> capped_steps;  // the recent steps implicit coupling stopped at coupling.max_iterations
+  std::deque<long> capped_steps;  // the steps implicit coupling stopped at coupling.max_iterations, the jitter watch's last
   try {
     while (!finished(next_dt)) {
       const double h = next_dt;
@@ -670,6 +670,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       if (r.iterations >= c.coupling.max_iterations && c.coupling.scheme == "implicit" && r.residual > c.coupling.tolerance) {
         ++cp.capped;
         capped_steps.push_back(cp.step);
+        while (capped_steps.front() <= cp.step - jitter.steps()) capped_steps.pop_front();
         if (!warned_cap)
           warn("step " + std::to_string(cp.step) + ": implicit coupling stopped at coupling.max_iterations = " +
                std::to_string(c.coupling.max_iterations) + " with the accelerations still changing by " + format_number(r.residual) +
@@ -679,7 +680,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       check_finite(model, cp.state, cp.loads, cp.step, cp.time);
       if (const auto j = jitter.add(cp.loads)) {
         unstable_since = cp.step;
-        while (!capped_steps.empty() && capped_steps.front() <= cp.step - j->steps) capped_steps.pop_front();
+        while (!capped_steps.empty() && capped_steps.front() <= cp.step - j->steps) capped_steps.pop_front();  // the growth's steps
         const bool converging = 2 * static_cast<long>(capped_steps.size()) < j->steps;  // most steps of the growth did
         char figures[160];
         std::snprintf(figures, sizeof figures, "%.2g times in %d steps, its changes from step to step %.2g times its size",

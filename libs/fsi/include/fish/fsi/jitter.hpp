@@ -40,6 +40,7 @@ class JitterWatch {
   // The loads after an accepted step, one per body. Returns what it found the first time a body
   // shows the signature (the worst such body of that step); nothing before or after.
   std::optional<Jitter> add(const std::vector<fish_wrench>& loads);
+  int steps() const { return window_ * windows_; }  // the steps its windows cover
 
  private:
   int window_, windows_;
