@@ -228,7 +228,7 @@ TEST(Multigrid, TheSameAnswerOnAnyThreadCount) {
 // kept their new values in the same slots: when one thread lagged behind the other they wrote each
 // other's, and every run on two threads came out different in the last digits (measured: 8 runs, 8
 // different series). The lag is the machine's (a thread woken late), so a test can only make it
-// likely; on two cores it came every run.
+// likely: on the old code, on two cores, 3 and then 2 of the 4 two-thread runs differed.
 TEST(Multigrid, TheWeightedProjectionGivesTheSameBitsOnTwoThreadsRunAfterRun) {
   const std::string example = std::string(FISHKIT_SOURCE_DIR) + "/examples/passive-flapping/case.yaml";
   const auto series = [&](int threads, int run) {
