@@ -111,6 +111,27 @@ TEST(Case, DefaultsAreFilledIn) {
   EXPECT_EQ(c.document.root["reference"]["dofs"]["pitch"], "locked");
 }
 
+TEST(Case, AnInertiaTensorMustBeAMassDistributions) {
+  // Positive semi-definite (every principal minor, not the leading ones alone), and in 3D its
+  // principal moments obey the triangle inequality; a 2D body is a prism per metre of depth, so
+  // [0, 0, Izz] (all the planar dynamics uses) is accepted there. The messages' locations are
+  // the bad cases' (tests/cases/bad/inertia_*).
+  auto with = [](const std::string& dimension, const std::string& inertia) {
+    std::string t = minimal;
+    t.replace(t.find("dimension: 2"), 12, "dimension: " + dimension);
+    t.replace(t.find("[1, 1, 1, 0, 0, 0]"), 18, inertia);
+    return error_of(t);
+  };
+  EXPECT_EQ(with("2", "[0, 0, 1, 0, 0, 0]"), "");
+  EXPECT_NE(with("3", "[0, 0, 1, 0, 0, 0]").find("largest principal moment"), std::string::npos);
+  EXPECT_EQ(with("3", "[1, 1, 2, 0, 0, 0]"), "");  // a lamina in the xy plane: Izz = Ixx + Iyy
+  EXPECT_NE(with("3", "[1, 1, 2.01, 0, 0, 0]").find("largest principal moment"), std::string::npos);
+  // a rod along (1, 1, 0) / sqrt 2: principal moments 0, 1, 1, off the axes
+  EXPECT_EQ(with("3", "[0.5, 0.5, 1, -0.5, 0, 0]"), "");
+  EXPECT_NE(with("3", "[0.5, 0.5, 1, -0.6, 0, 0]").find("positive semi-definite"), std::string::npos);
+  EXPECT_NE(with("2", "[0, 1, 1, 0, 0, 2]").find("positive semi-definite"), std::string::npos);
+}
+
 TEST(Case, BackendChoice) {
   LoadOptions o = with_plugins();
   o.backend = "nothere";

@@ -188,16 +188,31 @@ void check_ray_formulas(Converter& cv, const std::string& q, const FinRayDeforma
   }
 }
 
-bool positive_semidefinite(const std::array<double, 6>& I) {
-  // Sylvester on [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]], plus the triangle inequality
-  // of principal moments (a physical inertia tensor satisfies both).
-  const double xx = I[0], yy = I[1], zz = I[2], xy = I[3], xz = I[4], yz = I[5];
-  const double d2 = xx * yy - xy * xy;
+// Whether the symmetric matrix [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]] is positive
+// semi-definite: every principal minor >= 0 (the leading ones alone would pass [[0, 0, 0],
+// [0, 1, 2], [0, 2, 1]]), to a round-off tolerance relative to the largest entry.
+bool positive_semidefinite(double xx, double yy, double zz, double xy, double xz, double yz) {
+  const double scale = std::max({std::fabs(xx), std::fabs(yy), std::fabs(zz), std::fabs(xy), std::fabs(xz),
+                                 std::fabs(yz), 1e-300});
+  const double tol = 1e-12, t1 = -tol * scale, t2 = t1 * scale, t3 = t2 * scale;
   const double d3 = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
-  const double scale = std::max({std::fabs(xx), std::fabs(yy), std::fabs(zz), 1e-300});
-  const double tol = 1e-12;
-  return xx >= -tol * scale && yy >= -tol * scale && zz >= -tol * scale && d2 >= -tol * scale * scale &&
-         d3 >= -tol * scale * scale * scale;
+  return xx >= t1 && yy >= t1 && zz >= t1 && xx * yy - xy * xy >= t2 && xx * zz - xz * xz >= t2 &&
+         yy * zz - yz * yz >= t2 && d3 >= t3;
+}
+
+// What is wrong with the inertia tensor I = [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] of a body, or "" if
+// nothing. A body's tensor is positive semi-definite, and in 3D its principal moments obey the
+// triangle inequality (I1 <= I2 + I3): both hold exactly when the second moment
+// S = integral of r r^T dm = tr(I)/2 E - I is positive semi-definite. A 2D body is a prism per
+// metre of depth, whose Ixx and Iyy carry the unbounded integral of z^2 dm and do not enter the
+// planar dynamics, so there only I itself is checked.
+std::string inertia_problem(const std::array<double, 6>& I, int dimension) {
+  const double xx = I[0], yy = I[1], zz = I[2], xy = I[3], xz = I[4], yz = I[5];
+  if (!positive_semidefinite(xx, yy, zz, xy, xz, yz)) return "it must be positive semi-definite";
+  const double h = (xx + yy + zz) / 2;
+  if (dimension == 3 && !positive_semidefinite(h - xx, h - yy, h - zz, -xy, -xz, -yz))
+    return "in 3D the largest principal moment must not exceed the sum of the other two";
+  return "";
 }
 
 void convert(Case& c, const ParamTable& params) {
@@ -240,8 +255,8 @@ void convert(Case& c, const ParamTable& params) {
     if (cv.has(p + "/inertia")) {
       std::array<double, 6> I{};
       for (int k = 0; k < 6; ++k) I[k] = cv.at(p + "/inertia")[k].get<double>();
-      if (!positive_semidefinite(I))
-        cv.error(p + "/inertia", "not a physical inertia tensor (it must be positive semi-definite)");
+      if (const std::string why = inertia_problem(I, c.dimension); !why.empty())
+        cv.error(p + "/inertia", "not a physical inertia tensor: " + why);
       b.inertia = I;
     }
     if (cv.has(p + "/density")) b.density = cv.number(p + "/density");
