@@ -119,6 +119,25 @@ std::string deforming_surface_warnings(const std::string& name, const Shape& s, 
   return out;
 }
 
+// A body whose surface spans fewer than 10 cells along its longest axis (the longest side of its
+// box in the body frame) is barely resolved: a cell_size a decade too coarse runs without
+// complaint otherwise. Ten is where the validation's sphere (Re 100, 10 cells per diameter)
+// already drags 6 % above Johnson and Patel's range (1.199 against 1.05-1.13); at 20 it is inside
+// (man fishkit-ib). A thin body's thickness is not asked for: the immersion makes it two cells.
+std::string resolution_warning(const std::string& name, const Shape& s, double h) {
+  if (s.vertices.empty()) return "";
+  double longest = 0;
+  for (int d = 0; d < s.dimension; ++d) {
+    const auto [lo, hi] = std::minmax_element(s.vertices.begin(), s.vertices.end(),
+                                              [d](const Vec& a, const Vec& b) { return a[d] < b[d]; });
+    longest = std::max(longest, (*hi)[d] - (*lo)[d]);
+  }
+  if (longest >= 10 * h) return "";
+  return "body " + name + " spans " + number("%.3g", longest / h) + " cells along its longest axis (" + number("%.3g", longest) +
+         " m on cells of " + number("%.3g", h) + " m): the grid barely resolves it, so its loads are rough (at 10 cells per diameter "
+         "the validation's sphere drags 6 % above its reference range; man fishkit-ib); a smaller cell_size resolves it\n";
+}
+
 // A grid whose pressure multigrid stops coarsening early (an odd cell count) leaves a coarsest
 // level whose serial conjugate gradients take about its cells times its longest side in work
 // each V-cycle; beyond 4 times the finest level's cells that solve takes most of the run (the
@@ -295,8 +314,10 @@ class Instance final : public Solver {
       deforming_.push_back(body.deforming != 0);
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
-    for (std::size_t k = 0; k < shapes.size(); ++k)
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      warnings_ += resolution_warning(names_[k], shapes[k], h);
       if (deforming_[k]) warnings_ += deforming_surface_warnings(names_[k], shapes[k], h, c.value("smoothing", 1.0) * h);
+    }
     bodies_ = std::make_unique<Bodies<D>>(g, std::move(shapes), c.value("thickness", 0.0), c.value("bdim_order", 0), c.value("smoothing", 1.0), c.value("thicken", true));
     previous_.resize(bodies_->size());
   }

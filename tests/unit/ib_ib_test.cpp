@@ -463,7 +463,32 @@ TEST(IbBackend, ADeformingSurfaceItImmersesPoorlyIsWarnedOf) {
   EXPECT_NE(w[1].find("body ball deforms and its surface's edges average 0.0393 cells"), std::string::npos) << w[1];
   EXPECT_TRUE(thick.warnings().empty()) << "warned of again: the entry gives what is new since the last call";
   EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), circle(0.2, 1024, false)).warnings().empty());
-  EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), circle(1.45 / 32, 64, true)).warnings().empty());
+  fish::backend::Instance small(ib_plugin(), config(32, 1.0 / 32), circle(1.45 / 32, 64, true));
+  const std::vector<std::string> only = small.warnings();  // but that it is 2.9 cells across (the test below)
+  ASSERT_EQ(only.size(), 1u);
+  EXPECT_NE(only[0].find("body ball spans 2.9 cells along its longest axis"), std::string::npos) << only[0];
+}
+
+// A body whose longest axis spans fewer than 10 cells is warned of at create (man fishkit-ib:
+// ten cells per diameter is where the validation's sphere drags 6 % above its reference range): a
+// circle of radius 0.1 on cells of 1/32 (6.4 cells across), and a sphere as wide on a 32^3 grid; a
+// circle 10.24 cells across warns of nothing, nor does a sheet 16 cells long and under a cell thick
+// (its thickness is the immersion's: at least two cells, man fishkit-ib).
+TEST(IbBackend, ABodyTheGridBarelyResolvesIsWarnedOf) {
+  EXPECT_EQ(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.1)).warnings(),
+            std::vector<std::string>{"backend 'ib': body ball spans 6.4 cells along its longest axis (0.2 m on cells of 0.0312 m): the grid "
+                                     "barely resolves it, so its loads are rough (at 10 cells per diameter the validation's sphere drags 6 % "
+                                     "above its reference range; man fishkit-ib); a smaller cell_size resolves it"});
+  nlohmann::json cube = config(32, 1.0 / 32, {{"cells", {32, 32, 32}}});
+  cube["boundaries"]["z"] = {"slip", "slip"};
+  const std::vector<std::string> sphere = fish::backend::Instance(ib_plugin(), cube, ball(3, 0.1)).warnings();
+  ASSERT_EQ(sphere.size(), 1u);
+  EXPECT_EQ(sphere[0].rfind("backend 'ib': body ball spans 6.4 cells", 0), 0u) << sphere[0];
+  EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.16)).warnings().empty());
+  ModelDescription sheet = ball(2, 0.1);
+  sheet.bodies[0].vertices = {-0.25, 0, 0, 0.25, 0, 0};
+  sheet.bodies[0].elements = {0, 1};
+  EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), sheet).warnings().empty());
 }
 
 // A warning told at a step: the step, how its one line starts and what else it holds ("" for
@@ -486,6 +511,14 @@ void expect_told_twice(const std::map<int, std::vector<std::string>>& said, cons
   }
 }
 
+// The circle of ball(2, 0.1) on config(32, 1 / 32) is 6.4 cells across: creating the backend warns
+// that the grid barely resolves it (the test below), before what the tests after watch for.
+void expect_barely_resolved(fish::backend::Instance& ib) {
+  const std::vector<std::string> w = ib.warnings();
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("backend 'ib': body ball spans 6.4 cells along its longest axis", 0), 0u) << w[0];
+}
+
 // A step whose pressure solve stops above its tolerance is warned of (man
 // fishkit-ib): at the first such step, then at the 10th, 100th, ..., never twice for one. A
 // circle towed across a 32 x 32 grid with pressure_tolerance 1e-30 (no residual in double
@@ -494,6 +527,7 @@ void expect_told_twice(const std::map<int, std::vector<std::string>>& said, cons
 TEST(IbBackend, APressureSolveThatMissesItsToleranceIsWarnedOf) {
   const auto run = [](double tolerance, int steps) {
     fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32, {{"pressure_tolerance", tolerance}}), ball(2, 0.1));
+    expect_barely_resolved(ib);
     std::vector<fish_wrench> loads;
     ib.solve(0, 0, {at(0.5, 0.5, 0, 0.1)}, loads);
     ib.accept();
@@ -524,6 +558,7 @@ TEST(IbBackend, AnOutletThatRefusesAStrongInflowIsWarnedOf) {
   const auto run = [](double stream, int steps) {
     fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32, {{"boundaries", {{"x", {"inlet", "outlet"}}, {"y", {"slip", "slip"}}}}, {"inlet_velocity", {stream, 0}}}),
                                ball(2, 0.1));
+    expect_barely_resolved(ib);
     std::vector<fish_wrench> loads;
     ib.solve(0, 0, {at(0.5, 0.5, 0)}, loads);
     ib.accept();
@@ -559,6 +594,7 @@ TEST(IbBackend, AResumedRunGoesOnCountingWhatItWarnsOf) {
   std::vector<fish_wrench> loads;
   {
     fish::backend::Instance ib(ib_plugin(), c, ball(2, 0.1));
+    expect_barely_resolved(ib);
     ib.solve(0, 0, {at(0.5, 0.95, 0)}, loads);  // past the slip wall at y = 1: told
     ib.accept();
     ASSERT_EQ(ib.warnings().size(), 1u);
@@ -570,6 +606,7 @@ TEST(IbBackend, AResumedRunGoesOnCountingWhatItWarnsOf) {
     ib.save(dir / "checkpoint");
   }
   fish::backend::Instance resumed(ib_plugin(), c, ball(2, 0.1));
+  expect_barely_resolved(resumed);
   resumed.load(dir / "checkpoint");
   std::map<int, std::vector<std::string>> said;
   for (int n = 6; n <= 12; ++n) {
@@ -592,6 +629,7 @@ TEST(IbBackend, AResumedRunGoesOnCountingWhatItWarnsOf) {
 TEST(IbBackend, ABodyAWallCutsIsWarnedOfOnce) {
   const auto run = [](double y) {
     fish::backend::Instance ib(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.1));
+    expect_barely_resolved(ib);
     std::vector<fish_wrench> loads;
     std::vector<std::vector<std::string>> said;
     ib.solve(0, 0, {at(0.5, y, 0)}, loads);
