@@ -9,6 +9,7 @@
 #include <iterator>
 #include <map>
 
+#include "file_bytes.hpp"
 #include "fish/case/case.hpp"
 
 using namespace fish::cases;
@@ -75,9 +76,8 @@ bool has_word(const std::string& text, const std::string& word) {
 TEST(Schema, EveryKeyIsInItsManPage) {
   const fs::path root(FISHKIT_SOURCE_DIR);
   auto read = [&](const std::string& page) {
-    std::ifstream in(root / "man" / page);
-    EXPECT_TRUE(in) << page;
-    return std::string(std::istreambuf_iterator<char>(in), {});
+    EXPECT_TRUE(fs::is_regular_file(root / "man" / page)) << page;
+    return fish::test::file_bytes(root / "man" / page);
   };
   const std::vector<std::pair<std::string, std::vector<std::string>>> pages = {
       {"case.schema.json", {"fishcase.5"}},

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "file_bytes.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -60,16 +62,12 @@ TEST(Fishmesh, AMeshThatWouldBeWrittenOverTheShapeFileItIsReadFromIsRefused) {
   std::ofstream(dir / "case.yaml") << "name: c\ndimension: 3\ntime: {dt: 0.1, end: 1}\n"
                                       "bodies: [{name: cube, density: 1000, shape: {file: {path: mesh/cube.stl, scale: 0.01}}}]\n"
                                       "reference: {body: cube}\n";
-  const std::string before = [&] {
-    std::ifstream in(dir / "mesh" / "cube.stl");
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }();
+  const std::string before = fish::test::file_bytes(dir / "mesh" / "cube.stl");
   std::vector<std::string> args = {(dir / "case.yaml").string(), "-o", dir.string(), "--force"};
   std::ostringstream out, err;
   EXPECT_EQ(fish::apps::fishmesh_main(args, out, err), 2);
   EXPECT_NE(err.str().find("fishmesh would write the mesh of body 'cube' over"), std::string::npos) << err.str();
-  std::ifstream in(dir / "mesh" / "cube.stl");
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
+  EXPECT_EQ(fish::test::file_bytes(dir / "mesh" / "cube.stl"), before);
   EXPECT_EQ(fishmesh({(dir / "case.yaml").string(), "-o", (dir / "elsewhere").string()}), 0);
   // An earlier fishmesh's mesh that the case now reads as a body's shape stays, --force or not.
   std::ofstream(dir / "mesh" / "mass.csv") << "body,source,mass\ncube,shape,1\n";
@@ -77,8 +75,7 @@ TEST(Fishmesh, AMeshThatWouldBeWrittenOverTheShapeFileItIsReadFromIsRefused) {
                                       "bodies: [{name: scan, density: 1000, shape: {file: {path: mesh/cube.stl, scale: 0.01}}}]\n"
                                       "reference: {body: scan}\n";
   EXPECT_EQ(fishmesh({(dir / "case.yaml").string(), "-o", dir.string(), "--force"}), 0);
-  std::ifstream again(dir / "mesh" / "cube.stl");
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(again), {}), before);
+  EXPECT_EQ(fish::test::file_bytes(dir / "mesh" / "cube.stl"), before);
   EXPECT_TRUE(fs::exists(dir / "mesh" / "scan.stl"));
   fs::remove_all(dir);
 }

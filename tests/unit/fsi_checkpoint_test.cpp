@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "file_bytes.hpp"
 #include "fish/case/diagnostic.hpp"
 #include "fish/fsi/checkpoint.hpp"
 #include "fish/fsi/model.hpp"
@@ -31,10 +32,7 @@ using fish::fsi::Checkpoint;
 
 fs::path fresh_dir(const std::string& name) { return fish::fsi::test::fresh_dir("fsi_checkpoint_test", name); }
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string read(const fs::path& file) { return fish::test::file_bytes(file); }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "file_bytes.hpp"
 #include "fish/case/run_files.hpp"
 #include "fish/fsi/run.hpp"
 #include "fishrun_lib.hpp"
@@ -60,10 +61,7 @@ TEST(FsiFiles, ARunIntoAFolderBeingWrittenTouchesNothing) {
     err = e.str();
     return code;
   };
-  auto series = [&] {
-    std::ifstream in(run / fish::run_files::series);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
+  auto series = [&] { return fish::test::file_bytes(run / fish::run_files::series); };
   std::string err;
   ASSERT_EQ(fishrun({(dir / "case.yaml").string(), "-q", "--steps", "4", "-o", run.string()}, err), 0) << err;
   const std::string first = series();

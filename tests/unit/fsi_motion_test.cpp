@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "file_bytes.hpp"
 #include "fishrun_lib.hpp"
 
 namespace {
@@ -35,8 +36,7 @@ struct Frame {
 };
 
 Frame frame(const fs::path& file) {
-  std::ifstream in(file);
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string text = fish::test::file_bytes(file);
   return {data_array(text, "<Points>\n<DataArray"), data_array(text, "Name=\"velocity\"")};
 }
 

@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "file_bytes.hpp"
 #include "fishrun_lib.hpp"
 #include "fsi_fixture.hpp"
 
@@ -62,10 +63,7 @@ RunResult run_text(const std::string& text, const std::string& name, const std::
       r.rows.push_back(row);
     }
   }
-  {
-    std::ifstream in(dir / "run" / "meta.json");
-    r.meta.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  r.meta = fish::test::file_bytes(dir / "run" / "meta.json");
   if (inspect) inspect(dir / "run");
   fs::remove_all(dir);
   return r;
@@ -279,10 +277,7 @@ TEST(FsiRun, TheLastStepsLandOnTimeEnd) {
 TEST(FsiRun, ARunStoppedWithUntilAndResumedLandsAsAnUninterruptedOne) {
   const fs::path dir = resume_folder("until", 0.105, "coupling: {scheme: implicit}\n");
   const auto run = fishrun_ok;
-  auto slurp = [](const fs::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
+  const auto slurp = fish::test::file_bytes;
   const std::string c = (dir / "case.yaml").string();
   run({c, "-q", "-o", (dir / "whole").string()});
   run({c, "-q", "-o", (dir / "paused").string(), "--until", "0.092"});
@@ -336,8 +331,7 @@ TEST(FsiRun, APausedRunGoesOnToTheFilesOfAnUninterruptedOne) {
     for (const auto& e : fs::recursive_directory_iterator(run)) {
       const std::string rel = fs::relative(e.path(), run).string();
       if (!e.is_regular_file() || rel.rfind("checkpoint", 0) == 0 || rel == "meta.json" || rel == ".fishrun.lock") continue;
-      std::ifstream in(e.path(), std::ios::binary);
-      out[rel].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      out[rel] = fish::test::file_bytes(e.path());
     }
     return out;
   };
@@ -430,8 +424,7 @@ TEST(FsiRun, ABlowUpKeepsTheLastGoodCheckpoint) {
       "backend: analytic\nbackends: {analytic: {linear_drag: 2.0}}\ncoupling: {scheme: explicit, added_mass: none}\n"
       "output: {checkpoint_every: 10}\n",
       "blowup", [&](const fs::path& run) {
-        std::ifstream in(run / "meta.json");
-        meta.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        meta = fish::test::file_bytes(run / "meta.json");
         for (const auto& e : fs::directory_iterator(run / "checkpoint"))
           checkpoint = checkpoint || e.path().extension() == ".json";
       });

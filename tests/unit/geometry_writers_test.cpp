@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "file_bytes.hpp"
 #include "fish/case/diagnostic.hpp"
 
 namespace fish::geometry {
@@ -17,10 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string text_of(const fs::path& p) { return fish::test::file_bytes(p); }
 
 Mesh triangle(double size) {
   Mesh m;

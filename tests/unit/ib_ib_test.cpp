@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "file_bytes.hpp"
 #include "fish/backend/loader.hpp"
 #include "fish/post/image_data.hpp"
 #include "temp_path.hpp"
@@ -80,10 +81,7 @@ nlohmann::json config(int n, double h, nlohmann::json extra = nlohmann::json::ob
   return c;
 }
 
-std::string bytes(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+std::string bytes(const fs::path& f) { return fish::test::file_bytes(f); }
 
 }  // namespace
 

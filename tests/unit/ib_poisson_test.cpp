@@ -5,6 +5,7 @@
 #include "ib_poisson_fixture.hpp"
 
 #include "body.hpp"
+#include "file_bytes.hpp"
 #include "fishrun_lib.hpp"
 #include "temp_path.hpp"
 
@@ -238,8 +239,7 @@ TEST(Multigrid, TheWeightedProjectionGivesTheSameBitsOnTwoThreadsRunAfterRun) {
                                          "backends.ib.projection=weighted", "-s", "backends.ib.threads=" + std::to_string(threads)},
                                         out, err);
     EXPECT_EQ(code, 0) << err.str();
-    std::ifstream in(dir / "series.csv", std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
+    return fish::test::file_bytes(dir / "series.csv");
   };
   const std::string one = series(1, 0);
   ASSERT_GT(one.size(), 1000u);
