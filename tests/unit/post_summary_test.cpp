@@ -60,6 +60,36 @@ TEST(Summary, SteadySinusoidsGiveTheClosedForms) {
   EXPECT_NEAR(r.heading_change_deg, 0, 1e-12);
 }
 
+// A swimmer whose mean speed is under 1 % of its speed's swing (max - min over the averaged cycles)
+// goes nowhere on average, and the summary says so: U = U0 + a sin(wt), swing 2a, warned at U0 =
+// 0.019 a and at U0 = 0 (the vacuum pufferfish's case: a mean of recoil and round-off), not at
+// 0.021 a.
+TEST(Summary, ASwimmerThatHardlyMovesOnAverageIsWarnedOf) {
+  const double a = 0.01;
+  const auto warnings = [&](double U0) {
+    const Series s = test::make_series(4, 1e-3, {"body", "fin"}, {"J"},
+                                       {{"ref.vx", [&](double t) { return U0 + a * std::sin(w * t); }},
+                                        {"ref.x", [&](double t) { return U0 * t + a / w * (1 - std::cos(w * t)); }},
+                                        {"J.power", [](double) { return 1e-3; }}});
+    return summarise(two_bodies(), s).warnings;
+  };
+  const auto hardly_moves = [](const std::string& w) {
+    return w.find("is under 1 % of its swing over the averaged cycles") != std::string::npos &&
+           w.find("the swimmer hardly moves on average") != std::string::npos;
+  };
+  const std::vector<std::string> slow = warnings(0.019 * a);
+  ASSERT_EQ(slow.size(), 1u);
+  EXPECT_TRUE(hardly_moves(slow[0])) << slow[0];
+  EXPECT_NE(slow[0].find("U = 0.00019 m/s"), std::string::npos) << slow[0];
+  // At U0 = 0 the cycles' means differ by more than 1 % of a mean of round-off, so it is not
+  // quasi-steady either, and says that first.
+  const std::vector<std::string> still = warnings(0);
+  ASSERT_EQ(still.size(), 2u);
+  EXPECT_NE(still[0].find("not quasi-steady"), std::string::npos) << still[0];
+  EXPECT_TRUE(hardly_moves(still[1])) << still[1];
+  EXPECT_TRUE(warnings(0.021 * a).empty());
+}
+
 // A swimmer starting from rest, U = U0 (1 - exp(-t/tau)), F_T = m dU/dt: the cycle means are
 // U_k = U0 (1 - tau (e^(-k/tau) - e^(-(k+1)/tau))) and F_T,k = m U0 (e^(-k/tau) - e^(-(k+1)/tau)),
 // the RMS of F_P = b + c sin(wt) is sqrt(b^2 + c^2/2); the first quasi-steady cycle follows.

@@ -219,6 +219,14 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   out.speed = time_mean(t, speed, w0, w1);
   std::tie(out.speed_min, out.speed_max) = range_over(t, speed, w0, w1);
   out.fluctuation_percent = out.speed != 0 ? 50 * (out.speed_max - out.speed_min) / std::abs(out.speed) : 0;
+  // A swimmer that goes nowhere on average (in the vacuum backend, or flapping symmetrically)
+  // still has a mean speed, of the stroke's recoil and round-off: every figure relative to U is then
+  // of that (the pufferfish in vacuum: U -1e-8 m/s, a fluctuation of 1.2e5 %).
+  if (const double swing = out.speed_max - out.speed_min; swing > 0 && std::abs(out.speed) < 0.01 * swing)
+    out.warnings.push_back("the mean speed U = " + number(out.speed, "%.3g") + " m/s is under 1 % of its swing over the averaged "
+                           "cycles (" + number(out.speed_min, "%.3g") + " to " + number(out.speed_max, "%.3g") +
+                           " m/s): the swimmer hardly moves on average, and the speed fluctuation, Re, St and efficiency, "
+                           "all relative to U, say little");
   out.total_force = time_mean(t, total, w0, w1);
   out.propulsive_force = time_mean(t, propulsive, w0, w1);
   out.joint_power = time_mean(t, joints, w0, w1);
