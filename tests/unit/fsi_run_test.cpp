@@ -24,6 +24,7 @@
 #include "file_bytes.hpp"
 #include "fishrun_lib.hpp"
 #include "fsi_fixture.hpp"
+#include "temp_path.hpp"
 
 namespace {
 
@@ -119,6 +120,35 @@ TEST(FsiRun, ExplicitCouplingOfALightBodyDiverges) {
   const std::size_t named = r.err.find("; the coupling instability warned of at step ");
   EXPECT_NE(named, std::string::npos) << r.err;
   EXPECT_LT(r.err.find("not finite"), named) << r.err;
+}
+
+// A multibody step whose state comes out not finite stops the run there, named as the loop's own
+// failure with its step, before the backend is handed it: a passive joint of stiffness 1e9 N m on
+// links of 0.1 m (its mode about 1e5 rad/s, far past RK4's limit at dt = 0.01 s) overflows in a few
+// steps, and the probe backend (tests/plugins/probe.cpp), which refuses a pose that is not finite,
+// must never see it (before 2026-12-24 the run ended "backend 'probe' solve: a pose is not finite",
+// and ib's "body B0 (at nan, nan) lies wholly outside the grid").
+TEST(FsiRun, AMultibodyStateThatIsNotFiniteStopsTheRunBeforeTheBackendSeesIt) {
+  const fs::path dir = fish::test::temp_folder("fsi_run_not_finite");
+  std::ofstream(dir / "case.yaml")
+      << "name: stiff\ndimension: 2\ntime: {dt: 0.01, end: 1}\nbodies:\n"
+         "  - {name: B0, density: 1000, shape: {ellipse: {length: 0.1, width: 0.02}}}\n"
+         "  - {name: B1, density: 1000, shape: {ellipse: {length: 0.1, width: 0.02}}}\n"
+         "  - {name: B2, density: 1000, shape: {ellipse: {length: 0.1, width: 0.02}}}\n"
+         "joints:\n"
+         "  - {name: J1, parent: B0, child: B1, origin: [-0.06, 0, 0], child_origin: [0.06, 0, 0], actuated: {angle: \"0.3*sin(2*pi*t)\"}}\n"
+         "  - {name: J2, parent: B1, child: B2, origin: [-0.06, 0, 0], child_origin: [0.06, 0, 0], passive: {stiffness: 1e9}}\n"
+         "reference: {body: B0}\nbackend: probe\n";
+  std::ostringstream out, err;
+  const int code = fish::apps::fishrun_main(
+      {(dir / "case.yaml").string(), "-q", "--plugin-path", FISHKIT_TEST_PLUGIN_DIR, "-o", (dir / "run").string()}, out, err);
+  EXPECT_EQ(code, 1);
+  EXPECT_EQ(err.str().rfind("fishrun: error: step ", 0), 0u) << err.str();
+  EXPECT_NE(err.str().find(" s: the reference body's state is not finite; the run stops here"), std::string::npos) << err.str();
+  EXPECT_EQ(err.str().find("probe"), std::string::npos) << err.str();
+  const nlohmann::json meta = nlohmann::json::parse(fish::test::file_bytes(dir / "run" / "meta.json"));
+  EXPECT_EQ(meta["status"], "failed");
+  EXPECT_NE(meta["failure"].get<std::string>().find("is not finite"), std::string::npos) << meta["failure"];
 }
 
 TEST(FsiRun, ImplicitCouplingConvergesToTheAnalyticSolution) {

@@ -102,13 +102,27 @@ Landing landing_step(double h, double r) {
 
 std::string where(long step, double t) { return "step " + std::to_string(step) + ", t = " + format_number(t) + " s"; }
 
+// What of a multibody state is not finite ("" if all is).
+std::string not_finite(const mbd::State& s) {
+  if (!s.position.allFinite() || !s.orientation.coeffs().allFinite() || !s.twist.allFinite()) return "the reference body's state";
+  if (!s.angle.allFinite() || !s.rate.allFinite()) return "a joint angle or rate";
+  return "";
+}
+
+std::string not_finite_failure(const std::string& what, long step, double t) {
+  return where(step, t) + ": " + what + " is not finite; the run stops here (series.csv holds the steps before)";
+}
+
+// A multibody step (a trial of the coupling) whose state is not finite: thrown before the backend
+// is handed it (it would read a body at nan as one off its grid), and told with the step's place
+// by the time loop.
+struct TrialNotFinite {
+  std::string what;
+};
+
 void check_finite(const mbd::Model& model, const mbd::State& s, const std::vector<fish_wrench>& loads, long step, double t) {
-  auto fail = [&](const std::string& what) {
-    throw RunFailure(where(step, t) + ": " + what + " is not finite; the run stops here (series.csv holds the steps before)");
-  };
-  if (!s.position.allFinite() || !s.orientation.coeffs().allFinite() || !s.twist.allFinite())
-    fail("the reference body's state");
-  if (!s.angle.allFinite() || !s.rate.allFinite()) fail("a joint angle or rate");
+  auto fail = [&](const std::string& what) { throw RunFailure(not_finite_failure(what, step, t)); };
+  if (const std::string what = not_finite(s); !what.empty()) fail(what);
   for (int k = 0; k < model.size(); ++k)
     for (int i = 0; i < 3; ++i)
       if (!std::isfinite(loads[k].force[i]) || !std::isfinite(loads[k].moment[i]))
@@ -188,6 +202,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
     out = state;
     for (int k = 0; k < model.size(); ++k) data.external[k] = y.segment<6>(6 * k);  // rk4_step does its own kinematics
     mbd::rk4_step(model, data, out, t, dt);
+    if (std::string what = not_finite(out); !what.empty()) throw TrialNotFinite{std::move(what)};
     mbd::forward_kinematics(model, data, out, next);
     std::vector<fish_body_motion> motion = body_motion(model, data);
     deform(surfaces, data, next, motion);
@@ -658,6 +673,8 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       } catch (const backend::BackendError& e) {
         if (e.code() != FISH_UNSTABLE) throw;
         throw fail(where(cp.step + 1, next) + ": the backend reports an instability: " + e.what() + failed());
+      } catch (const TrialNotFinite& e) {
+        throw fail(not_finite_failure(e.what, cp.step + 1, next) + failed());
       }
       if (added.on) {
         mbd::forward_kinematics(model, data, cp.state, next);
