@@ -349,13 +349,36 @@ TEST(Optimise, TheWallTimeBudgetStopsTheSearch) {
   EXPECT_LT(r.evaluations.size(), 2000u);
 }
 
+// A metric may be a dotted path into fishpost's summary, so an unknown one is found only at the
+// first evaluation; it is told where the study names it, as any input error (before 2026-12-24 as
+// "metric: ..." without a place): an override's own mark, and a constraint's line and column in
+// the study file, with the nearest known name.
 TEST(Optimise, AnUnknownMetricStopsTheStudyWithItsName) {
-  const Study s = load_study(study_file, {"objective.metric=sped"});
   try {
-    run(s, fresh("metric"));
+    run(load_study(study_file, {"objective.metric=sped"}), fresh("metric"));
     FAIL();
   } catch (const cases::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no number 'sped'"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("<-s objective.metric=sped>:1:1: objective.metric: no number 'sped' in the evaluation's "
+                                          "metrics (",
+                                          0),
+              0u)
+        << e.what();
+  }
+  const fs::path dir = fish::test::temp_folder("opt_test_constraint_metric");
+  std::ifstream in(study_file);
+  std::ofstream out(dir / "study.yaml");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("objective:", 0) == 0) out << "constraints:\n  - {max: 1, metric: propulsive_forse}\n";
+    out << line << "\n";
+  }
+  out.close();
+  try {
+    run(load_study(dir / "study.yaml"), fresh("constraint_metric_run"));
+    FAIL();
+  } catch (const cases::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir / "study.yaml").string() + ":22:22: constraints.0.metric: no number 'propulsive_forse'", 0), 0u)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("; did you mean 'propulsive_force'?"), std::string::npos) << e.what();
   }
 }
 

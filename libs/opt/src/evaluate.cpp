@@ -71,10 +71,14 @@ double metric_value(const nlohmann::json& metrics, const std::string& name) {
   }
   if (at && at->is_number()) return at->get<double>();
   std::string known;
+  std::vector<std::string> names;
   for (const auto& [k, v] : metrics.items())
-    if (v.is_number()) known += (known.empty() ? "" : ", ") + k;
-  throw cases::InputError({"metric", 0, 0}, "", "no number '" + name + "' in the evaluation's metrics (" + known +
-                                                    ", or a dotted path into fishpost's summary.json)");
+    if (v.is_number()) known += (known.empty() ? "" : ", ") + k, names.push_back(k);
+  const std::string guess = cases::closest_match(name, names);
+  // No place here: the evaluator marks it where the study names the metric.
+  throw cases::InputError({}, "", "no number '" + name + "' in the evaluation's metrics (" + known +
+                                      ", or a dotted path into fishpost's summary.json)" +
+                                      (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
 }
 
 nlohmann::json to_json(const Evaluation& e, const Study& s) {
@@ -185,13 +189,21 @@ Evaluation Evaluator::evaluate(const std::vector<double>& x, long id, int start,
     const post::Summary s =
         post::summarise(post::summary_setup(*c, so), post::read_series(dir / run_files::series), post::read_power_frames(dir));
     e.metrics = metrics_of(s, mbd::total_mass(mbd::build_model(*c)));
-    // An unknown metric name throws cases::InputError out of here: the study is wrong, not the point.
+    // An unknown metric name throws cases::InputError out of here, marked where the study names
+    // it: the study is wrong, not the point.
+    const auto value_of = [&](const std::string& metric, const cases::SourceMark& mark, const std::string& key_path) {
+      try {
+        return metric_value(e.metrics, metric);
+      } catch (const cases::InputError& unknown) {
+        throw cases::InputError(mark, key_path, unknown.diagnostics().front().message);
+      }
+    };
     try {
-      e.objective = metric_value(e.metrics, study_.objective.metric);
+      e.objective = value_of(study_.objective.metric, study_.objective.mark, study_.objective.key_path);
       if (!std::isfinite(*e.objective)) throw UndefinedMetric(study_.objective.metric + " is not finite");
       e.feasible = true;
       for (const auto& k : study_.constraints) {
-        const double v = metric_value(e.metrics, k.metric);
+        const double v = value_of(k.metric, k.mark, k.key_path);
         e.constraints.push_back(v);
         if (!std::isfinite(v) || (k.min && v < *k.min - k.tolerance) || (k.max && v > *k.max + k.tolerance)) e.feasible = false;
       }

@@ -124,12 +124,15 @@ Study load_study(const std::filesystem::path& file, const std::vector<std::strin
       if (!keys.insert(k.key).second) error(at + "/key", "'" + k.key + "' is set twice");
       s.links.push_back(k);
     }
-  s.objective = {r["objective"]["metric"], r["objective"]["goal"] == "maximise"};
+  s.objective.metric = r["objective"]["metric"], s.objective.maximise = r["objective"]["goal"] == "maximise";
+  s.objective.mark = doc.value_mark("/objective/metric");
   if (r.contains("constraints"))
     for (std::size_t i = 0; i < r["constraints"].size(); ++i) {
       const Json& c = r["constraints"][i];
       Constraint k;
       k.metric = c["metric"], k.tolerance = c["tolerance"];
+      k.mark = doc.value_mark("/constraints/" + std::to_string(i) + "/metric");
+      k.key_path = "constraints." + std::to_string(i) + ".metric";
       if (c.contains("min")) k.min = c["min"].get<double>();
       if (c.contains("max")) k.max = c["max"].get<double>();
       if (!k.min && !k.max) error("/constraints/" + std::to_string(i), "a constraint needs min, max or both");

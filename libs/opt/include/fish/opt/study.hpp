@@ -30,15 +30,21 @@ struct Link {
   double scale = 1, offset = 0;
 };
 
+// A metric's name may be a dotted path into fishpost's summary, which only an evaluation can
+// check: each keeps where it is written (mark, key path), for that error.
 struct Goal {
   std::string metric;
   bool maximise = true;
+  cases::SourceMark mark;
+  std::string key_path = "objective.metric";
 };
 
 struct Constraint {
   std::string metric;
   std::optional<double> min, max;
   double tolerance = 0;
+  cases::SourceMark mark;
+  std::string key_path;
 };
 
 struct Study {
