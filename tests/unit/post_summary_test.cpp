@@ -63,7 +63,7 @@ TEST(Summary, SteadySinusoidsGiveTheClosedForms) {
 // A swimmer whose mean speed is under 1 % of its speed's swing (max - min over the averaged cycles)
 // goes nowhere on average, and the summary says so: U = U0 + a sin(wt), swing 2a, warned at U0 =
 // 0.019 a and at U0 = 0 (the vacuum pufferfish's case: a mean of recoil and round-off), not at
-// 0.021 a.
+// 0.021 a, nor where the case prescribes the translation.
 TEST(Summary, ASwimmerThatHardlyMovesOnAverageIsWarnedOf) {
   const double a = 0.01;
   const auto warnings = [&](double U0) {
@@ -88,6 +88,13 @@ TEST(Summary, ASwimmerThatHardlyMovesOnAverageIsWarnedOf) {
   EXPECT_NE(still[0].find("not quasi-steady"), std::string::npos) << still[0];
   EXPECT_TRUE(hardly_moves(still[1])) << still[1];
   EXPECT_TRUE(warnings(0.021 * a).empty());
+  // A prescribed translation (a driven wing's stroke) is the case's speed, not swum: not told.
+  SummarySetup driven = two_bodies();
+  driven.prescribed[0] = true;
+  const Series stroke = test::make_series(4, 1e-3, {"body", "fin"}, {"J"},
+                                          {{"ref.vx", [&](double t) { return 0.019 * a + a * std::sin(w * t); }},
+                                           {"J.power", [](double) { return 1e-3; }}});
+  for (const std::string& said : summarise(driven, stroke).warnings) EXPECT_FALSE(hardly_moves(said)) << said;
 }
 
 // A swimmer starting from rest, U = U0 (1 - exp(-t/tau)), F_T = m dU/dt: the cycle means are

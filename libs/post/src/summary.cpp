@@ -221,8 +221,11 @@ Summary summarise(const SummarySetup& setup, const Series& series, const std::ve
   out.fluctuation_percent = out.speed != 0 ? 50 * (out.speed_max - out.speed_min) / std::abs(out.speed) : 0;
   // A swimmer that goes nowhere on average (in the vacuum backend, or flapping symmetrically)
   // still has a mean speed, of the stroke's recoil and round-off: every figure relative to U is then
-  // of that (the pufferfish in vacuum: U -1e-8 m/s, a fluctuation of 1.2e5 %).
-  if (const double swing = out.speed_max - out.speed_min; swing > 0 && std::abs(out.speed) < 0.01 * swing)
+  // of that (the pufferfish in vacuum: U -1e-8 m/s, a fluctuation of 1.2e5 %). Not told where the
+  // case prescribes the reference body's translation (the passive flapping wing's stroke, a tow):
+  // its speed is the case's, not swum.
+  const bool swum = !setup.prescribed[0] && !setup.prescribed[1] && !setup.prescribed[2];
+  if (const double swing = out.speed_max - out.speed_min; swum && swing > 0 && std::abs(out.speed) < 0.01 * swing)
     out.warnings.push_back("the mean speed U = " + number(out.speed, "%.3g") + " m/s is under 1 % of its swing over the averaged "
                            "cycles (" + number(out.speed_min, "%.3g") + " to " + number(out.speed_max, "%.3g") +
                            " m/s): the swimmer hardly moves on average, and the speed fluctuation, Re, St and efficiency, "
