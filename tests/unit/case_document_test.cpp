@@ -132,6 +132,20 @@ TEST(Document, OverridesSetByPathIndexAndName) {
   EXPECT_EQ(d.value_mark("/time/dt").file, "<-s time.dt=0.5>");
 }
 
+// An override's empty value (or ~, null) is null, as the same key written empty in a file is, so
+// that its refusal says "nothing (null)" (before 2026-12-24 it was an empty mapping: "got a
+// mapping"); {} stays a mapping.
+TEST(Document, AnOverrideOfNothingIsNull) {
+  for (const char* text : {"time.dt=", "time.dt=~", "time.dt=null"}) {
+    Document d = parse("time: {dt: 1}\n");
+    apply_overrides(d, {parse_override(text)});
+    EXPECT_TRUE(d.root["time"]["dt"].is_null()) << text;
+  }
+  Document d = parse("time: {dt: 1}\n");
+  apply_overrides(d, {parse_override("time.dt={}")});
+  EXPECT_TRUE(d.root["time"]["dt"].is_object());
+}
+
 // An override that replaces a mapping or a list marks the items it writes in its own text
 // (columns counted in key=value), and none of the replaced items' marks in the file stay: an
 // error in the new value points at the override, not at the line it replaced.

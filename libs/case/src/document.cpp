@@ -373,6 +373,9 @@ std::vector<std::string> apply_overrides(Document& doc, const std::vector<Overri
       d.mark = place(d.mark);
       throw InputError({d});
     }
+    // An empty value, ~ or null is YAML's null, which a document's parse reads as an empty mapping
+    // (an empty case file is one): the override's value stays null, and is refused as such.
+    if (v.root.is_object() && v.root.empty() && YAML::Load(o.value).IsNull()) v.root = nullptr;
     Json* node = &doc.root;
     std::string pointer;
     for (std::size_t i = 0; i < parts.size(); ++i) {
