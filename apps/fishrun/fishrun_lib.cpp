@@ -48,11 +48,7 @@ int check(const std::string& file, const cli::CommonOptions& common, const std::
   const backend::Plugin& plugin = registry.get(c.backend);
   const backend::ModelDescription description = fsi::model_description(c);
   std::optional<backend::Instance> instance;
-  try {
-    instance.emplace(plugin, c.backend_config, description);
-  } catch (const backend::BackendError& e) {
-    throw cases::InputError(c.document.value_mark("/backends/" + c.backend), "backends." + c.backend, e.what());
-  }
+  fsi::create_backend(instance, c, plugin, description);
   for (const std::string& w : instance->warnings()) log.warning(w);
   fsi::initial_loads(c, *instance, description);
   for (const std::string& w : instance->warnings()) log.warning(w);  // of the bodies where they start

@@ -33,4 +33,13 @@ backend::ModelDescription model_description(const cases::Case& c) {
   return m;
 }
 
+void create_backend(std::optional<backend::Instance>& into, const cases::Case& c, const backend::Plugin& plugin,
+                    const backend::ModelDescription& description) {
+  try {
+    into.emplace(plugin, c.backend_config, description);
+  } catch (const backend::BackendError& e) {
+    throw cases::InputError(c.document.value_mark("/backends/" + c.backend), "backends." + c.backend, e.what());
+  }
+}
+
 }  // namespace fish::fsi

@@ -18,6 +18,7 @@
 #include "fish/fsi/coupling.hpp"
 #include "fish/fsi/files.hpp"
 #include "fish/fsi/jitter.hpp"
+#include "fish/fsi/model.hpp"
 #include "fish/fsi/series.hpp"
 #include "fish/fsi/tree_added_mass.hpp"
 #include "fish/mbd/case_model.hpp"
@@ -305,6 +306,12 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   const auto start = std::chrono::steady_clock::now();
   const fs::path& dir = options.output;
   std::optional<StoredCheckpoint> stored;
+  // The backend first: a case it refuses (its section, the model) leaves the folder as it was,
+  // an earlier run's outputs too under --force.
+  const mbd::Model model = mbd::build_model(c);
+  std::optional<backend::Instance> made;
+  create_backend(made, c, plugin, description);
+  backend::Instance& backend = *made;
   std::optional<FolderLock> lock;  // this run's hold on the folder, to its end
   if (options.resume) {
     if (!fs::is_directory(dir)) throw FolderError("'" + dir.string() + "' is not a run folder");
@@ -314,8 +321,6 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   } else {
     prepare_folder(dir, options.force, lock);
   }
-  const mbd::Model model = mbd::build_model(c);
-  backend::Instance backend(plugin, c.backend_config, description);
   // Every warning is printed (options.warning) and kept in meta.json's "warnings", each line once
   // (a resumed run's backend warns again of what it warned of at create); those before meta.json
   // is read or begun wait in early_warnings.
