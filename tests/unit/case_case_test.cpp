@@ -132,6 +132,23 @@ TEST(Case, AnInertiaTensorMustBeAMassDistributions) {
   EXPECT_NE(with("2", "[0, 1, 1, 0, 0, 2]").find("positive semi-definite"), std::string::npos);
 }
 
+TEST(Case, ATimeLawThatIsNotFiniteInTheRunIsRefusedWhereItIsWritten) {
+  // Sampled at 257 instants over 0 to time.end (1 s here), value, rate and acceleration (the
+  // motion's differences over t +- 2 h, h = 1e-3 of the period, 1 s without one).
+  auto with = [](const std::string& law) {
+    std::string t = minimal;
+    t.replace(t.find("reference: {body: B0}"), 21, "reference: {body: B0, dofs: {x: {prescribed: \"" + law + "\"}}}");
+    return error_of(t);
+  };
+  EXPECT_EQ(with("0.1*sin(t)"), "");
+  EXPECT_EQ(with("0.1*sqrt(t + 0.01)"), "");
+  // sqrt(t) is finite from 0, but its rate at t = 0 reaches t = -2 h
+  EXPECT_EQ(with("0.1*sqrt(t)"), "t.yaml:5:46: reference.dofs.x.prescribed: '0.1*sqrt(t)': its rate (a difference over t +- 2 h) is "
+                                 "not a number (NaN) at t = 0 s (h = 0.001 s); the motion needs all three finite over the run, "
+                                 "0 to time.end");
+  EXPECT_NE(with("1/(t - 0.5)").find("'1/(t - 0.5)': its value is inf at t = 0.5 s"), std::string::npos) << with("1/(t - 0.5)");
+}
+
 TEST(Case, BackendChoice) {
   LoadOptions o = with_plugins();
   o.backend = "nothere";

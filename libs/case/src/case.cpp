@@ -152,6 +152,35 @@ class Converter {
   double time_scale_;
 };
 
+// A sampled value in an error: %.6g, or "not a number (NaN)".
+std::string sample_text(double x) {
+  if (std::isnan(x)) return "not a number (NaN)";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+// A time law written as a formula (a prescribed DOF, an actuated angle, a passive joint's torque)
+// must be finite over the run, with its rate and acceleration, which the motion takes at every
+// step by central differences over t +- 2 h (h = 1e-3 of the period): it is sampled at 257
+// instants from 0 to time.end. Without this, 0.1*sqrt(t) (its rate at t = 0 reaches t < 0) ran
+// one step and stopped with "the reference body's state is not finite". A sampling, not a proof.
+void check_time_law(Converter& cv, const std::string& p, const TimeFunction& f, double end) {
+  if (f.law() != TimeFunction::Law::expression || !f.context().empty()) return;
+  constexpr int samples = 257;
+  for (int i = 0; i < samples; ++i) {
+    const double t = end * i / (samples - 1);
+    for (const auto& [what, v] : {std::pair{"", f.value(t)}, std::pair{"its rate (a difference over t +- 2 h) ", f.rate(t)},
+                                  std::pair{"its acceleration (a difference over t +- 2 h) ", f.acceleration(t)}})
+      if (!std::isfinite(v)) {
+        cv.error(p, "'" + f.text() + "': " + (*what ? std::string(what) : "its value ") + "is " + sample_text(v) +
+                        " at t = " + sample_text(t) + " s (h = " + sample_text(f.step()) +
+                        " s); the motion needs all three finite over the run, 0 to time.end");
+        return;
+      }
+  }
+}
+
 // A ray law written as a formula of theta must be finite on the fin's rays: it is sampled at 257
 // angles across their span (the laws see theta as deform does: |theta| when symmetric, degrees
 // with `degrees`). A sampling, not a proof; a singularity between samples shows as a run's NaN.
@@ -164,12 +193,7 @@ void check_ray_formulas(Converter& cv, const std::string& q, const FinRayDeforma
     lo = hi = a[0].get<double>();
     for (const auto& x : a) lo = std::min(lo, x.get<double>()), hi = std::max(hi, x.get<double>());
   }
-  const auto text = [](double x) {
-    if (std::isnan(x)) return std::string("not a number (NaN)");
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", x);
-    return std::string(buf);
-  };
+  const auto text = sample_text;
   for (const auto& [key, law] : {std::pair{"amplitude", &d.amplitude}, std::pair{"phase", &d.phase}}) {
     if (!law->formula) continue;
     constexpr int samples = 257;
@@ -345,6 +369,7 @@ void convert(Case& c, const ParamTable& params) {
     } else {
       dof.mode = DofMode::prescribed;
       dof.motion = cv.time_function(p + "/prescribed");
+      check_time_law(cv, p + "/prescribed", dof.motion, c.time.end);
     }
     const bool out_of_plane = d == 2 || d == 3 || d == 4;
     if (c.dimension == 2 && out_of_plane && dof.mode != DofMode::locked)
@@ -429,6 +454,7 @@ void convert(Case& c, const ParamTable& params) {
         cv.error(q, "an actuated joint has an angle: theta(t), or a midline wave (not both)");
       } else if (cv.has(q + "/angle")) {
         j.angle = cv.time_function(q + "/angle");
+        check_time_law(cv, q + "/angle", j.angle, c.time.end);
       } else {
         const std::string m = q + "/midline";
         MidlineDrive d;
@@ -447,6 +473,7 @@ void convert(Case& c, const ParamTable& params) {
       j.stiffness = cv.number(q + "/stiffness");
       j.damping = cv.number(q + "/damping");
       j.torque = cv.time_function(q + "/torque");
+      check_time_law(cv, q + "/torque", j.torque, c.time.end);
       j.initial_angle = cv.number(q + "/initial_angle");
       j.initial_rate = cv.number(q + "/initial_rate");
     }
