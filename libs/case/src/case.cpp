@@ -325,6 +325,11 @@ void convert(Case& c, const ParamTable& params) {
     // Mass properties: as given (mass and inertia), or from the shape with a density, an areal
     // density or a mass to scale to.
     const bool has_shape = b.shape.is_object() && !b.shape.empty();
+    // An empty shape reads as none (the body has no surface: no backend sees it), which is
+    // seldom what `shape: {}` was written for.
+    if (cv.has(p + "/shape") && b.shape.is_object() && b.shape.empty())
+      cv.error(p + "/shape", "an empty shape: give one of ellipse, ellipsoid, naca, slender, fin or file, or leave shape out "
+                             "(a body without one has no surface, and the fluid does not see it)");
     if (b.inertia && !b.mass) cv.error(p + "/inertia", "an inertia needs a mass beside it");
     if (b.mass && b.inertia) {
       if (b.density || b.areal_density)
