@@ -201,6 +201,12 @@ struct Loader {
                          "duplicate key '" + key + "' (first defined at line " +
                              std::to_string(s->second.line) + ")");
       seen.emplace(key, kmark);
+      // YAML 1.1's merge key, which YAML 1.2 (the case language's) dropped: yaml-cpp reads it
+      // as a key named "<<", which the schema would call unknown.
+      if (key == "<<")
+        throw InputError(kmark, key_path(p),
+                         "'<<' merges mappings in YAML 1.1 only; the case language is YAML 1.2: write the keys out, "
+                         "or put the shared ones in a file and include it (man fishcase)");
       if (key == "include") {
         include_node = it->second;
         has_include = true;
