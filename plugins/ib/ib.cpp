@@ -315,6 +315,9 @@ class Instance final : public Solver {
       if (body.parent < 0) reference_ = static_cast<std::size_t>(k);
     }
     for (std::size_t k = 0; k < shapes.size(); ++k) {
+      if (!surfaced_[k])  // a body the case gives mass and inertia but no shape
+        warnings_ += "body " + names_[k] + " has no surface (the case gives it no shape): the fluid does not see it, and its "
+                     "load is zero\n";
       warnings_ += resolution_warning(names_[k], shapes[k], h);
       if (deforming_[k]) warnings_ += deforming_surface_warnings(names_[k], shapes[k], h, c.value("smoothing", 1.0) * h);
     }

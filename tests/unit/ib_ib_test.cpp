@@ -471,7 +471,8 @@ TEST(IbBackend, ADeformingSurfaceItImmersesPoorlyIsWarnedOf) {
 // ten cells per diameter is where the validation's sphere drags 6 % above its reference range): a
 // circle of radius 0.1 on cells of 1/32 (6.4 cells across), and a sphere as wide on a 32^3 grid; a
 // circle 10.24 cells across warns of nothing, nor does a sheet 16 cells long and under a cell thick
-// (its thickness is the immersion's: at least two cells, man fishkit-ib).
+// (its thickness is the immersion's: at least two cells, man fishkit-ib). A body with no surface
+// at all is warned of as such.
 TEST(IbBackend, ABodyTheGridBarelyResolvesIsWarnedOf) {
   EXPECT_EQ(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), ball(2, 0.1)).warnings(),
             std::vector<std::string>{"backend 'ib': body ball spans 6.4 cells along its longest axis (0.2 m on cells of 0.0312 m): the grid "
@@ -487,6 +488,14 @@ TEST(IbBackend, ABodyTheGridBarelyResolvesIsWarnedOf) {
   sheet.bodies[0].vertices = {-0.25, 0, 0, 0.25, 0, 0};
   sheet.bodies[0].elements = {0, 1};
   EXPECT_TRUE(fish::backend::Instance(ib_plugin(), config(32, 1.0 / 32), sheet).warnings().empty());
+  // A body without a surface (a case's body given mass and inertia but no shape) is not immersed:
+  // told so, once.
+  ModelDescription bare = ball(2, 0.16);
+  bare.bodies[0].vertices.clear(), bare.bodies[0].elements.clear();
+  fish::backend::Instance unseen(ib_plugin(), config(32, 1.0 / 32), bare);
+  EXPECT_EQ(unseen.warnings(), std::vector<std::string>{"backend 'ib': body ball has no surface (the case gives it no shape): the fluid "
+                                                        "does not see it, and its load is zero"});
+  EXPECT_TRUE(unseen.warnings().empty());
 }
 
 // A warning told at a step: the step, how its one line starts and what else it holds ("" for
