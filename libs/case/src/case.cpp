@@ -170,10 +170,10 @@ void check_time_law(Converter& cv, const std::string& p, const TimeFunction& f, 
   constexpr int samples = 257;
   for (int i = 0; i < samples; ++i) {
     const double t = end * i / (samples - 1);
-    for (const auto& [what, v] : {std::pair{"", f.value(t)}, std::pair{"its rate (a difference over t +- 2 h) ", f.rate(t)},
-                                  std::pair{"its acceleration (a difference over t +- 2 h) ", f.acceleration(t)}})
+    for (const auto& [what, v] : {std::pair{"its value", f.value(t)}, std::pair{"its rate (a difference over t +- 2 h)", f.rate(t)},
+                                  std::pair{"its acceleration (a difference over t +- 2 h)", f.acceleration(t)}})
       if (!std::isfinite(v)) {
-        cv.error(p, "'" + f.text() + "': " + (*what ? std::string(what) : "its value ") + "is " + sample_text(v) +
+        cv.error(p, "'" + f.text() + "': " + what + " is " + sample_text(v) +
                         " at t = " + sample_text(t) + " s (h = " + sample_text(f.step()) +
                         " s); the motion needs all three finite over the run, 0 to time.end");
         return;
@@ -193,7 +193,6 @@ void check_ray_formulas(Converter& cv, const std::string& q, const FinRayDeforma
     lo = hi = a[0].get<double>();
     for (const auto& x : a) lo = std::min(lo, x.get<double>()), hi = std::max(hi, x.get<double>());
   }
-  const auto text = sample_text;
   for (const auto& [key, law] : {std::pair{"amplitude", &d.amplitude}, std::pair{"phase", &d.phase}}) {
     if (!law->formula) continue;
     constexpr int samples = 257;
@@ -203,9 +202,9 @@ void check_ray_formulas(Converter& cv, const std::string& q, const FinRayDeforma
       if (d.degrees) theta *= 180 / M_PI;
       const double v = (*law->formula)(std::span<const double>(&theta, 1));
       if (!std::isfinite(v)) {
-        cv.error(q + "/" + key, "'" + law->formula->text() + "' is " + text(v) + " at theta = " + text(theta) +
-                                    (d.degrees ? " deg" : " rad") + ", on the fin's rays (" + text(lo) + " to " +
-                                    text(hi) + " rad)");
+        cv.error(q + "/" + key, "'" + law->formula->text() + "' is " + sample_text(v) + " at theta = " + sample_text(theta) +
+                                    (d.degrees ? " deg" : " rad") + ", on the fin's rays (" + sample_text(lo) + " to " +
+                                    sample_text(hi) + " rad)");
         break;
       }
     }
