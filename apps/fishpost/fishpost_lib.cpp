@@ -202,15 +202,22 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
     std::vector<post::Summary> summaries;
     std::vector<post::Series> series;
     std::vector<cases::Case> run_cases;
+    // The runs' cases and series are read, and the plot's names checked, before any run's
+    // warnings are told: a refused command line prints its refusal alone.
     const auto summarise_all = [&] {
       for (const auto& r : runs.all()) {
-        const cases::Case& c = run_cases.emplace_back(load_run_case(r, common, registry));
+        run_cases.push_back(load_run_case(r, common, registry));
         series.push_back(post::read_series(fs::path(r) / run_files::series));
-        if (series.back().incomplete_last_row) log.warning(r + ": series.csv ends in an incomplete row (a run in progress?): left out");
-        summaries.push_back(post::summarise(post::summary_setup(c, so), series.back(), post::read_power_frames(r)));
+      }
+      if (*plot) post::check_plottable(po.what, series);
+      for (std::size_t i = 0; i < run_cases.size(); ++i) {
+        const std::string r = runs.all()[i];
+        const cases::Case& c = run_cases[i];
+        if (series[i].incomplete_last_row) log.warning(r + ": series.csv ends in an incomplete row (a run in progress?): left out");
+        summaries.push_back(post::summarise(post::summary_setup(c, so), series[i], post::read_power_frames(r)));
         summaries.back().run = run_label(r);
-        if (series.back().rows() > 0)
-          if (const auto w = post::unfinished_run_warning(r, series.back().time().back(), c.time.end))
+        if (series[i].rows() > 0)
+          if (const auto w = post::unfinished_run_warning(r, series[i].time().back(), c.time.end))
             summaries.back().warnings.insert(summaries.back().warnings.begin(), *w);
         for (const auto& w : post::read_run_warnings(r)) summaries.back().warnings.push_back("the run warned: " + w);
         for (const auto& w : summaries.back().warnings) log.warning(r + ": " + w);
@@ -232,6 +239,12 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
     }
     if (*convergence) {
       if (runs.all().size() < 2) throw cases::InputError({"RUN", 0, 0}, "", "two runs or more of one case, at different resolutions");
+      for (std::size_t i = 0; i < runs.all().size(); ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+          std::error_code ec;
+          if (fs::equivalent(runs.all()[i], runs.all()[j], ec))
+            throw cases::InputError({"RUN", 0, 0}, "", "different run folders (" + runs.all()[j] + " and " + runs.all()[i] + " are one folder)");
+        }
       summarise_all();
       std::vector<double> h;
       std::vector<std::string> labels;

@@ -74,14 +74,9 @@ Panel panel_of(const std::string& what, const std::vector<Summary>& summaries, c
       if (!s.setup.actuated_joints.empty() || !s.setup.driven_reference()) add("P_c (joints)", g.joint_power);
       if (s.setup.driven_reference()) add("P_c (reference drive)", g.reference_power);
       add("P_out = F_P U", g.output_power);
-    } else if (series[i].has(what)) {
+    } else {  // a series column: plot() has refused any other name (check_plottable)
       p.ylabel = what + " (" + series[i].unit(what) + ")";
       add(what, series[i].column(what));
-    } else {
-      const std::string guess = cases::closest_match(what, series[i].names);
-      throw cases::InputError({"WHAT", 0, 0}, "",
-                              "cannot plot '" + what + "': expected speed, forces, thrust, power or a column of " +
-                                  series[i].file.string() + (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
     }
   }
   return p;
@@ -115,12 +110,26 @@ void run_gnuplot(const fs::path& script, const fs::path& log, const fs::path& na
 
 }  // namespace
 
+void check_plottable(const std::vector<std::string>& what, const std::vector<Series>& series) {
+  for (const auto& w : what) {
+    if (w == "speed" || w == "forces" || w == "thrust" || w == "power") continue;
+    for (const auto& s : series)
+      if (!s.has(w)) {
+        const std::string guess = cases::closest_match(w, s.names);
+        throw cases::InputError({"WHAT", 0, 0}, "",
+                                "cannot plot '" + w + "': expected speed, forces, thrust, power or a column of " +
+                                    s.file.string() + (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+      }
+  }
+}
+
 fs::path default_plot_file(const fs::path& run, const std::vector<std::string>& what) {
   return run / run_files::post / ("plot-" + join(what, "+") + ".png");
 }
 
 void plot(const std::vector<Summary>& summaries, const std::vector<Series>& series, const PlotOptions& o,
           const fs::path& file) {
+  check_plottable(o.what, series);
   std::vector<Signals> signal;  // each run's, once for all the panels
   for (std::size_t i = 0; i < summaries.size(); ++i) signal.push_back(signals(summaries[i].setup, series[i]));
   std::vector<Panel> panels;

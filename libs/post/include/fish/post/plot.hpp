@@ -40,6 +40,10 @@ struct PlotOptions {
   Axis axis = Axis::earth_x;
 };
 
+// Throws cases::InputError naming the first item of what that is neither a named plot nor a
+// column of every series (with the nearest column name).
+void check_plottable(const std::vector<std::string>& what, const std::vector<Series>& series);
+
 std::filesystem::path default_plot_file(const std::filesystem::path& run, const std::vector<std::string>& what);
 
 // Draws every run (summaries[i] with series[i]) overlaid, one panel per item of options.what.
