@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <limits>
 
 #include "cli.hpp"
 #include "fish/case/run_files.hpp"
@@ -65,7 +66,7 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
   std::string backend_name;
   bool check_only = false, list = false, print_resolved = false, force = false;
   long steps = -1;
-  double until = -1;
+  std::string until;  // a time, or "end" (time.end)
   app->add_option("CASE", case_file, "The case file (YAML)")->type_name("");
   app->add_option("-o,--output", output_dir, "The run folder to write")->type_name("DIR");
   app->add_flag("--check", check_only, "Validate CASE (and create its backend) and exit");
@@ -74,7 +75,17 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
   app->add_flag("--list-backends", list, "List the backend plugins found and exit");
   app->add_option("--backend", backend_name, "Run the case on this backend instead of its own")->type_name("NAME");
   app->add_option("--steps", steps, "Stop after N time steps")->type_name("N")->check(cli::count());
-  app->add_option("--until", until, "Stop at simulated time T (s)")->type_name("T")->check(cli::non_negative(""));
+  const CLI::Validator time = cli::non_negative("");
+  app->add_option("--until", until, "Stop at simulated time T (s), or with 'end' at time.end (a paused run "
+                                    "resumed to its end)")
+      ->type_name("T|end")
+      ->check(CLI::Validator(
+          [time](std::string& s) {
+            if (s == "end") return std::string();
+            const std::string wrong = time(s);
+            return wrong.rfind("expected a number", 0) == 0 ? "expected a number or 'end' (got " + s + ")" : wrong;
+          },
+          "", ""));
   app->add_flag("--force", force, "Write into a non-empty run folder, an earlier run's outputs removed first");
   app->add_option("--resume", resume_dir, "Go on from the newest checkpoint of the run folder DIR (its own case)")
       ->type_name("DIR");
@@ -117,7 +128,7 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
     options.force = force;
     options.resume = resume;
     if (steps >= 0) options.steps = steps;
-    if (until >= 0) options.until = until;
+    if (!until.empty()) options.until = until == "end" ? std::numeric_limits<double>::infinity() : std::stod(until);
     options.meta = cli::build_info("fishrun", args);
     // On a terminal one line redrawn in place (\r, erase to the end), else a line every 5 s.
     bool drawn = false;

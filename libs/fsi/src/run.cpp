@@ -390,6 +390,9 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   // Where this invocation stops: time.end, or --until's time before it, or after --steps steps.
   const auto end_from_options = [&] {
     cp.end = options.until ? std::min(c.time.end, *options.until) : c.time.end;
+    if (options.until && *options.until > c.time.end && std::isfinite(*options.until))
+      warn("--until " + format_number(*options.until) + " s is past time.end (" + format_number(c.time.end) +
+           " s): the run stops at time.end (--until end says so; a case runs to its time.end at most, and a longer run is a new one, e.g. with -s time.end=...)");
     cp.max_steps = options.steps;
   };
   if (stored) {
@@ -642,7 +645,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
                       (options.until ? "--until " + format_number(*options.until) : "--steps " + std::to_string(*options.steps)) +
                       "); a run is not taken back: a later --until or more --steps goes on");
     else
-      options.warning("nothing to run: the run already reached the end it was given (" + at + "); --until or --steps sets a new one");
+      options.warning("nothing to run: the run already reached the end it was given (" + at + "); --until or --steps sets a new one (--until end: time.end)");
   }
   const long first_step = cp.step;
   // The share of the run done: by time, or by steps where --steps stops it sooner.

@@ -44,7 +44,7 @@ struct RunOptions {
   bool force = false;                 // write into a non-empty folder
   bool resume = false;                // go on from output's newest checkpoint (c: its case.resolved.yaml)
   std::optional<long> steps;          // stop after this many steps
-  std::optional<double> until;        // stop at this time (s)
+  std::optional<double> until;        // stop at this time (s); infinity: at time.end
   nlohmann::json meta;                // written into meta.json (version, command line, ...)
   std::function<void(const std::string&)> progress;  // a progress line now and then (may be empty)
   double progress_interval = 5;                      // s between progress lines
