@@ -215,7 +215,7 @@ int check_file(const std::string& file, bool repair, const std::string& output, 
   geometry::MeshReport report = geometry::check_mesh(mesh);
   out << "file: " << file << '\n' << geometry::report_text(report);
   if (!repair) {
-    if (!report.ok()) log.error(file + ": " + std::to_string(report.problems.size()) + " problems (see the report); --repair fixes what is safe");
+    if (!report.ok()) log.error(file + ": " + std::to_string(report.problems.size()) + (report.problems.size() == 1 ? " problem" : " problems") + " (see the report); --repair fixes what is safe");
     return report.ok() ? cli::exit_ok : cli::exit_usage;
   }
   std::vector<std::string> actions;

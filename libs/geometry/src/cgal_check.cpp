@@ -237,7 +237,7 @@ MeshReport check_mesh(const Mesh& mesh) {
   }
   if (r.border_edges && !mesh.sheet)
     r.problems.push_back("not closed: " + std::to_string(r.border_edges) + " border edges in " + std::to_string(r.holes) +
-                         " holes, the first at " + where(first_border));
+                         (r.holes == 1 ? " hole" : " holes") + ", the first at " + where(first_border));
 
   if (is_mesh) {
     std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
@@ -321,7 +321,7 @@ Mesh repair_mesh(const Mesh& mesh, std::vector<std::string>& actions, std::size_
     PMP::triangulate_hole(sm, h, std::back_inserter(added));
     ++filled;
   }
-  if (filled) actions.push_back("filled " + std::to_string(filled) + " holes of at most " + std::to_string(max_hole_edges) + " edges");
+  if (filled) actions.push_back("filled " + std::to_string(filled) + (filled == 1 ? " hole" : " holes") + " of at most " + std::to_string(max_hole_edges) + " edges");
   if (!CGAL::is_closed(sm))
     throw std::runtime_error("cannot repair: the mesh still has holes larger than " + std::to_string(max_hole_edges) +
                              " edges");
