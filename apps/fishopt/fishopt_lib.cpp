@@ -174,8 +174,13 @@ int fishopt_main(const std::vector<std::string>& args, std::ostream& out, std::o
         return opt::optimise(study, registry, o);
       }();
       out << table(study, r);
-      log.info(std::to_string(r.new_evaluations) + " evaluations in " + number(r.wall_seconds) + " s: " +
-               number(r.evaluations_per_second) + " evaluations/s");
+      if (resume && r.new_evaluations == 0 && !r.interrupted &&
+          r.verified.size() == static_cast<std::size_t>(r.verifications_journaled))  // nor a verification run
+        log.warning("nothing to run: the study had ended, its " + std::to_string(r.journaled) +
+                    " evaluations all journaled; the table and the files are written again from the journal");
+      else
+        log.info(std::to_string(r.new_evaluations) + " evaluations in " + number(r.wall_seconds) + " s: " +
+                 number(r.evaluations_per_second) + " evaluations/s");
       if (r.interrupted) {
         log.info("stopped by signal " + std::to_string(r.interrupted) + " with " + std::to_string(r.evaluations.size()) +
                  " evaluations journaled (the figures above are theirs; an evaluation the signal stopped mid-run "
