@@ -145,18 +145,19 @@ int write_fields(fish_backend* self, const char* dir, int64_t frame) {
   for (const auto& p : self->points)
     at.push_back(p.position), velocity.push_back(p.velocity), drag.push_back(p.drag), inertial.push_back(p.inertial);
   if (!fish::plugin::write_point_vtp(path, at, {{"velocity", velocity}, {"drag", drag}, {"added_mass_force", inertial}}))
-    return self->error = "cannot write " + path, FISH_ERROR;
+    return self->error = fish::plugin::cannot_write(path), FISH_ERROR;
   return FISH_OK;
 }
 
 int save(fish_backend* self, const char* path) {
+  errno = 0;
   std::FILE* f = std::fopen(path, "w");
-  if (!f) return self->error = std::string("cannot write ") + path, FISH_ERROR;
+  if (!f) return self->error = fish::plugin::cannot_write(path), FISH_ERROR;
   std::fprintf(f, "analytic 2 %zu\n", self->velocity.size());
   for (const auto& v : self->velocity) std::fprintf(f, "%a %a %a\n", v[0], v[1], v[2]);  // exact
   for (const auto& p : self->points)
     for (const auto* v : {&p.position, &p.velocity, &p.drag, &p.inertial}) std::fprintf(f, "%a %a %a\n", (*v)[0], (*v)[1], (*v)[2]);
-  return std::fclose(f) == 0 ? FISH_OK : (self->error = std::string("cannot write ") + path, FISH_ERROR);
+  return fish::plugin::close_written(f) ? FISH_OK : (self->error = fish::plugin::cannot_write(path), FISH_ERROR);
 }
 
 int load(fish_backend* self, const char* path) {

@@ -1,10 +1,12 @@
 // What the backends write as fields: a VTK PolyData file of points (a vertex cell each) with named
 // 3-vector point data, and the per-body power file, the numbers with 17 significant digits (they
-// read back exactly).
+// read back exactly); and how a failed write is told.
 #pragma once
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +14,28 @@
 namespace fish::plugin {
 
 using Triple = std::array<double, 3>;
+
+// "cannot write PATH", with the system's reason where the failed call left one in errno (a full
+// disk: "No space left on device"); the caller zeroes errno before its writes.
+inline std::string cannot_write(const std::string& path) {
+  const int e = errno;
+  return "cannot write " + path + (e != 0 ? std::string(" (") + std::strerror(e) + ")" : std::string());
+}
+
+// Closes a file written with stdio: false where a write or the close failed (a write's failure
+// sets the stream's error flag and may leave fclose nothing to fail on).
+inline bool close_written(std::FILE* f) {
+  const bool written = !std::ferror(f);
+  return std::fclose(f) == 0 && written;
+}
+
+// A failed frame file is removed, not left truncated for ParaView or fishpost (errno is kept).
+inline bool failed_frame(const std::string& path) {
+  const int e = errno;
+  std::remove(path.c_str());
+  errno = e;
+  return false;
+}
 
 // The frame's file name, dir/<stem>_NNNNNN.<extension>.
 inline std::string frame_file(const char* dir, const char* stem, long long frame, const char* extension) {
@@ -22,9 +46,10 @@ inline std::string frame_file(const char* dir, const char* stem, long long frame
 
 // The per-body power file fishpost's summary reads (header body,power,deformation_power): each
 // body's power into the fluid and the part through its deformation (W; 2D: W/m), 17 digits; a
-// body without a figure gets 0. Returns false when the file cannot be written.
+// body without a figure gets 0. Returns false when the file cannot be written (none is left).
 inline bool write_power_csv(const std::string& path, const std::vector<std::string>& bodies,
                             const std::vector<std::array<double, 2>>& power) {
+  errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
   std::fprintf(f, "body,power,deformation_power\n");
@@ -32,12 +57,13 @@ inline bool write_power_csv(const std::string& path, const std::vector<std::stri
     const std::array<double, 2> p = k < power.size() ? power[k] : std::array<double, 2>{0, 0};
     std::fprintf(f, "%s,%.17g,%.17g\n", bodies[k].c_str(), p[0], p[1]);
   }
-  return std::fclose(f) == 0;
+  return close_written(f) || failed_frame(path);
 }
 
-// Returns false when the file cannot be written.
+// Returns false when the file cannot be written (none is left).
 inline bool write_point_vtp(const std::string& path, const std::vector<Triple>& points,
                             const std::vector<std::pair<const char*, std::vector<Triple>>>& arrays) {
+  errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
   const std::size_t n = points.size();
@@ -60,7 +86,7 @@ inline bool write_point_vtp(const std::string& path, const std::vector<Triple>& 
   std::fprintf(f, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
   for (std::size_t i = 1; i <= n; ++i) std::fprintf(f, "%zu\n", i);
   std::fprintf(f, "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n");
-  return std::fclose(f) == 0;
+  return close_written(f) || failed_frame(path);
 }
 
 }  // namespace fish::plugin

@@ -139,7 +139,9 @@ int solve(fish_backend* self, double, double dt, const fish_body_motion* motion,
     for (std::size_t k = 0; k < self->models.size(); ++k) {
       loads[k] = fish_wrench{};
       if (!self->models[k]) continue;
-      const Load l = self->models[k]->solve(motion_of(motion[k], self->current), dt, self->panel_forces ? &self->points : nullptr);
+      // The panels' forces only where a file shows them (panel_vtp), not into every checkpoint.
+      const Load l = self->models[k]->solve(motion_of(motion[k], self->current), dt,
+                                            self->panel_forces && self->panel_vtp ? &self->points : nullptr);
       self->power[k] = {l.power, l.deformation_power};
       for (int i = 0; i < 3; ++i) loads[k].force[i] = l.force[i], loads[k].moment[i] = l.moment[i];
     }
@@ -166,7 +168,7 @@ int accept(fish_backend* self) {
 int write_power(fish_backend* self, const char* dir, int64_t frame) {
   const std::string path = fish::plugin::frame_file(dir, "hydro", frame, "csv");
   if (!fish::plugin::write_power_csv(path, self->names, self->accepted_power))
-    return self->error = "cannot write " + path, FISH_ERROR;
+    return self->error = fish::plugin::cannot_write(path), FISH_ERROR;
   return FISH_OK;
 }
 
@@ -178,15 +180,16 @@ int write_fields(fish_backend* self, const char* dir, int64_t frame) {
   std::vector<fish::plugin::Triple> at, force;
   for (const auto& p : self->accepted_points)
     at.push_back({p.position.x(), p.position.y(), p.position.z()}), force.push_back({p.force.x(), p.force.y(), p.force.z()});
-  if (!fish::plugin::write_point_vtp(path, at, {{"force", force}})) return self->error = "cannot write " + path, FISH_ERROR;
+  if (!fish::plugin::write_point_vtp(path, at, {{"force", force}})) return self->error = fish::plugin::cannot_write(path), FISH_ERROR;
   return FISH_OK;
 }
 
 // Checkpoint: "hydro 1 <bodies>", then per body its state length and the numbers in %a (exact),
 // then the accepted point forces (for panel_forces output after a resume).
 int save(fish_backend* self, const char* path) {
+  errno = 0;
   std::FILE* f = std::fopen(path, "w");
-  if (!f) return self->error = std::string("cannot write ") + path, FISH_ERROR;
+  if (!f) return self->error = fish::plugin::cannot_write(path), FISH_ERROR;
   std::fprintf(f, "hydro 1 %zu\n", self->models.size());
   for (const auto& m : self->models) {
     const std::vector<double> s = m ? m->state() : std::vector<double>{};
@@ -199,7 +202,7 @@ int save(fish_backend* self, const char* path) {
   std::fprintf(f, "%zu\n", self->accepted_points.size());
   for (const auto& p : self->accepted_points)
     std::fprintf(f, "%a %a %a %a %a %a\n", p.position.x(), p.position.y(), p.position.z(), p.force.x(), p.force.y(), p.force.z());
-  return std::fclose(f) == 0 ? FISH_OK : (self->error = std::string("cannot write ") + path, FISH_ERROR);
+  return fish::plugin::close_written(f) ? FISH_OK : (self->error = fish::plugin::cannot_write(path), FISH_ERROR);
 }
 
 int load(fish_backend* self, const char* path) {

@@ -2,7 +2,7 @@
 # as a static library the unit tests and validation cases use, and the plugin around it.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(fishkit_ib_core STATIC poisson.cpp fft_poisson.cpp line_transform.cpp flow.cpp)
-target_include_directories(fishkit_ib_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fishkit_ib_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/common)
 target_link_libraries(fishkit_ib_core PUBLIC OpenMP::OpenMP_CXX)
 # FFTW (double precision; its lines transformed on our own OpenMP threads): the direct Poisson
 # solver of pressure_solver: fft (fft_poisson.hpp).

@@ -471,14 +471,13 @@ class Instance final : public Solver {
   // has no B.deformation_power (a run folder from before the power entry, 2026-12-24).
   void write_power(const char* dir, std::int64_t frame) const {
     const std::string path = fish::plugin::frame_file(dir, "ib", frame, "csv");
-    if (!fish::plugin::write_power_csv(path, names_, accepted_power_)) throw std::runtime_error("cannot write " + path);
+    if (!fish::plugin::write_power_csv(path, names_, accepted_power_)) throw std::runtime_error(fish::plugin::cannot_write(path));
   }
 
   // Checkpoint: a text line naming the format and the grid, then the accepted state's doubles raw.
   void save(const char* path) const override {
     accepted_only("save");
-    // The system's reason with the failure (a full disk: "No space left on device").
-    const auto failed = [path] { return std::runtime_error(std::string("cannot write ") + path + " (" + std::strerror(errno) + ")"); };
+    const auto failed = [path] { return std::runtime_error(fish::plugin::cannot_write(path)); };
     errno = 0;
     std::FILE* f = std::fopen(path, "wb");
     if (!f) throw failed();
@@ -496,7 +495,7 @@ class Instance final : public Solver {
     bool ok = true;
     flow_->write_state([&](const double* part, std::size_t n) { ok = ok && std::fwrite(part, sizeof(double), n, f) == n; });
     ok = ok && std::fwrite(extra.data(), sizeof(double), extra.size(), f) == extra.size();
-    if (std::fclose(f) != 0 || !ok) throw failed();
+    if (!fish::plugin::close_written(f) || !ok) throw failed();
   }
 
   void load(const char* path) override {

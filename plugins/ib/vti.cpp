@@ -6,6 +6,8 @@
 
 #include <zlib.h>
 
+#include "point_vtp.hpp"
+
 namespace fish::ib {
 
 bool write_vti(const std::string& path, std::array<int, 3> points, std::array<double, 3> origin, double spacing,
@@ -34,9 +36,10 @@ bool write_vti(const std::string& path, std::array<int, 3> points, std::array<do
     offset += out.size();
     blocks.push_back(std::move(out));
   }
+  errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) {
-    if (error) *error = "cannot write " + path;
+    if (error) *error = fish::plugin::cannot_write(path);
     return false;
   }
   std::fprintf(f,
@@ -52,9 +55,9 @@ bool write_vti(const std::string& path, std::array<int, 3> points, std::array<do
   std::fprintf(f, "      </PointData>\n    </Piece>\n  </ImageData>\n  <AppendedData encoding=\"raw\">\n_");
   for (const auto& b : blocks) std::fwrite(b.data(), 1, b.size(), f);
   std::fprintf(f, "\n  </AppendedData>\n</VTKFile>\n");
-  if (std::fclose(f) != 0) {
-    if (error) *error = "cannot write " + path;
-    return false;
+  if (!fish::plugin::close_written(f)) {
+    if (error) *error = fish::plugin::cannot_write(path);
+    return fish::plugin::failed_frame(path);
   }
   return true;
 }

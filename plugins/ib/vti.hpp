@@ -15,7 +15,8 @@ struct VtiArray {
   std::vector<float> values;  // point-major: components per point, x fastest
 };
 
-// points: samples per axis (1 on the axes a 2D file lacks); returns false when the file cannot be written.
+// points: samples per axis (1 on the axes a 2D file lacks); returns false when the file cannot be
+// written (error says why; no partial file is left).
 bool write_vti(const std::string& path, std::array<int, 3> points, std::array<double, 3> origin, double spacing,
                const std::vector<VtiArray>& arrays, std::string* error);
 

@@ -9,6 +9,7 @@
 #include "fish/backend.h"
 #include "fishkit_plugin_schema.h"
 #include "plugin_api.hpp"
+#include "point_vtp.hpp"
 
 struct fish_backend {
   int body_count = 0;
@@ -42,10 +43,12 @@ int accept(fish_backend* self) {
 int write_fields(fish_backend*, const char*, int64_t) { return FISH_OK; }  // no fields
 
 int save(fish_backend* self, const char* path) {
+  errno = 0;
   std::ofstream out(path, std::ios::binary);
   out << "vacuum 1 " << self->body_count << ' ' << self->accepted_steps << '\n';
+  out.close();
   if (!out) {
-    self->error = std::string("cannot write ") + path;
+    self->error = fish::plugin::cannot_write(path);
     return FISH_ERROR;
   }
   return FISH_OK;

@@ -19,6 +19,7 @@
 
 #include "cli.hpp"
 #include "file_bytes.hpp"
+#include "file_size_limit.hpp"
 #include "fish/case/diagnostic.hpp"
 #include "fish/fsi/checkpoint.hpp"
 #include "fish/fsi/model.hpp"
@@ -266,20 +267,16 @@ TEST(FsiCheckpoint, ARunStoppedByAFullDiskResumesToTheSameBytes) {
   ASSERT_EQ(d.run(dir / "case.yaml", dir / "whole", false), 0);
   const auto whole = outputs(dir / "whole");
   const std::uintmax_t series = fs::file_size(dir / "whole" / "series.csv");
-  rlimit before{};
-  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
-  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);  // a failed write, not a killed process
-  rlimit limit = before;
-  limit.rlim_cur = static_cast<rlim_t>(series / 2);  // the series outgrows it half way
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
   std::string message;
-  try {
-    d.run(dir / "case.yaml", dir / "part", false);
-  } catch (const fish::cases::WriteError& e) {
-    message = e.what();
+  {
+    const fish::test::FileSizeLimit limit(series / 2);  // the series outgrows it half way
+    ASSERT_TRUE(limit.ok());
+    try {
+      d.run(dir / "case.yaml", dir / "part", false);
+    } catch (const fish::cases::WriteError& e) {
+      message = e.what();
+    }
   }
-  ::setrlimit(RLIMIT_FSIZE, &before);
-  std::signal(SIGXFSZ, previous_handler);
   EXPECT_NE(message.find("cannot write " + (dir / "part" / "series.csv").string() + " (File too large)"), std::string::npos)
       << message;
   EXPECT_NE(message.find("the last good checkpoint (step "), std::string::npos) << message;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "fish/post/image_data.hpp"
+#include "file_size_limit.hpp"
 #include "vti.hpp"
 #include "temp_path.hpp"
 
@@ -31,4 +32,21 @@ TEST(IbVti, ArraysReadBackExactly) {
   EXPECT_FALSE(fish::ib::write_vti(file.string(), {3, 2, 1}, {0, 0, 0}, 1, {bad}, &error));
   EXPECT_NE(error.find("bad"), std::string::npos);
   std::filesystem::remove(file);
+}
+
+// A write the system refuses (a file-size limit standing in for a full disk) is told with its
+// reason, and the cut-off frame is removed, not left for ParaView or fishpost to choke on.
+TEST(IbVti, AFailedWriteSaysWhyAndLeavesNoPartialFile) {
+  const auto file = fish::test::temp_path("ib_vti_full.vti");
+  fish::ib::VtiArray noise{"noise", 1, {}};
+  unsigned state = 1;
+  for (int k = 0; k < 200000; ++k) noise.values.push_back(static_cast<float>((state = state * 1664525u + 1013904223u) >> 8));
+  std::string error;
+  {
+    const fish::test::FileSizeLimit limit(64 * 1024);  // the compressed array is about 600 kB
+    ASSERT_TRUE(limit.ok());
+    EXPECT_FALSE(fish::ib::write_vti(file.string(), {200000, 1, 1}, {0, 0, 0}, 1, {noise}, &error));
+  }
+  EXPECT_EQ(error, "cannot write " + file.string() + " (File too large)");
+  EXPECT_FALSE(std::filesystem::exists(file));
 }

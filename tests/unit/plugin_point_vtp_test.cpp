@@ -1,0 +1,52 @@
+// What the backends write as fields (plugins/common/point_vtp.hpp): the point .vtp and the per-body
+// power file, and a failed write told with its reason and no partial file left.
+#include <cerrno>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "file_bytes.hpp"
+#include "file_size_limit.hpp"
+#include "point_vtp.hpp"
+#include "temp_path.hpp"
+
+namespace fs = std::filesystem;
+using fish::plugin::Triple;
+
+TEST(PluginPointVtp, WritesEveryPointAndArrayExactly) {
+  const fs::path file = fish::test::temp_path("point.vtp");
+  ASSERT_TRUE(fish::plugin::write_point_vtp(file.string(), {{0.1, 0, -2}, {1, 2, 3}}, {{"force", {{1e-300, 0, 1}, {-0.5, 2, 3}}}}));
+  const std::string text = fish::test::file_bytes(file);
+  EXPECT_NE(text.find("NumberOfPoints=\"2\" NumberOfVerts=\"2\""), std::string::npos) << text;
+  EXPECT_NE(text.find("Name=\"force\""), std::string::npos);
+  EXPECT_NE(text.find("format=\"ascii\">\n1e-300 0 1\n-0.5 2 3\n</DataArray>"), std::string::npos) << text;
+  EXPECT_NE(text.find("format=\"ascii\">\n0.10000000000000001 0 -2\n1 2 3\n</DataArray>"), std::string::npos) << text;
+  EXPECT_EQ(std::stod("0.10000000000000001"), 0.1);  // 17 digits: reads back exactly
+  EXPECT_NE(text.find("\"connectivity\" format=\"ascii\">\n0\n1\n</DataArray>"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"offsets\" format=\"ascii\">\n1\n2\n</DataArray>"), std::string::npos) << text;
+}
+
+// A full disk (here a file-size limit: EFBIG for ENOSPC, the same failed write) is told with the
+// system's reason, and the truncated file is removed: 2026-12-24, a hydro run on a full 3 MB disk
+// left a 3.1 MB panel-force frame cut off mid-number and said only "cannot write ...".
+TEST(PluginPointVtp, AFailedWriteSaysWhyAndLeavesNoPartialFile) {
+  const fs::path file = fish::test::temp_path("full.vtp"), power = fish::test::temp_path("full.csv");
+  std::vector<Triple> points(20000, Triple{0.123456789, 1.5, -2.25});
+  {
+    const fish::test::FileSizeLimit limit(64 * 1024);  // the file is about 1.4 MB
+    ASSERT_TRUE(limit.ok());
+    EXPECT_FALSE(fish::plugin::write_point_vtp(file.string(), points, {{"force", points}}));
+    EXPECT_EQ(fish::plugin::cannot_write(file.string()), "cannot write " + file.string() + " (File too large)");
+    std::vector<std::string> bodies(5000, "a_body_with_a_long_name");
+    EXPECT_FALSE(fish::plugin::write_power_csv(power.string(), bodies, {}));
+    EXPECT_EQ(errno, EFBIG);
+  }
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_FALSE(fs::exists(power));
+  // A folder that is not there: the reason too, from the open.
+  const std::string missing = (fish::test::temp_path("no_such_folder") / "f.csv").string();
+  EXPECT_FALSE(fish::plugin::write_power_csv(missing, {"b"}, {}));
+  EXPECT_EQ(fish::plugin::cannot_write(missing), "cannot write " + missing + " (No such file or directory)");
+}
