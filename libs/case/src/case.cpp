@@ -407,6 +407,8 @@ void convert(Case& c, const ParamTable& params) {
       cv.error(p + "/name", "a joint named '" + j.name + "' is already defined");
       continue;
     }
+    if (body_pointer.count(j.name))  // series.csv names columns by both: NAME.power would be two columns
+      cv.error(p + "/name", "'" + j.name + "' is a body's name; a joint needs its own (series.csv names columns by both: " + j.name + ".power would be two)");
     j.parent = cv.at(p + "/parent");
     j.child = cv.at(p + "/child");
     bool ok = true;
