@@ -304,8 +304,11 @@ int fishpost_main(const std::vector<std::string>& args, std::ostream& out, std::
     const fs::path run = runs.all().front();
     const cases::Case c = load_run_case(run, common, registry);
     const post::VorticityResult r = post::render_vorticity(run, c.time.period, vo, [&](const std::string& m) { log.info(m); });
-    log.info("wrote " + std::to_string(r.images.size()) + " images to " + (run / run_files::post / "vorticity").string() +
-             " (range " + std::to_string(r.range[0]) + " to " + std::to_string(r.range[1]) + ")");
+    if (r.all_zero) log.warning(run.string() + ": the frames drawn are zero everywhere (a still start?): the colour range is -1 to 1");
+    char range_text[96];
+    std::snprintf(range_text, sizeof range_text, " (range %.6g to %.6g)", r.range[0], r.range[1]);
+    log.info("wrote " + std::to_string(r.images.size()) + (r.images.size() == 1 ? " image" : " images") + " to " +
+             (run / run_files::post / "vorticity").string() + range_text);
     return cli::exit_ok;
   });
 }

@@ -134,6 +134,19 @@ TEST(Vorticity, DefaultRangeIsTheLargestMagnitude) {
   char magic[6] = {};
   gif.read(magic, 6);
   EXPECT_EQ(std::string(magic, 6), "GIF89a");
+  EXPECT_FALSE(r.all_zero);
+}
+
+// Frames that are zero everywhere (a run's still start) are drawn on -1 to 1, and the result says
+// so (fishpost warns): the range was printed as if measured.
+TEST(Vorticity, FramesOfZerosAreSaidToBe) {
+  const fs::path run = rotation_run("post_vorticity_zero", 0.0);
+  VorticityOptions o;
+  o.width = 100;
+  const VorticityResult r = render_vorticity(run, std::nullopt, o);
+  EXPECT_TRUE(r.all_zero);
+  EXPECT_EQ(r.range[0], -1);
+  EXPECT_EQ(r.range[1], 1);
 }
 
 TEST(Vorticity, ThreeDimensionalSliceAndProjection) {
@@ -154,6 +167,15 @@ TEST(Vorticity, ThreeDimensionalSliceAndProjection) {
   o.quantity = "vorticity";
   o.plane = parse_plane("z=3");
   EXPECT_THROW(render_vorticity(run, 1.0, o), cases::InputError);
+  // A plane and a projection together: refused, not the plane silently dropped.
+  o.plane = parse_plane("z=0.5");
+  o.project = "z";
+  try {
+    render_vorticity(run, 1.0, o);
+    ADD_FAILURE() << "a plane and a projection were both accepted";
+  } catch (const cases::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--plane or --project, not both"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Vorticity, RunsWithoutImagesSaySo) {

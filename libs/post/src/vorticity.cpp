@@ -22,6 +22,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+std::string short_number(double v, const char* format = "%.3g") {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
 [[noreturn]] void bad_option(const std::string& option, const std::string& message) {
   throw cases::InputError({option, 0, 0}, "", message);
 }
@@ -55,9 +61,9 @@ Slice slice_of(const Field& f, int component, const VorticityOptions& o, bool si
     const double value = o.plane ? o.plane->value : f.origin[2] + 0.5 * (n - 1) * f.spacing[2];
     position = (value - f.origin[normal]) / f.spacing[normal];
     if (position < -1e-9 || position > n - 1 + 1e-9)
-      bad_option("--plane", std::string("the plane ") + axis_name(normal) + "=" + std::to_string(value) +
-                                " is outside the field (" + axis_name(normal) + " from " + std::to_string(f.origin[normal]) +
-                                " to " + std::to_string(f.origin[normal] + (n - 1) * f.spacing[normal]) + ")");
+      bad_option("--plane", std::string("the plane ") + axis_name(normal) + "=" + short_number(value, "%.6g") +
+                                " is outside the field (" + axis_name(normal) + " from " + short_number(f.origin[normal], "%.6g") +
+                                " to " + short_number(f.origin[normal] + (n - 1) * f.spacing[normal], "%.6g") + ")");
     position = std::clamp(position, 0.0, static_cast<double>(n - 1));
   }
   for (int j = 0; j < s.ny; ++j)
@@ -120,11 +126,6 @@ void text(cv::Mat& image, const std::string& s, int x, int y, double scale = 0.5
   cv::putText(image, s, {x, y}, cv::FONT_HERSHEY_SIMPLEX, scale, {0, 0, 0}, 1, cv::LINE_AA);
 }
 
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 // GIF frames: a 256-colour palette of the colour map (240 entries) and greys (16, for the text,
 // outline and background), each pixel its nearest entry.
@@ -343,6 +344,7 @@ void draw_frame(const Slice& value, const Slice& mask, const std::array<double, 
 
 VorticityResult render_vorticity(const fs::path& run, std::optional<double> period, const VorticityOptions& o,
                                  const std::function<void(const std::string&)>& progress) {
+  if (o.plane && o.project) bad_option("--project", "a projection has no plane: --plane or --project, not both");
   const fs::path pvd = run / run_files::fields_pvd;
   std::vector<Frame> frames;  // the images; a drawn one is numbered by its place among them
   const std::vector<Frame> all = read_collection(pvd);
@@ -371,6 +373,7 @@ VorticityResult render_vorticity(const fs::path& run, std::optional<double> peri
   }
   VorticityResult result;
   result.range = o.range ? *o.range : std::array<double, 2>{-largest, largest};
+  result.all_zero = largest == 0;
   if (!(result.range[1] > result.range[0])) result.range = {-1, 1};  // a field of zeros
   const fs::path dir = run / run_files::post / "vorticity";
   fs::create_directories(dir);

@@ -71,6 +71,7 @@ void draw_frame(const Slice& value, const Slice& mask, const std::array<double, 
 struct VorticityResult {
   std::vector<std::filesystem::path> images;
   std::array<double, 2> range{0, 0};
+  bool all_zero = false;  // the frames drawn are zero everywhere (the range then -1 to 1)
 };
 
 // Every options.every-th .vti frame of run/fields.pvd to run/post/vorticity/<quantity>_NNNNNN.png
