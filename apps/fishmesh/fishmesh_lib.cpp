@@ -9,6 +9,7 @@
 
 #include "cli.hpp"
 #include "fish/case/run_files.hpp"
+#include "fish/fsi/files.hpp"
 #include "fish/fsi/series.hpp"
 #include "fish/geometry/case_shapes.hpp"
 #include "fish/geometry/check.hpp"
@@ -33,16 +34,6 @@ const char* const description =
     "fails its check).";
 
 std::string number(double v) { return fsi::format_number(v); }
-
-void write_text(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, file);
-}
 
 std::string shape_kind(const cases::Body& b) {
   if (!b.shape.is_object()) return "none";
@@ -178,8 +169,8 @@ int mesh_case(const std::string& case_file, const std::string& output_dir, bool 
     const mbd::Placement& pose = data.pose[k];
     placed.push_back({b.name, geometry::transformed(g.mesh, pose.rotation, pose.translation)});
   }
-  write_text(dir / "mass.csv", mass.str());
-  write_text(dir / "report.txt", report.str());
+  fsi::write_file_atomically(dir / "mass.csv", mass.str());
+  fsi::write_file_atomically(dir / "report.txt", report.str());
   if (!placed.empty()) write_preview(placed, c.dimension, dir / "preview.png");
   log.info("wrote " + dir.string() + ": " + std::to_string(placed.size()) + " meshes, mass.csv, report.txt" +
            (placed.empty() ? "" : ", preview.png"));
@@ -254,7 +245,15 @@ int fishmesh_main(const std::vector<std::string>& args, std::ostream& out, std::
   if (int code = cli::parse(*app, args, out, err); code >= 0) return code;
   cli::Log log("fishmesh", err, common.quiet);
   return cli::guarded(log, err, [&]() -> int {
+    if (!check.empty() && !case_file.empty()) {
+      log.error("--check FILE checks a mesh file alone: a CASE (" + case_file + ") cannot go with it");
+      return cli::exit_usage;
+    }
     if (!check.empty()) return check_file(check, repair, output_dir, out, log);
+    if (repair) {
+      log.error("--repair goes with --check FILE: fishmesh --check FILE --repair -o OUT.stl");
+      return cli::exit_usage;
+    }
     if (case_file.empty()) {
       log.error("no case file given (see fishmesh --help)");
       return cli::exit_usage;

@@ -64,10 +64,11 @@ std::string closest_match(const std::string& word, const std::vector<std::string
   return best;
 }
 
-WriteError write_error(const std::filesystem::path& file) {
-  // Only a write's own reasons: errno may hold an older, unrelated one.
+WriteError write_error(const std::filesystem::path& file, bool errno_cleared) {
+  // Only a write's own reasons: errno may hold an older, unrelated one (a missing file's ENOENT
+  // from a stat), unless the caller cleared it before the open and the writes.
   const int e = errno;
-  const bool writes = e == ENOSPC || e == EDQUOT || e == EIO || e == EFBIG || e == EROFS || e == EACCES;
+  const bool writes = errno_cleared ? e != 0 : e == ENOSPC || e == EDQUOT || e == EIO || e == EFBIG || e == EROFS || e == EACCES;
   return WriteError("cannot write " + file.string() + (writes ? std::string(" (") + std::strerror(e) + ")" : std::string()));
 }
 

@@ -26,7 +26,7 @@ void write_file_atomically(const fs::path& file, const std::string& text) {
     f << text;
     f.close();
     if (!f) {
-      const cases::WriteError error = cases::write_error(tmp);
+      const cases::WriteError error = cases::write_error(tmp, true);
       std::error_code ignored;
       fs::remove(tmp, ignored);  // a torn temporary would only take more of a full disk
       throw error;

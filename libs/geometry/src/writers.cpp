@@ -1,5 +1,6 @@
 #include "fish/geometry/writers.hpp"
 
+#include <cerrno>
 #include <fstream>
 #include <iomanip>
 #include <stdexcept>
@@ -16,8 +17,9 @@ namespace {
 std::filesystem::path temporary(const std::filesystem::path& file) { return file.string() + ".tmp"; }
 
 std::ofstream open(const std::filesystem::path& file) {
+  errno = 0;
   std::ofstream out(temporary(file));
-  if (!out) throw cases::write_error(file);
+  if (!out) throw cases::write_error(file, true);
   out << std::setprecision(9);
   return out;
 }

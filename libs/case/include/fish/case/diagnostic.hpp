@@ -41,8 +41,9 @@ struct WriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 // "cannot write FILE", with the system's reason where errno holds a write's (a full disk: "No space
-// left on device"), for a stream that failed just now.
-WriteError write_error(const std::filesystem::path& file);
+// left on device"), for a stream that failed just now; errno_cleared: errno was set to 0 before the
+// stream was opened, so that any reason it holds is the stream's (a missing folder's too).
+WriteError write_error(const std::filesystem::path& file, bool errno_cleared = false);
 
 // Levenshtein distance; used for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
