@@ -122,10 +122,13 @@ int fishopt_main(const std::vector<std::string>& args, std::ostream& out, std::o
   app->add_option("--resume", resume_dir, "Go on with the study in DIR")->type_name("DIR");
   app->add_flag("--force", force, "Write into a folder that is not empty (its journal is started afresh)");
   app->add_option("--threads", threads, "Starts run at once (default: the study's threads)")->check(cli::positive());
-  app->add_option("--verify-with", verify_with, "Re-run the best candidates and the initial point on this backend (e.g. ib) and report both")
-      ->type_name("BACKEND");
-  app->add_option("--verify-best", verify_best, "How many of the best (distinct) candidates --verify-with re-runs")->check(cli::positive())
-      ->capture_default_str();
+  CLI::Option* verify = app->add_option("--verify-with", verify_with,
+                                         "Re-run the best candidates and the initial point on this backend (e.g. ib) and report both")
+                            ->type_name("BACKEND");
+  app->add_option("--verify-best", verify_best, "How many of the best (distinct) candidates --verify-with re-runs")
+      ->check(cli::positive())
+      ->capture_default_str()
+      ->needs(verify);  // alone it would be ignored
   cli::add_common_options(*app, common);
   if (int code = cli::parse(*app, args, out, err); code >= 0) return code;
   cli::Log log("fishopt", err, common.quiet);
