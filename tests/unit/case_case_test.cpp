@@ -71,6 +71,26 @@ TEST(Case, ResolvedCaseRoundTrips) {
   EXPECT_EQ(a.params.entries(), b.params.entries());
 }
 
+// A mesh file named relative to the case file is named absolute in the resolved case: the run
+// folder's copy is read from elsewhere (--resume, fishpost, a study's runs), and "fin.stl" there
+// was looked for beside case.resolved.yaml (2026-12-24: "run/fin.stl: no such file" on --resume).
+TEST(Case, AMeshFileRelativeToTheCaseIsNamedAbsoluteInTheResolvedCase) {
+  const fs::path dir = fs::temp_directory_path() / ("fishkit_relative_mesh_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "case" / "meshes");
+  std::ofstream(dir / "case" / "case.yaml") << "name: m\ndimension: 3\ntime: {dt: 0.1, end: 1}\nbackend: vacuum\n"
+                                               "bodies: [{name: B0, density: 1000, shape: {file: {path: meshes/../meshes/cube.stl}}},\n"
+                                               "         {name: B1, density: 1000, shape: {file: {path: /elsewhere/cube.stl}}}]\n"
+                                               "joints: [{name: J, parent: B0, child: B1, type: fixed, origin: [1, 0, 0]}]\n"
+                                               "reference: {body: B0}\n";
+  const Case c = load_case(dir / "case" / "case.yaml", with_plugins());
+  const std::string expected = (fs::absolute(dir) / "case" / "meshes" / "cube.stl").lexically_normal().string();
+  EXPECT_EQ(c.bodies[0].shape["file"]["path"], expected);
+  EXPECT_EQ(c.bodies[1].shape["file"]["path"], "/elsewhere/cube.stl");  // an absolute one as written
+  EXPECT_NE(resolved_yaml(c).find("path: \"" + expected + "\""), std::string::npos) << resolved_yaml(c);
+  fs::remove_all(dir);
+}
+
 TEST(Case, OverridesApplyBeforeParamsAndValidation) {
   LoadOptions o = with_plugins();
   o.overrides = {parse_override("params.T=1"), parse_override("time.end=3*T")};

@@ -557,6 +557,25 @@ void convert(Case& c, const ParamTable& params) {
 
 }  // namespace
 
+namespace {
+
+// A body's mesh file named relative to the case file is written absolute into the document, so
+// that the resolved case a run folder keeps (case.resolved.yaml, which --resume, fishpost and a
+// study's runs read from elsewhere) names the same file.
+void absolute_shape_files(Document& doc) {
+  if (!doc.root.contains("bodies") || !doc.root["bodies"].is_array()) return;
+  const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(doc.main_file())).parent_path();
+  for (Json& b : doc.root["bodies"]) {
+    if (!b.is_object() || !b.contains("shape") || !b["shape"].is_object() || !b["shape"].contains("file")) continue;
+    Json& file = b["shape"]["file"];
+    if (!file.is_object() || !file.contains("path") || !file["path"].is_string()) continue;
+    const std::filesystem::path path = file["path"].get<std::string>();
+    if (path.is_relative()) file["path"] = (folder / path).lexically_normal().string();
+  }
+}
+
+}  // namespace
+
 Case load_case(Document doc, const LoadOptions& options) {
   std::vector<Diagnostic> errors;
   const std::vector<std::string> created = apply_overrides(doc, options.overrides);
@@ -611,6 +630,7 @@ Case load_case(Document doc, const LoadOptions& options) {
     throw InputError(doc.value_mark("/backend"), "backend",
                      "unknown backend '" + backend + "'; available: " + (list.empty() ? "(none found)" : list));
   }
+  absolute_shape_files(doc);
   Case c;
   c.document = std::move(doc);
   c.source = c.document.main_file();
