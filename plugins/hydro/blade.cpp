@@ -1,6 +1,6 @@
 // The blade-element model (fins and plates): per panel of the body's mesh (triangles in 3D,
 // segments in 2D), rigid or deforming, with the panel's velocity V relative to the fluid, its
-// normal n, area A and the angle of attack alpha = asin(|V.n| / |V|):
+// normal n, area A and the angle of attack alpha, sin(alpha) = |V.n| / |V|:
 //   translational  drag -1/2 rho A C_D(alpha) |V| V and lift 1/2 rho A C_L(alpha) |V|^2 l, l the unit
 //                  vector normal to V in the plane of V and n, against the panel's normal motion;
 //                  Dickinson, Lehmann & Sane, Science 284 (1999), fits (alpha in degrees):
@@ -50,24 +50,32 @@ Panel panel(const int* e, int count, const double* x) {
 
 constexpr double degree = M_PI / 180;
 
-// Dickinson's C_L and C_D tabulated every 0.05 degrees of alpha in [0, 90], read by linear
-// interpolation (error below 1e-6 of the coefficients; saves a sine and a cosine per panel).
+// Dickinson's C_L and C_D read from tables by linear interpolation, without the angle itself: by
+// y = sin(alpha) = |V.n| / |V| below 45 degrees and by y = cos(alpha) = |n - (V.n) V / |V|^2| above,
+// alpha = asin(y) or acos(y), each smooth on y in [0, 1/sqrt(2)] (saves an asin, a sine and a
+// cosine per panel). 1800 intervals a table: interpolation error below 5e-7 of the coefficients
+// (h^2/8 max|C''(y)|, h = 3.9e-4, |C''(y)| <= 21).
 struct Dickinson {
   static constexpr int n = 1800;
-  double lift[n + 1], drag[n + 1];
+  static constexpr double y_max = 0.70710678118654757;  // 1/sqrt(2), where the tables meet
+  double lift[2][n + 1], drag[2][n + 1];                // [0]: by sin(alpha), [1]: by cos(alpha)
   Dickinson() {
     for (int i = 0; i <= n; ++i) {
-      const double alpha = 90.0 * i / n;
-      lift[i] = 0.225 + 1.58 * std::sin((2.13 * alpha - 7.2) * degree);
-      drag[i] = 1.92 - 1.55 * std::cos((2.04 * alpha - 9.82) * degree);
+      const double y = y_max * i / n;
+      for (int t = 0; t < 2; ++t) {
+        const double alpha = (t == 0 ? std::asin(y) : std::acos(y)) / degree;
+        lift[t][i] = 0.225 + 1.58 * std::sin((2.13 * alpha - 7.2) * degree);
+        drag[t][i] = 1.92 - 1.55 * std::cos((2.04 * alpha - 9.82) * degree);
+      }
     }
   }
-  // alpha in radians, in [0, pi/2].
-  void operator()(double alpha, double& cl, double& cd) const {
-    const double x = std::min(alpha / (M_PI / 2), 1.0) * n;
+  // sine, cosine: sin(alpha) and cos(alpha) for alpha in [0, pi/2].
+  void operator()(double sine, double cosine, double& cl, double& cd) const {
+    const int t = sine <= cosine ? 0 : 1;
+    const double x = std::min((t == 0 ? sine : cosine) / y_max, 1.0) * n;
     const int i = std::min(static_cast<int>(x), n - 1);
     const double f = x - i;
-    cl = lift[i] + f * (lift[i + 1] - lift[i]), cd = drag[i] + f * (drag[i + 1] - drag[i]);
+    cl = lift[t][i] + f * (lift[t][i + 1] - lift[t][i]), cd = drag[t][i] + f * (drag[t][i + 1] - drag[t][i]);
   }
 };
 const Dickinson dickinson;
@@ -133,12 +141,13 @@ class Blade final : public ElementImpulses {
       Vec3 f = Vec3::Zero();
       if (c_.added_mass && dt > 0) f -= (trial_[i] - impulse_[i]) / dt;
       if (speed > 0) {
+        // l: the normal's part across V, of length cos(alpha) (n is a unit vector).
+        const Vec3 l = p.normal - (vn / (speed * speed)) * V;
+        const double ln = l.norm();
         double cl, cd;
-        dickinson(std::asin(std::min(1.0, std::abs(vn) / speed)), cl, cd);
+        dickinson(std::min(1.0, std::abs(vn) / speed), ln, cl, cd);
         cl *= c_.blade_scale, cd *= c_.blade_scale;
         f -= 0.5 * rho_ * A * cd * speed * V;
-        Vec3 l = p.normal - (p.normal.dot(V) / (speed * speed)) * V;
-        const double ln = l.norm();
         if (ln > 1e-9) f -= (vn > 0 ? 1.0 : -1.0) * 0.5 * rho_ * A * cl * speed * speed * l / ln;
       }
       if (rotational_) {

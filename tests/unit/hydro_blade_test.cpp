@@ -39,7 +39,12 @@ TEST(HydroBlade, SteadyTranslationGivesDickinsonsLiftAndDrag) {
   const auto mesh = sheet();
   const double A = area(mesh), U = 0.3;
   auto backend = fish::test::hydro(fish::test::hydro_model(3, {{"F", -1, mesh, 1.0}}), {{"bodies", {{"F", {{"model", "blade"}}}}}});
-  for (double alpha_deg : {5.0, 20.0, 45.0, 70.0}) {
+  // Angles across both of the model's tables (by sin(alpha) below 45 degrees, by cos(alpha) above),
+  // at their meeting and near the ends (at 0 and 90 degrees the lift's direction is not defined).
+  std::vector<double> angles{0.05, 5.0, 20.0, 44.99, 45.0, 45.01, 70.0, 89.9, 89.95};
+  for (double a = 0.37; a < 90; a += 1.31) angles.push_back(a);
+  double worst = 0;
+  for (double alpha_deg : angles) {
     const double a = alpha_deg * degree;
     // The sheet moves along -x, and along +y at the angle of attack: V = U (-cos a, sin a, 0).
     const Vector3d V = U * Vector3d(-std::cos(a), std::sin(a), 0);
@@ -52,9 +57,10 @@ TEST(HydroBlade, SteadyTranslationGivesDickinsonsLiftAndDrag) {
     const Vector3d across = (Vector3d::UnitY() - Vector3d::UnitY().dot(V) / (U * U) * V).normalized();
     const Vector3d want = drag - 0.5 * rho * A * cl * U * U * across;
     const Vector3d got = fish::test::force(loads[0]);
-    std::printf("alpha %4.0f deg: force (%.6g, %.6g), Dickinson (%.6g, %.6g)\n", alpha_deg, got.x(), got.y(), want.x(), want.y());
     EXPECT_LE((got - want).norm(), 1e-6 * want.norm()) << alpha_deg;  // the table's interpolation: 1e-6
+    worst = std::max(worst, (got - want).norm() / want.norm());
   }
+  std::printf("%zu angles of attack: largest relative error of the force %.3g\n", angles.size(), worst);
 }
 
 TEST(HydroBlade, ANormalAccelerationMeetsTheDisksAddedMass) {
