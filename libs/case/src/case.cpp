@@ -555,10 +555,6 @@ void convert(Case& c, const ParamTable& params) {
   throw_if(cv.errors);
 }
 
-}  // namespace
-
-namespace {
-
 // A body's mesh file named relative to the case file is written absolute into the document, so
 // that the resolved case a run folder keeps (case.resolved.yaml, which --resume, fishpost and a
 // study's runs read from elsewhere) names the same file.
