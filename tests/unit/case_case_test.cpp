@@ -91,6 +91,33 @@ TEST(Case, AMeshFileRelativeToTheCaseIsNamedAbsoluteInTheResolvedCase) {
   fs::remove_all(dir);
 }
 
+// An override of a param no value uses, itself or through another param, changes nothing and is
+// refused where it is written; in a resolved case every expression is evaluated, so no param is
+// used there (2026-12-24: -s params.gain_dorsal=1 on fishopt's best.yaml ran the best, not Case 2).
+TEST(Case, AnOverrideOfAParamNothingUsesIsRefused) {
+  const std::string text = "name: m\ndimension: 2\ntime: {dt: 0.1, end: 1}\nparams: {a: 1, b: 2*a, c: 3, d: c}\n"
+                           "bodies: [{name: B0, mass: b, inertia: [1, 1, 1, 0, 0, 0]}]\nreference: {body: B0}\n";
+  LoadOptions o = with_plugins();
+  o.overrides = {parse_override("params.a=2")};  // used through b
+  EXPECT_EQ(*load_case(parse_yaml_document(text, "t.yaml"), o).bodies[0].mass, 4.0);
+  o.overrides = {parse_override("params.b=5")};
+  EXPECT_EQ(*load_case(parse_yaml_document(text, "t.yaml"), o).bodies[0].mass, 5.0);
+  o.overrides = {parse_override("params.a=2"), parse_override("params.b=5")};  // b no longer uses a
+  EXPECT_NE(error_of(text, o).find("params.a: no value of the case uses param 'a'"), std::string::npos) << error_of(text, o);
+  for (const char* unused : {"params.c=1", "params.d=1"}) {
+    o.overrides = {parse_override(unused)};
+    const std::string message = error_of(text, o);
+    EXPECT_NE(message.find(": no value of the case uses param '"), std::string::npos) << unused << ": " << message;
+    EXPECT_EQ(message.rfind(std::string("<-s ") + unused + ">:1:1: params.", 0), 0u) << message;
+  }
+  // The resolved case: mass is 2 there, and a no longer changes it.
+  const Case c = load_case(parse_yaml_document(text, "t.yaml"), with_plugins());
+  o.overrides = {parse_override("params.a=2")};
+  EXPECT_NE(error_of(resolved_yaml(c), o).find("has its expressions evaluated"), std::string::npos);
+  o.overrides = {parse_override("bodies.B0.mass=4")};  // the value itself is what to override
+  EXPECT_EQ(error_of(resolved_yaml(c), o), "");
+}
+
 TEST(Case, OverridesApplyBeforeParamsAndValidation) {
   LoadOptions o = with_plugins();
   o.overrides = {parse_override("params.T=1"), parse_override("time.end=3*T")};

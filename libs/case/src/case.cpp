@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <regex>
 #include <set>
 #include <span>
 
@@ -555,6 +556,49 @@ void convert(Case& c, const ParamTable& params) {
   throw_if(cv.errors);
 }
 
+// Every name a string of node could use as a param: identifiers in its expressions (and, taken
+// alike, in its names and descriptions, which can only make the check below accept more).
+void identifiers_in(const Json& node, std::set<std::string>& names) {
+  if (node.is_string()) {
+    static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
+    const std::string& text = node.get_ref<const std::string&>();
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), identifier); it != std::sregex_iterator(); ++it)
+      names.insert(it->str());
+  } else if (node.is_structured()) {
+    for (const Json& child : node) identifiers_in(child, names);
+  }
+}
+
+// An override of a param that no value of the case uses, itself or through another param, changes
+// nothing: refused where it is written. (A resolved case, such as fishopt's best.yaml, has its
+// expressions evaluated and keeps its params for the record: -s params.gain=1 on it ran the old
+// values without a word, and a study varying such a param would search a flat objective.)
+void check_overridden_params_are_used(const Document& doc, const std::vector<Override>& overrides,
+                                      const std::vector<std::string>& created) {
+  if (!doc.root.contains("params") || !doc.root["params"].is_object()) return;
+  std::set<std::string> used;
+  for (auto it = doc.root.begin(); it != doc.root.end(); ++it)
+    if (it.key() != "params") identifiers_in(*it, used);
+  const Json& params = doc.root["params"];
+  // A param used by a used param is used: from the last param up, each may use those above it.
+  std::vector<std::string> order;
+  for (auto it = params.begin(); it != params.end(); ++it) order.push_back(it.key());
+  for (auto k = order.rbegin(); k != order.rend(); ++k)
+    if (used.count(*k)) identifiers_in(params[*k], used);
+  for (const Override& o : overrides) {
+    if (o.key.rfind("params.", 0) != 0) continue;
+    const std::string name = o.key.substr(7);
+    const std::string pointer = "/params/" + pointer_token(name);
+    if (name.find('.') != std::string::npos || !params.contains(name) || used.count(name) ||
+        std::find(created.begin(), created.end(), pointer) != created.end())  // refused below as unknown
+      continue;
+    throw InputError(doc.key_mark(pointer), o.key,
+                     "no value of the case uses param '" + name +
+                         "', so the override changes nothing (a resolved case, such as fishopt's best.yaml, "
+                         "has its expressions evaluated: override the values themselves)");
+  }
+}
+
 // A body's mesh file named relative to the case file is written absolute into the document, so
 // that the resolved case a run folder keeps (case.resolved.yaml, which --resume, fishpost and a
 // study's runs read from elsewhere) names the same file.
@@ -575,6 +619,7 @@ void absolute_shape_files(Document& doc) {
 Case load_case(Document doc, const LoadOptions& options) {
   std::vector<Diagnostic> errors;
   const std::vector<std::string> created = apply_overrides(doc, options.overrides);
+  check_overridden_params_are_used(doc, options.overrides, created);
   if (options.backend) {
     doc.root["backend"] = *options.backend;
     doc.set_mark("/backend", {{"<--backend>", 1, 1}, {"<--backend>", 1, 1}, false});

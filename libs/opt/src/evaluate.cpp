@@ -133,11 +133,11 @@ cases::Case Evaluator::case_for(const std::vector<double>& x, const std::optiona
   o.backend = backend ? backend : study_.backend;
   o.overrides.insert(o.overrides.end(), study_.set.begin(), study_.set.end());
   for (std::size_t i = 0; i < study_.parameters.size(); ++i)
-    o.overrides.push_back(cases::parse_override(study_.parameters[i].key + "=" + exact(x[i])));
+    o.overrides.push_back(cases::parse_override(study_.parameters[i].key + "=" + exact(x[i]), study_.parameters[i].at));
   for (const auto& l : study_.links) {
     const auto it = std::find_if(study_.parameters.begin(), study_.parameters.end(),
                                  [&](const Parameter& p) { return p.name == l.parameter; });
-    o.overrides.push_back(cases::parse_override(l.key + "=" + exact(l.scale * x[it - study_.parameters.begin()] + l.offset)));
+    o.overrides.push_back(cases::parse_override(l.key + "=" + exact(l.scale * x[it - study_.parameters.begin()] + l.offset), l.at));
   }
   // The run: cycles periods (known once the case is read: a first pass without time.end), the
   // study's fields, no surfaces, a checkpoint only at the end.

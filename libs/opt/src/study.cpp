@@ -85,13 +85,16 @@ Study load_study(const std::filesystem::path& file, const std::vector<std::strin
     s.base_label = file.string() + ": case";
   }
   if (r.contains("backend")) s.backend = r["backend"].get<std::string>();
+  // Where a string's text starts (after its quote, if quoted).
+  const auto text_mark = [&](const std::string& pointer) {
+    const cases::NodeMark m = doc.mark(pointer);
+    cases::SourceMark at = m.value;
+    if (m.quoted) ++at.column;
+    return at;
+  };
   if (r.contains("set"))
-    for (std::size_t i = 0; i < r["set"].size(); ++i) {
-      const cases::NodeMark m = doc.mark("/set/" + std::to_string(i));
-      cases::SourceMark at = m.value;
-      if (m.quoted) ++at.column;  // the text starts after the quote
-      s.set.push_back(cases::parse_override(r["set"][i].get<std::string>(), at));
-    }
+    for (std::size_t i = 0; i < r["set"].size(); ++i)
+      s.set.push_back(cases::parse_override(r["set"][i].get<std::string>(), text_mark("/set/" + std::to_string(i))));
   s.cycles = r["run"]["cycles"], s.average = r["run"]["average"], s.series_every = r["run"]["series_every"];
   s.fields_every = r["run"]["fields_every"];
   s.heading_axis = r["run"]["axis"] == "heading";
@@ -103,6 +106,7 @@ Study load_study(const std::filesystem::path& file, const std::vector<std::strin
     const std::string at = "/parameters/" + std::to_string(i);
     Parameter q;
     q.name = p["name"], q.key = p["key"], q.lower = p["lower"], q.upper = p["upper"], q.log = p["log"];
+    q.at = text_mark(at + "/key");
     if (p.contains("initial")) q.initial = p["initial"].get<double>();
     if (!(q.upper > q.lower)) error(at + "/upper", "the upper bound must be above the lower bound (" + std::to_string(q.lower) + ")");
     if (q.log && !(q.lower > 0)) error(at + "/lower", "a log-scale parameter needs positive bounds");
@@ -115,7 +119,7 @@ Study load_study(const std::filesystem::path& file, const std::vector<std::strin
     for (std::size_t i = 0; i < r["links"].size(); ++i) {
       const Json& l = r["links"][i];
       const std::string at = "/links/" + std::to_string(i);
-      Link k{l["key"], l["parameter"], l["scale"], l["offset"]};
+      Link k{l["key"], l["parameter"], l["scale"], l["offset"], text_mark(at + "/key")};
       if (!names.count(k.parameter)) {
         std::vector<std::string> known(names.begin(), names.end());
         const std::string guess = cases::closest_match(k.parameter, known);

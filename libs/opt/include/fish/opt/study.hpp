@@ -19,6 +19,7 @@ struct Parameter {
   double lower = 0, upper = 1;
   std::optional<double> initial;
   bool log = false;
+  std::optional<cases::SourceMark> at;  // where key is written: the case's refusal of it points there
 
   // Between the scaled coordinate u in [0, 1] (linear, or in log on a log scale) and the value.
   double value(double u) const;
@@ -28,6 +29,7 @@ struct Parameter {
 struct Link {
   std::string key, parameter;
   double scale = 1, offset = 0;
+  std::optional<cases::SourceMark> at;  // where key is written
 };
 
 // A metric's name may be a dotted path into fishpost's summary, which only an evaluation can
