@@ -126,7 +126,6 @@ void text(cv::Mat& image, const std::string& s, int x, int y, double scale = 0.5
   cv::putText(image, s, {x, y}, cv::FONT_HERSHEY_SIMPLEX, scale, {0, 0, 0}, 1, cv::LINE_AA);
 }
 
-
 // GIF frames: a 256-colour palette of the colour map (240 entries) and greys (16, for the text,
 // outline and background), each pixel its nearest entry.
 class GifWriter {
