@@ -86,8 +86,7 @@ std::vector<std::pair<std::string, fs::path>> shape_files(const cases::Case& c) 
   std::vector<std::pair<std::string, fs::path>> out;
   for (const cases::Body& b : c.bodies) {
     if (!b.shape.is_object() || !b.shape.contains("file")) continue;
-    fs::path input = b.shape["file"]["path"].get<std::string>();
-    out.emplace_back(b.name, input.is_relative() ? c.source.parent_path() / input : input);
+    out.emplace_back(b.name, b.shape["file"]["path"].get<std::string>());  // absolute (the loader made it so)
   }
   return out;
 }

@@ -114,8 +114,7 @@ Mesh make_mesh(const cases::Case& c, const Json& shape, const std::string& point
     }
     // file
     if (dim != 3) return fail(kind, "a mesh file is a 3D shape");
-    std::filesystem::path path = s["path"].get<std::string>();
-    if (path.is_relative()) path = c.source.parent_path() / path;
+    const std::filesystem::path path = s["path"].get<std::string>();  // absolute: the loader made it so
     Mesh m = read_mesh(path, s.value("scale", 1.0));
     const MeshReport report = check_mesh(m);
     if (!report.ok()) {

@@ -64,7 +64,7 @@ struct Body {
   std::optional<double> volume;                 // displaced volume, m^3 (2D: m^2)
   Vec3 center_of_buoyancy{0, 0, 0};             // body frame, m (default: the centre of mass)
   bool center_of_buoyancy_given = false;
-  Json shape;                                   // the shape section, expressions evaluated
+  Json shape;                                   // the shape section, expressions evaluated, a file's path absolute
   std::optional<FinRayDeformation> deformation; // a deforming body (rest-shape mass properties)
   // Mass properties come from the shape (libs/geometry) when mass or inertia is not given.
   bool mass_from_shape() const { return !mass || !inertia; }
