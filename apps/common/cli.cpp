@@ -93,11 +93,14 @@ void Log::warning(const std::string& message) const {
 void Log::error(const std::string& message) const { err_ << command_ << ": error: " << message << '\n'; }
 
 namespace {
-CLI::Validator number_check(const std::string& help, const std::string& bound, bool (*ok)(double)) {
+// A number within bound, or (where word is not empty) that word as it is.
+CLI::Validator number_check(const std::string& help, const std::string& bound, bool (*ok)(double), const std::string& word = "") {
   return CLI::Validator(
-      [bound, ok](std::string& text) -> std::string {
+      [bound, ok, word](std::string& text) -> std::string {
+        if (!word.empty() && text == word) return {};
         double v = 0;
-        if (!CLI::detail::lexical_cast(text, v)) return "expected a number (got " + text + ")";
+        if (!CLI::detail::lexical_cast(text, v))
+          return "expected a number" + (word.empty() ? std::string() : " or '" + word + "'") + " (got " + text + ")";
         if (!std::isfinite(v)) return "infinite or NaN values are not allowed (got " + text + ")";
         // A subnormal: a figure divided by it overflows (--length 1e-320 made every figure per
         // body length infinite).
@@ -125,6 +128,9 @@ CLI::Validator count(const std::string& help) {
 }
 CLI::Validator non_negative(const std::string& help) {
   return number_check(help, ">= 0", [](double v) { return v >= 0; });
+}
+CLI::Validator non_negative_or(const std::string& word, const std::string& help) {
+  return number_check(help, ">= 0", [](double v) { return v >= 0; }, word);
 }
 
 int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {

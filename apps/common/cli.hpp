@@ -54,6 +54,8 @@ class Log {
 // word after the option's type in --help ("POSITIVE"; empty for none).
 CLI::Validator positive(const std::string& help = "POSITIVE");
 CLI::Validator non_negative(const std::string& help = "NONNEGATIVE");
+// A number >= 0, or word (e.g. --until's "end").
+CLI::Validator non_negative_or(const std::string& word, const std::string& help = "");
 // A whole number >= 0 that fits a long (CLI11 itself takes 99999999999999999999 as LONG_MAX).
 CLI::Validator count(const std::string& help = "");
 

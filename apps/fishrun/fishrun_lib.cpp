@@ -75,17 +75,10 @@ int fishrun_main(const std::vector<std::string>& args, std::ostream& out, std::o
   app->add_flag("--list-backends", list, "List the backend plugins found and exit");
   app->add_option("--backend", backend_name, "Run the case on this backend instead of its own")->type_name("NAME");
   app->add_option("--steps", steps, "Stop after N time steps")->type_name("N")->check(cli::count());
-  const CLI::Validator time = cli::non_negative("");
   app->add_option("--until", until, "Stop at simulated time T (s), or with 'end' at time.end (a paused run "
                                     "resumed to its end)")
       ->type_name("T|end")
-      ->check(CLI::Validator(
-          [time](std::string& s) {
-            if (s == "end") return std::string();
-            const std::string wrong = time(s);
-            return wrong.rfind("expected a number", 0) == 0 ? "expected a number or 'end' (got " + s + ")" : wrong;
-          },
-          "", ""));
+      ->check(cli::non_negative_or("end"));
   app->add_flag("--force", force, "Write into a non-empty run folder, an earlier run's outputs removed first");
   app->add_option("--resume", resume_dir, "Go on from the newest checkpoint of the run folder DIR (its own case)")
       ->type_name("DIR");
