@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -17,13 +18,21 @@ using fish::plugin::Triple;
 
 TEST(PluginPointVtp, WritesEveryPointAndArrayExactly) {
   const fs::path file = fish::test::temp_path("point.vtp");
-  ASSERT_TRUE(fish::plugin::write_point_vtp(file.string(), {{0.1, 0, -2}, {1, 2, 3}}, {{"force", {{1e-300, 0, 1}, {-0.5, 2, 3}}}}));
+  ASSERT_TRUE(fish::plugin::write_point_vtp(file.string(), {{0.1, 0, -2}, {1.0 / 3, 2.0 / 3, 3}}, {{"force", {{1e-300, 0, 1}, {-0.5, 2, 3}}}}));
   const std::string text = fish::test::file_bytes(file);
   EXPECT_NE(text.find("NumberOfPoints=\"2\" NumberOfVerts=\"2\""), std::string::npos) << text;
   EXPECT_NE(text.find("Name=\"force\""), std::string::npos);
   EXPECT_NE(text.find("format=\"ascii\">\n1e-300 0 1\n-0.5 2 3\n</DataArray>"), std::string::npos) << text;
-  EXPECT_NE(text.find("format=\"ascii\">\n0.10000000000000001 0 -2\n1 2 3\n</DataArray>"), std::string::npos) << text;
-  EXPECT_EQ(std::stod("0.10000000000000001"), 0.1);  // 17 digits: reads back exactly
+  EXPECT_NE(text.find("format=\"ascii\">\n0.10000000000000001 0 -2\n0.33333333333333331 0.66666666666666663 3\n</DataArray>"), std::string::npos) << text;
+  // 17 digits: every number read back from the file is the one written.
+  std::istringstream numbers(text.substr(text.find("<Points>")));
+  numbers.ignore(1000, '\n'), numbers.ignore(1000, '\n');  // <Points>, <DataArray ...>
+  for (const Triple& p : {Triple{0.1, 0, -2}, Triple{1.0 / 3, 2.0 / 3, 3}})
+    for (double x : p) {
+      double read = 0;
+      ASSERT_TRUE(numbers >> read);
+      EXPECT_EQ(read, x);
+    }
   EXPECT_NE(text.find("\"connectivity\" format=\"ascii\">\n0\n1\n</DataArray>"), std::string::npos) << text;
   EXPECT_NE(text.find("\"offsets\" format=\"ascii\">\n1\n2\n</DataArray>"), std::string::npos) << text;
 }
