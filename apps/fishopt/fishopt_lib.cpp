@@ -170,6 +170,7 @@ int fishopt_main(const std::vector<std::string>& args, std::ostream& out, std::o
     if (threads > 0) o.threads = threads;
     if (!verify_with.empty()) o.verify_with = verify_with, o.verify_best = verify_best;
     o.progress = [&](const std::string& line) { log.info(line); };
+    o.warning = [&](const std::string& line) { log.warning(line); };
     o.interrupt = cli::received_signal;
     try {
       const opt::OptimiseResult r = [&] {

@@ -46,6 +46,7 @@ int check(const std::string& file, const cli::CommonOptions& common, const std::
           bool print_resolved, std::ostream& out, const cli::Log& log) {
   const backend::Registry registry = cli::discover_plugins(common);
   const cases::Case c = cli::load_case(file, common, registry, backend);
+  for (const cases::Diagnostic& n : c.notices) log.warning(n.format());
   const backend::Plugin& plugin = registry.get(c.backend);
   const backend::ModelDescription description = fsi::model_description(c);
   std::optional<backend::Instance> instance;

@@ -1,10 +1,11 @@
 // What the backends write as fields: a VTK PolyData file of points (a vertex cell each) with named
-// 3-vector point data, and the per-body power file, the numbers with 17 significant digits (they
-// read back exactly); and how a failed write is told.
+// 3-vector point data, and the per-body power file, each number in the fewest digits that read back
+// exactly (std::to_chars); and how a failed write is told.
 #pragma once
 
 #include <array>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -37,6 +38,18 @@ inline bool failed_frame(const std::string& path) {
   return false;
 }
 
+// Writes the numbers of one line, separated by separator, in the fewest digits that read back exactly
+// (std::to_chars, shortest round trip: 0.1, not printf's 17-digit 0.10000000000000001; a frame of
+// 55,867 points and their forces in 0.045 s against %.17g's 0.08 s, 2026-12-24).
+template <typename... Numbers>
+inline void write_line(std::FILE* f, char separator, Numbers... values) {
+  char line[32 * sizeof...(values)];
+  char* end = line;
+  ((end = std::to_chars(end, line + sizeof line, values).ptr, *end++ = separator), ...);
+  end[-1] = '\n';
+  std::fwrite(line, 1, static_cast<std::size_t>(end - line), f);
+}
+
 // The frame's file name, dir/<stem>_NNNNNN.<extension>.
 inline std::string frame_file(const char* dir, const char* stem, long long frame, const char* extension) {
   char name[96];
@@ -45,7 +58,7 @@ inline std::string frame_file(const char* dir, const char* stem, long long frame
 }
 
 // The per-body power file fishpost's summary reads (header body,power,deformation_power): each
-// body's power into the fluid and the part through its deformation (W; 2D: W/m), 17 digits; a
+// body's power into the fluid and the part through its deformation (W; 2D: W/m), exact; a
 // body without a figure gets 0. Returns false when the file cannot be written (none is left).
 inline bool write_power_csv(const std::string& path, const std::vector<std::string>& bodies,
                             const std::vector<std::array<double, 2>>& power) {
@@ -55,7 +68,8 @@ inline bool write_power_csv(const std::string& path, const std::vector<std::stri
   std::fprintf(f, "body,power,deformation_power\n");
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const std::array<double, 2> p = k < power.size() ? power[k] : std::array<double, 2>{0, 0};
-    std::fprintf(f, "%s,%.17g,%.17g\n", bodies[k].c_str(), p[0], p[1]);
+    std::fprintf(f, "%s,", bodies[k].c_str());
+    write_line(f, ',', p[0], p[1]);
   }
   return close_written(f) || failed_frame(path);
 }
@@ -68,7 +82,7 @@ inline bool write_point_vtp(const std::string& path, const std::vector<Triple>& 
   if (!f) return false;
   const std::size_t n = points.size();
   auto triples = [&](const std::vector<Triple>& v) {
-    for (const Triple& x : v) std::fprintf(f, "%.17g %.17g %.17g\n", x[0], x[1], x[2]);
+    for (const Triple& x : v) write_line(f, ' ', x[0], x[1], x[2]);
   };
   std::fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
                   "<Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
@@ -82,9 +96,9 @@ inline bool write_point_vtp(const std::string& path, const std::vector<Triple>& 
   std::fprintf(f, "</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
   triples(points);
   std::fprintf(f, "</DataArray>\n</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
-  for (std::size_t i = 0; i < n; ++i) std::fprintf(f, "%zu\n", i);
+  for (std::size_t i = 0; i < n; ++i) write_line(f, ' ', i);
   std::fprintf(f, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-  for (std::size_t i = 1; i <= n; ++i) std::fprintf(f, "%zu\n", i);
+  for (std::size_t i = 1; i <= n; ++i) write_line(f, ' ', i);
   std::fprintf(f, "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n");
   return close_written(f) || failed_frame(path);
 }

@@ -88,6 +88,18 @@ TEST(Document, SyntaxErrorsHavePositions) {
   EXPECT_NE(first_message("a: [1, 2\n").find("YAML syntax error"), std::string::npos);
 }
 
+TEST(Document, ASyntaxErrorAfterATabInTheIndentationNamesTheTab) {
+  // yaml-cpp's own words for these are "end of map not found" and "illegal tab ...".
+  for (const char* text : {"a:\n  b: 1\n\tc: 2\n", "a: 1\n\tb: 2\n", "a:\n  b:\n  \t c: 2\n"}) {
+    const std::string message = first_message(text);
+    EXPECT_NE(message.find("indents with a tab: YAML indents with spaces only"), std::string::npos) << message;
+  }
+  EXPECT_NE(first_message("a:\n  b: 1\n\tc: 2\n").find("(line 3 indents with a tab"), std::string::npos);
+  // A tab after the indentation is not the cause, nor one on a line after the error's.
+  for (const char* text : {"a: [1,\t2\n", "a: b: c\n\tx: 1\n"})
+    EXPECT_EQ(first_message(text).find("tab"), std::string::npos) << first_message(text);
+}
+
 TEST(Document, IncludesMergeDeeplyUnderOwnKeys) {
   TempDir dir;
   dir.write("base.yaml", "fluid: {density: 998, viscosity: 1e-6}\ntime: {dt: 1}\nlist: [1, 2, 3]\n");

@@ -349,6 +349,20 @@ TEST(Optimise, TheWallTimeBudgetStopsTheSearch) {
   EXPECT_LT(r.evaluations.size(), 2000u);
 }
 
+// What the base case tells of keys it leaves unused (cases::Case::notices) is told once for the
+// study, not once an evaluation (each evaluation's meta.json keeps it too).
+TEST(Optimise, TheBaseCasesNoticesAreToldOnce) {
+  const Study s = load_study(study_file, {"case.coupling.tolerance=1e-6", "budget.evaluations=4"});
+  OptimiseOptions o;
+  o.output = fresh("notices");
+  std::vector<std::string> lines;
+  o.warning = [&](const std::string& line) { lines.push_back(line); };
+  const OptimiseResult r = optimise(s, registry(), o);
+  EXPECT_EQ(r.evaluations.size(), 4u);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("coupling.tolerance: implicit coupling's key, unused"), std::string::npos) << lines[0];
+}
+
 // A metric may be a dotted path into fishpost's summary, so an unknown one is found only at the
 // first evaluation; it is told where the study names it, as any input error (before 2026-12-24 as
 // "metric: ..." without a place): an override's own mark, and a constraint's line and column in

@@ -23,8 +23,8 @@ TEST(PluginPointVtp, WritesEveryPointAndArrayExactly) {
   EXPECT_NE(text.find("NumberOfPoints=\"2\" NumberOfVerts=\"2\""), std::string::npos) << text;
   EXPECT_NE(text.find("Name=\"force\""), std::string::npos);
   EXPECT_NE(text.find("format=\"ascii\">\n1e-300 0 1\n-0.5 2 3\n</DataArray>"), std::string::npos) << text;
-  EXPECT_NE(text.find("format=\"ascii\">\n0.10000000000000001 0 -2\n0.33333333333333331 0.66666666666666663 3\n</DataArray>"), std::string::npos) << text;
-  // 17 digits: every number read back from the file is the one written.
+  EXPECT_NE(text.find("format=\"ascii\">\n0.1 0 -2\n0.3333333333333333 0.6666666666666666 3\n</DataArray>"), std::string::npos) << text;
+  // The fewest digits that read back exactly: every number read back from the file is the one written.
   std::istringstream numbers(text.substr(text.find("<Points>")));
   numbers.ignore(1000, '\n'), numbers.ignore(1000, '\n');  // <Points>, <DataArray ...>
   for (const Triple& p : {Triple{0.1, 0, -2}, Triple{1.0 / 3, 2.0 / 3, 3}})
@@ -35,6 +35,10 @@ TEST(PluginPointVtp, WritesEveryPointAndArrayExactly) {
     }
   EXPECT_NE(text.find("\"connectivity\" format=\"ascii\">\n0\n1\n</DataArray>"), std::string::npos) << text;
   EXPECT_NE(text.find("\"offsets\" format=\"ascii\">\n1\n2\n</DataArray>"), std::string::npos) << text;
+  // The power file: a body without a figure gets 0.
+  const fs::path power = fish::test::temp_path("power.csv");
+  ASSERT_TRUE(fish::plugin::write_power_csv(power.string(), {"a", "b"}, {{1.0 / 3, -2e-300}}));
+  EXPECT_EQ(fish::test::file_bytes(power), "body,power,deformation_power\na,0.3333333333333333,-2e-300\nb,0,0\n");
 }
 
 // A full disk (here a file-size limit: EFBIG for ENOSPC, the same failed write) is told with the

@@ -614,6 +614,22 @@ void absolute_shape_files(Document& doc) {
   }
 }
 
+// Keys written that another choice of the case leaves unused are told (Case::notices), not
+// refused: switching the choice (-s coupling.scheme=explicit on an implicit case) should not need
+// them removed. A key at its default says nothing either way (a resolved case writes them all).
+void note_unused_keys(Case& c, const json& schema) {
+  if (c.coupling.scheme != "explicit") return;
+  const json& keys = schema["properties"]["coupling"]["properties"];
+  const std::pair<const char*, json> written[] = {{"tolerance", c.coupling.tolerance},
+                                                  {"max_iterations", c.coupling.max_iterations},
+                                                  {"method", c.coupling.method},
+                                                  {"relaxation", c.coupling.relaxation}};
+  for (const auto& [key, value] : written)
+    if (value != keys[key]["default"])
+      c.notices.push_back({c.document.key_mark(std::string("/coupling/") + key), std::string("coupling.") + key,
+                           "implicit coupling's key, unused: coupling.scheme is explicit (one exchange a step)"});
+}
+
 }  // namespace
 
 Case load_case(Document doc, const LoadOptions& options) {
@@ -676,6 +692,7 @@ Case load_case(Document doc, const LoadOptions& options) {
   c.document = std::move(doc);
   c.source = c.document.main_file();
   convert(c, params);
+  note_unused_keys(c, schema);
   return c;
 }
 

@@ -295,13 +295,26 @@ struct Loader {
     return out;
   }
 
+  // A tab in a line's indentation (an editor's) at or before the line of a syntax error is the
+  // likely cause, which yaml-cpp's message ("end of map not found") does not say.
+  static std::string tab_indent_hint(const std::string& text, int error_line) {
+    std::istringstream lines(text);
+    std::string line;
+    for (int n = 0; n <= error_line && std::getline(lines, line); ++n) {
+      const std::size_t indent = line.find_first_not_of(" \t");
+      if (indent != std::string::npos && line.find('\t') < indent)
+        return " (line " + std::to_string(n + 1) + " indents with a tab: YAML indents with spaces only)";
+    }
+    return "";
+  }
+
   Json parse(const std::string& text, const std::string& name, const fs::path& dir,
              const std::string& pointer) {
     std::vector<YAML::Node> docs;
     try {
       docs = YAML::LoadAll(text);
     } catch (const YAML::ParserException& e) {
-      throw InputError(to_mark(name, e.mark), key_path(pointer), "YAML syntax error: " + e.msg);
+      throw InputError(to_mark(name, e.mark), key_path(pointer), "YAML syntax error: " + e.msg + tab_indent_hint(text, e.mark.line));
     }
     if (docs.size() > 1)
       throw InputError(to_mark(name, docs[1].Mark()), "",

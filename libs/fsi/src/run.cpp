@@ -338,6 +338,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     keep(line);
     write_meta();
   };
+  for (const cases::Diagnostic& n : c.notices) warn(n.format());
   for (const std::string& w : backend.warnings()) warn(w);
   // What the backend chose and runs with: meta.json's backend.settings, or a resumption's.
   const nlohmann::json settings = backend.settings();

@@ -118,6 +118,7 @@ Evaluator::Evaluator(const Study& study, const backend::Registry& registry, fs::
     throw cases::InputError(c.document.value_mark("/time"), "time.period",
                             "the base case has no period: fishopt runs each evaluation for run.cycles periods");
   period_ = *c.time.period;
+  notices_ = c.notices;
 }
 
 std::vector<double> Evaluator::initial() const {

@@ -314,6 +314,8 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
   const fs::path out = options.output;
   fs::create_directories(out / "runs");
   const Evaluator evaluator(study, registry, out / "runs", options.interrupt);
+  if (options.warning)
+    for (const cases::Diagnostic& n : evaluator.notices()) options.warning(n.format());
   Journal journal(out / "journal.jsonl");
   Shared shared(study, evaluator, journal, options);
   std::map<std::string, Evaluation> journaled_verifications;  // by point, on options.verify_with

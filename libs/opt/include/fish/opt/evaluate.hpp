@@ -67,6 +67,8 @@ class Evaluator {
 
   const Study& study() const { return study_; }
   double period() const { return period_; }
+  // What the case at the initial point tells of keys it leaves unused (cases::Case::notices).
+  const std::vector<cases::Diagnostic>& notices() const { return notices_; }
 
  private:
   const Study& study_;
@@ -74,6 +76,7 @@ class Evaluator {
   std::filesystem::path runs_;
   std::function<int()> interrupt_;
   double period_ = 0;
+  std::vector<cases::Diagnostic> notices_;
 };
 
 }  // namespace fish::opt

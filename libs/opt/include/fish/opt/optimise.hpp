@@ -27,6 +27,7 @@ struct OptimiseOptions {
   std::optional<std::string> verify_with;  // re-run the best candidates and the initial point on this backend
   int verify_best = 3;                     // how many of the best (distinct points)
   std::function<void(const std::string&)> progress;  // a line per evaluation (may be empty)
+  std::function<void(const std::string&)> warning;   // the base case's notices, once (may be empty)
   // Polled before each evaluation and by each run after every step (may be empty): a signal's
   // number stops the study with what is journaled (OptimiseResult::interrupted); an evaluation
   // it stops mid-run is dropped, to run again on resume.
