@@ -134,6 +134,18 @@ TEST(Case, ImplicitCouplingsKeysBesideExplicitCouplingAreToldNotRefused) {
   EXPECT_TRUE(load_case(three_link, with_plugins()).notices.empty());
 }
 
+TEST(Case, ADofHeldUntilTheEndOrLaterIsToldSo) {
+  const std::string text = "name: m\ndimension: 2\ntime: {dt: 0.1, end: 1}\n"
+                           "bodies: [{name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}]\n"
+                           "reference: {body: B0, dofs: {x: {held_until: 0.5}, yaw: {held_until: 1}}}\n";
+  const Case c = load_case(parse_yaml_document(text, "t.yaml"), with_plugins());
+  ASSERT_EQ(c.notices.size(), 1u);
+  EXPECT_EQ(c.notices[0].format(), "t.yaml:5:70: reference.dofs.yaw.held_until: held until 1 s, not before time.end (1 s): the DOF is held through the whole run");
+  LoadOptions o = with_plugins();
+  o.overrides = {parse_override("time.end=2")};
+  EXPECT_TRUE(load_case(parse_yaml_document(text, "t.yaml"), o).notices.empty());
+}
+
 TEST(Case, OverridesApplyBeforeParamsAndValidation) {
   LoadOptions o = with_plugins();
   o.overrides = {parse_override("params.T=1"), parse_override("time.end=3*T")};

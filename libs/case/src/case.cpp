@@ -614,10 +614,22 @@ void absolute_shape_files(Document& doc) {
   }
 }
 
-// Keys written that another choice of the case leaves unused are told (Case::notices), not
-// refused: switching the choice (-s coupling.scheme=explicit on an implicit case) should not need
-// them removed. A key at its default says nothing either way (a resolved case writes them all).
+// Keys written that another choice of the case leaves unused or makes moot are told
+// (Case::notices), not refused: switching the choice (-s coupling.scheme=explicit on an implicit
+// case, a shorter time.end) should not need them removed. A key at its default says nothing either
+// way (a resolved case writes them all).
 void note_unused_keys(Case& c, const json& schema) {
+  const auto seconds = [](double t) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g s", t);
+    return std::string(text);
+  };
+  for (std::size_t d = 0; d < dof_names.size(); ++d)
+    if (c.reference.dofs[d].held_until >= c.time.end)
+      c.notices.push_back({c.document.value_mark(std::string("/reference/dofs/") + dof_names[d] + "/held_until"),
+                           std::string("reference.dofs.") + dof_names[d] + ".held_until",
+                           "held until " + seconds(c.reference.dofs[d].held_until) + ", not before time.end (" +
+                               seconds(c.time.end) + "): the DOF is held through the whole run"});
   if (c.coupling.scheme != "explicit") return;
   const json& keys = schema["properties"]["coupling"]["properties"];
   const std::pair<const char*, json> written[] = {{"tolerance", c.coupling.tolerance},
