@@ -31,7 +31,10 @@ test-sanitize: deps
 demo: build
 	scripts/demo $(BUILD)
 
+# The earlier run's figures are removed first: a case that does not finish leaves none behind
+# (scripts/validation-report counts a recorded figure that is missing as failed).
 validate: build
+	rm -f $(BUILD)/validation/*.json
 	ctest --test-dir $(BUILD) -L validate --output-on-failure -V | grep -E '^[0-9]+: ' | sed 's/^[0-9]*: //' || true
 	scripts/validation-report $(BUILD)
 
