@@ -42,12 +42,23 @@ void Journal::append(const nlohmann::json& line) {
   std::lock_guard lock(mutex_);
   const int fd = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot open " + file_.string() + ": " + std::strerror(errno));
-  const ssize_t written = ::write(fd, text.data(), text.size());
-  const int saved = errno;
-  const bool synced = ::fdatasync(fd) == 0;
+  // A write cut short (a full disk) is taken back, so that the next line (another thread's, or a
+  // resumed study's) does not follow a line without its end: the journal keeps whole lines only.
+  // (A write may also take part of the line and leave the rest to the next call, whose failure
+  // then says why.)
+  const off_t before = ::lseek(fd, 0, SEEK_END);
+  std::size_t done = 0;
+  int error = 0;
+  while (done < text.size() && error == 0) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n > 0) done += static_cast<std::size_t>(n);
+    else if (n == 0) error = ENOSPC;
+    else if (errno != EINTR) error = errno;
+  }
+  if (error != 0 && done > 0 && before >= 0) (void)::ftruncate(fd, before);
+  if (error == 0 && ::fdatasync(fd) != 0) error = errno;
   ::close(fd);
-  if (written != static_cast<ssize_t>(text.size()) || !synced)
-    throw std::runtime_error("cannot append to " + file_.string() + ": " + std::strerror(saved));
+  if (error != 0) throw std::runtime_error("cannot append to " + file_.string() + ": " + std::strerror(error));
 }
 
 }  // namespace fish::opt

@@ -1,6 +1,7 @@
-// opt/journal.jsonl: one JSON line per finished evaluation, each appended with a single write()
-// (O_APPEND) and flushed to the disk, so that a crash leaves complete lines and at most one cut
-// short; reading drops that one and truncates the file back to the last complete line.
+// opt/journal.jsonl: one JSON line per finished evaluation, each appended (O_APPEND) and flushed
+// to the disk, so that a crash leaves complete lines and at most one cut short; reading drops that
+// one and truncates the file back to the last complete line. An append that fails part way (a full
+// disk) takes its part back and throws, so that the lines after it start on a line of their own.
 #pragma once
 
 #include <filesystem>
