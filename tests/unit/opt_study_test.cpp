@@ -71,7 +71,9 @@ TEST(Study, ParametersMapToTheUnitIntervalAndBack) {
 TEST(Study, BadStudiesAreRefusedWithTheirPlace) {
   EXPECT_NE(error_of({"algorithm.name=LN_COBYLAA"}).find("did you mean 'LN_COBYLA'"), std::string::npos);
   EXPECT_NE(error_of({"algorithm.name=LD_MMA"}).find("needs gradients"), std::string::npos);
-  EXPECT_NE(error_of({"parameters.0.upper=-2"}).find("upper bound must be above"), std::string::npos);
+  EXPECT_NE(error_of({"parameters.0.upper=-2"}).find("the upper bound must be above the lower bound (-1)"), std::string::npos);
+  EXPECT_NE(error_of({"parameters.0.initial=1.5"}).find("parameters.0.initial: 1.5 is outside the bounds [-1, 1]"), std::string::npos)
+      << error_of({"parameters.0.initial=1.5"});
   EXPECT_NE(error_of({"parameters.1.log=true"}).find("positive bounds"), std::string::npos);
   EXPECT_NE(error_of({"links=[{key: params.a, parameter: z}]"}).find("no parameter named 'z'"), std::string::npos);
   EXPECT_NE(error_of({"constraints=[{metric: speed}]"}).find("needs min, max or both"), std::string::npos);
