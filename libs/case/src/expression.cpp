@@ -3,6 +3,7 @@
 #include <muParser.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <regex>
@@ -142,7 +143,8 @@ TimeFunction TimeFunction::constant(double value) {
   TimeFunction f;
   f.law_ = Law::constant;
   f.offset_ = value;
-  f.text_ = std::to_string(value);
+  char text[32];
+  f.text_.assign(text, std::to_chars(text, text + sizeof text, value).ptr);  // 0.3, not 0.300000
   return f;
 }
 
