@@ -133,6 +133,28 @@ TEST(Document, IncludeCyclesAndMissingFilesAreErrors) {
   }
 }
 
+// What is there instead of a case file is said (a folder was told "no such file").
+TEST(Document, WhatIsThereInsteadOfACaseFileIsSaid) {
+  TempDir dir;
+  fs::create_directories(dir.path / "folder");
+  fs::create_symlink(dir.path / "gone.yaml", dir.path / "link.yaml");
+  const auto message = [&](const fs::path& p) {
+    try {
+      load_yaml_document(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(dir.path / "folder"), (dir.path / "folder").string() + ": cannot open file: a folder, not a file");
+  EXPECT_EQ(message(dir.path / "link.yaml"), (dir.path / "link.yaml").string() + ": cannot open file: a link to a file that is not there");
+  EXPECT_EQ(message("/dev/null"), "/dev/null: cannot open file: not a regular file");
+  EXPECT_EQ(message(dir.path / "none.yaml"), (dir.path / "none.yaml").string() + ": cannot open file: no such file");
+  dir.write("c.yaml", "include: folder\n");
+  EXPECT_EQ(message(dir.path / "c.yaml"), (dir.path / "c.yaml").string() + ":1:10: include: cannot include '" +
+                                              (dir.path / "folder").string() + "': a folder, not a file");
+}
+
 TEST(Document, OverridesSetByPathIndexAndName) {
   Document d = parse("time: {dt: 1}\nbodies:\n  - {name: head, mass: 1}\n  - {name: tail, mass: 2}\n");
   auto created = apply_overrides(d, {parse_override("time.dt=0.5"), parse_override("bodies.1.mass=3"),

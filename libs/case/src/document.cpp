@@ -277,8 +277,13 @@ struct Loader {
     const std::string shown = path.lexically_normal().string();
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) {
-      if (from.file.empty()) throw InputError({shown, 0, 0}, "", "cannot open file: no such file");
-      throw InputError(from, key_path(from_pointer), "cannot include '" + shown + "': no such file");
+      const fs::file_status link = fs::symlink_status(path, ec);
+      const std::string why = fs::is_directory(path, ec) ? "a folder, not a file"
+                              : fs::exists(path, ec)     ? "not a regular file"
+                              : fs::is_symlink(link)     ? "a link to a file that is not there"
+                                                         : "no such file";
+      if (from.file.empty()) throw InputError({shown, 0, 0}, "", "cannot open file: " + why);
+      throw InputError(from, key_path(from_pointer), "cannot include '" + shown + "': " + why);
     }
     const fs::path canonical = fs::weakly_canonical(path, ec);
     if (std::find(include_stack.begin(), include_stack.end(), canonical) != include_stack.end())
