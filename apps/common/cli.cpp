@@ -153,6 +153,22 @@ int parse(CLI::App& app, const std::vector<std::string>& args, std::ostream& out
   return -1;
 }
 
+namespace {
+// A filesystem error as the others read, "cannot create directories 'run/x': Not a directory":
+// libstdc++'s what() is "filesystem error: <what the call did>: <reason> [<path>]".
+std::string described(const std::filesystem::filesystem_error& e) {
+  std::string what = e.what();
+  const std::string prefix = "filesystem error: ", reason = ": " + e.code().message();
+  if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+  const std::size_t at = what.find(reason);
+  if (at == std::string::npos) return e.what();
+  std::string out = what.substr(0, at);
+  for (const auto* p : {&e.path1(), &e.path2()})
+    if (!p->empty()) out += " '" + p->string() + "'";
+  return out + reason;
+}
+}  // namespace
+
 int guarded(const Log& log, std::ostream& err, const std::function<int()>& body) {
   try {
     return body();
@@ -169,7 +185,7 @@ int guarded(const Log& log, std::ostream& err, const std::function<int()>& body)
     log.error(e.what());
     return exit_failure;
   } catch (const std::filesystem::filesystem_error& e) {
-    log.error(e.what());
+    log.error(described(e));
     return exit_failure;
   } catch (const std::exception& e) {
     log.error(std::string("internal error: ") + e.what());

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <filesystem>
+#include <sstream>
+#include <system_error>
 
 namespace {
 
@@ -60,3 +63,20 @@ TEST(SignalGuard, LeavesASignalThatWasIgnoredIgnored) {
 }
 
 }  // namespace
+
+// A filesystem error reads as the others do (it read "filesystem error: cannot create directories:
+// Not a directory [run/x]"), with exit 1: the surroundings failed, not the input.
+TEST(Guarded, AFilesystemErrorNamesWhatFailedItsPathAndWhy) {
+  std::ostringstream err;
+  const fish::cli::Log log("fishrun", err, false);
+  const int code = fish::cli::guarded(log, err, []() -> int {
+    throw std::filesystem::filesystem_error("cannot create directories", "afile/sub", std::make_error_code(std::errc::not_a_directory));
+  });
+  EXPECT_EQ(code, fish::cli::exit_failure);
+  EXPECT_EQ(err.str(), "fishrun: error: cannot create directories 'afile/sub': Not a directory\n");
+  std::ostringstream two;
+  fish::cli::guarded(fish::cli::Log("fishrun", two, false), two, []() -> int {
+    throw std::filesystem::filesystem_error("cannot rename", "a", "b", std::make_error_code(std::errc::permission_denied));
+  });
+  EXPECT_EQ(two.str(), "fishrun: error: cannot rename 'a' 'b': Permission denied\n");
+}
