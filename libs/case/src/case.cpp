@@ -618,7 +618,7 @@ void absolute_shape_files(Document& doc) {
 // (Case::notices), not refused: switching the choice (-s coupling.scheme=explicit on an implicit
 // case, a shorter time.end) should not need them removed. A key at its default says nothing either
 // way (a resolved case writes them all).
-void note_unused_keys(Case& c, const json& schema) {
+void note_keys_without_effect(Case& c, const json& schema) {
   const auto seconds = [](double t) {
     char text[32];
     std::snprintf(text, sizeof text, "%g s", t);
@@ -704,7 +704,7 @@ Case load_case(Document doc, const LoadOptions& options) {
   c.document = std::move(doc);
   c.source = c.document.main_file();
   convert(c, params);
-  note_unused_keys(c, schema);
+  note_keys_without_effect(c, schema);
   return c;
 }
 

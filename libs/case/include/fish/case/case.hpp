@@ -161,8 +161,9 @@ struct Case {
   Output output;
   Post post;
 
-  // Keys written that the case's other choices leave unused (an implicit coupling's tolerance
-  // beside scheme explicit): fishrun and fishopt tell them as warnings; the case still runs.
+  // Keys written that the case's other choices leave unused or moot (an implicit coupling's
+  // tolerance beside scheme explicit, a held_until not before time.end): fishrun and fishopt tell
+  // them as warnings; the case still runs.
   std::vector<Diagnostic> notices;
 
   Document document;    // the resolved document (includes merged, overrides applied, defaults)
