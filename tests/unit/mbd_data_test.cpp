@@ -25,7 +25,7 @@ Model model_of(const std::string& reference, const std::string& passive = "{stif
                            "  - {name: C, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}\n"
                            "joints:\n"
                            "  - {name: J1, parent: A, child: B, origin: [1, 0, 0], passive: " + passive + "}\n"
-                           "  - {name: J2, parent: A, child: C, origin: [-1, 0, 0], actuated: {angle: '0.3*sin(t)'}}\n"
+                           "  - {name: J2, parent: A, child: C, origin: [-1, 0, 0], actuated: {angle: '0.3*cos(t)'}}\n"
                            "reference: " + reference + "\n";
   return build_model(cases::load_case(cases::parse_yaml_document(text, "d.yaml"), o));
 }
@@ -44,7 +44,7 @@ TEST(MbdData, TheInitialStateTakesTheCasesInitialConditions) {
   const int b = m.body_index("B"), c = m.body_index("C");
   EXPECT_EQ(s.angle[b], 0.2);
   EXPECT_EQ(s.rate[b], -0.4);
-  EXPECT_EQ(s.angle[c], 0);  // an actuated joint's angle is its law's, not the state's
+  EXPECT_EQ(s.angle[c], 0);  // an actuated joint's angle is its law's (0.3 at t = 0), not the state's
   EXPECT_EQ(s.rate[c], 0);
 }
 
