@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app_result.hpp"
 #include "fish/fsi/files.hpp"
 #include "fish/fsi/run.hpp"
 #include "fish/opt/journal.hpp"
@@ -20,15 +21,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = fish::test::AppResult;
 Result run(std::vector<std::string> args) {
   args.insert(args.end(), {"-q", "--plugin-path", FISHKIT_TEST_PLUGIN_DIR});
-  std::ostringstream out, err;
-  const int code = fish::apps::fishopt_main(args, out, err);
-  return {code, out.str(), err.str()};
+  return fish::test::run_app(fish::apps::fishopt_main, args);
 }
 const std::string study = std::string(FISHKIT_SOURCE_DIR) + "/tests/data/opt/optimum.study.yaml";
 

@@ -7,30 +7,23 @@
 #include <filesystem>
 #include <sstream>
 
+#include "app_result.hpp"
 #include "fishrun_lib.hpp"
 #include "temp_path.hpp"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-Result fishpost(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = fish::apps::fishpost_main(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using Result = fish::test::AppResult;
+Result fishpost(const std::vector<std::string>& args) { return fish::test::run_app(fish::apps::fishpost_main, args); }
 
 // The three-link swimmer on vacuum for one period (a tenth of its steps: dt = T/50), shared.
 const std::string& run_folder() {
   static const std::string dir = [] {
     const std::filesystem::path d = fish::test::temp_folder("fishpost_lib_run");
-    std::ostringstream out, err;
-    const int code = fish::apps::fishrun_main({std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "--force",
-                                               "--backend", "vacuum", "-o", d.string(), "-s", "time.end=T", "-s", "time.dt=T/50"},
-                                              out, err);
-    EXPECT_EQ(code, 0) << err.str();
+    const Result r = fish::test::run_app([](const auto& a, auto& out, auto& err) { return fish::apps::fishrun_main(a, out, err); },
+                                         {std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml", "-q", "--force",
+                                          "--backend", "vacuum", "-o", d.string(), "-s", "time.end=T", "-s", "time.dt=T/50"});
+    EXPECT_EQ(r.code, 0) << r.err;
     return d.string();
   }();
   return dir;

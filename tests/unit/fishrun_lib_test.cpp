@@ -11,19 +11,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "app_result.hpp"
 #include "fish/backend.h"
 
 using fish::apps::fishrun_main;
 
 namespace {
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = fish::test::AppResult;
 Result run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = fishrun_main(args, out, err);
-  return {code, out.str(), err.str()};
+  return fish::test::run_app([](const auto& a, auto& out, auto& err) { return fishrun_main(a, out, err); }, args);
 }
 const std::string three_link = std::string(FISHKIT_SOURCE_DIR) + "/examples/three-link/case.yaml";
 }  // namespace
