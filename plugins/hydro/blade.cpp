@@ -120,49 +120,21 @@ class Blade final : public ElementImpulses {
     trial_normal_ = normal_;
   }
 
+  // The panels in blocks of a fixed size, each block's load summed in panel order and the blocks'
+  // in block order: the same bits on any number of threads (and, for a body of one block, the
+  // same as a plain loop). A block is about 0.1 ms of work (some 50 ns a panel), so a fin's few
+  // blocks are worth threads.
   Load solve(const Motion& m, double dt, std::vector<PointForce>* points) override {
-    Load load;
-    for (std::size_t i = 0; i < rest_.size(); ++i) {
-      Panel p;
-      Vec3 V;
-      const int* e = &elements_[i * per_];
-      if (deforming_ && m.vertices) {
-        p = panel(e, per_, m.vertices);
-        V = Vec3::Zero();
-        for (int k = 0; k < per_; ++k) V += Vec3(m.vertex_velocities + 3 * e[k]);
-        V = V / per_ - m.current;
-        p.center -= m.origin;  // relative to the body origin, earth axes
-      } else {
-        p.center = m.R * rest_[i].center, p.normal = m.R * rest_[i].normal, p.area = rest_[i].area;
-        V = m.at(p.center);
-      }
-      const double A = weight_ * p.area, vn = V.dot(p.normal), speed = V.norm();
-      trial_[i] = mu_ * A * vn * p.normal;
-      Vec3 f = Vec3::Zero();
-      if (c_.added_mass && dt > 0) f -= (trial_[i] - impulse_[i]) / dt;
-      if (speed > 0) {
-        // l: the normal's part across V, of length cos(alpha) (n is a unit vector).
-        const Vec3 l = p.normal - (vn / (speed * speed)) * V;
-        const double ln = l.norm();
-        double cl, cd;
-        dickinson(std::min(1.0, std::abs(vn) / speed), ln, cl, cd);
-        cl *= c_.blade_scale, cd *= c_.blade_scale;
-        f -= 0.5 * rho_ * A * cd * speed * V;
-        if (ln > 1e-9) f -= (vn > 0 ? 1.0 : -1.0) * 0.5 * rho_ * A * cl * speed * speed * l / ln;
-      }
-      if (rotational_) {
-        trial_normal_[i] = p.normal;
-        const Vec3 span = p.normal.cross(V);
-        if (dt > 0 && span.norm() > 1e-12 * (speed + 1)) {
-          const double q = (normal_[i].cross(p.normal) / dt).dot(span / span.norm());
-          f -= M_PI * (0.75 - c_.pitch_axis) * rho_ * speed * q * c_.rotational_chord * A * p.normal;
-        }
-      }
-      load.add(f, p.center);
-      load.power -= f.dot(V);
-      if (deforming_ && m.vertices) load.deformation_power -= f.dot(V - m.at(p.center));
-      if (points) points->push_back({m.origin + p.center, f});
-    }
+    constexpr std::size_t block = 2048;
+    const std::size_t n = rest_.size(), blocks = (n + block - 1) / block, first = points ? points->size() : 0;
+    if (points) points->resize(first + n);
+    partial_.assign(blocks, Load{});
+#pragma omp parallel for schedule(static) if (blocks > 1)
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i)
+        panel_load(i, m, dt, partial_[b], points ? &(*points)[first + i] : nullptr);
+    Load load = blocks ? partial_[0] : Load{};
+    for (std::size_t b = 1; b < blocks; ++b) load += partial_[b];
     return load;
   }
 
@@ -174,6 +146,50 @@ class Blade final : public ElementImpulses {
   }
 
  private:
+  // Panel i's load at the trial motion m, added to load (its trial impulse and normal kept).
+  void panel_load(std::size_t i, const Motion& m, double dt, Load& load, PointForce* point) {
+    Panel p;
+    Vec3 V;
+    const int* e = &elements_[i * per_];
+    if (deforming_ && m.vertices) {
+      p = panel(e, per_, m.vertices);
+      V = Vec3::Zero();
+      for (int k = 0; k < per_; ++k) V += Vec3(m.vertex_velocities + 3 * e[k]);
+      V = V / per_ - m.current;
+      p.center -= m.origin;  // relative to the body origin, earth axes
+    } else {
+      p.center = m.R * rest_[i].center, p.normal = m.R * rest_[i].normal, p.area = rest_[i].area;
+      V = m.at(p.center);
+    }
+    const double A = weight_ * p.area, vn = V.dot(p.normal), speed = V.norm();
+    trial_[i] = mu_ * A * vn * p.normal;
+    Vec3 f = Vec3::Zero();
+    if (c_.added_mass && dt > 0) f -= (trial_[i] - impulse_[i]) / dt;
+    if (speed > 0) {
+      // l: the normal's part across V, of length cos(alpha) (n is a unit vector).
+      const Vec3 l = p.normal - (vn / (speed * speed)) * V;
+      const double ln = l.norm();
+      double cl, cd;
+      dickinson(std::min(1.0, std::abs(vn) / speed), ln, cl, cd);
+      cl *= c_.blade_scale, cd *= c_.blade_scale;
+      f -= 0.5 * rho_ * A * cd * speed * V;
+      if (ln > 1e-9) f -= (vn > 0 ? 1.0 : -1.0) * 0.5 * rho_ * A * cl * speed * speed * l / ln;
+    }
+    if (rotational_) {
+      trial_normal_[i] = p.normal;
+      const Vec3 span = p.normal.cross(V);
+      if (dt > 0 && span.norm() > 1e-12 * (speed + 1)) {
+        const double q = (normal_[i].cross(p.normal) / dt).dot(span / span.norm());
+        f -= M_PI * (0.75 - c_.pitch_axis) * rho_ * speed * q * c_.rotational_chord * A * p.normal;
+      }
+    }
+    load.add(f, p.center);
+    load.power -= f.dot(V);
+    if (deforming_ && m.vertices) load.deformation_power -= f.dot(V - m.at(p.center));
+    if (point) *point = {m.origin + p.center, f};
+  }
+
+  std::vector<Load> partial_;  // solve's per-block sums
   double rho_;
   Coefficients c_;
   bool rotational_ = false;

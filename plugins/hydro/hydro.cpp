@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <omp.h>
 
 #include "fishkit_plugin_schema.h"
 #include "plugin_api.hpp"
@@ -26,7 +27,7 @@ struct fish_backend {
   std::vector<PointForce> points;              // of the last trial, when panel_forces
   std::vector<PointForce> accepted_points;
   std::vector<std::array<double, 2>> power, accepted_power;  // per body: into the fluid, by deformation
-  std::string settings;  // the settings entry: each body's model, "auto" resolved
+  std::string settings;  // the settings entry: each body's model, "auto" resolved; the threads
   std::string error;
 };
 
@@ -95,6 +96,7 @@ BodyGeometry geometry(const fish_model_desc* model, int k) {
 fish_backend* create(const char* config_json, const fish_model_desc* model, char* error, size_t error_size) {
   try {
     const auto config = nlohmann::json::parse(config_json);
+    if (const int threads = config.value("threads", 0); threads > 0) omp_set_num_threads(threads);
     auto self = std::make_unique<fish_backend>();
     if (config.contains("current"))
       for (int i = 0; i < 3; ++i) self->current[i] = config["current"][i].get<double>();
@@ -124,7 +126,7 @@ fish_backend* create(const char* config_json, const fish_model_desc* model, char
       else if (kind == "blade") self->models.push_back(make_blade(g, model->fluid_density, c));
       else self->models.push_back(nullptr);
     }
-    self->settings = nlohmann::json{{"models", chosen}}.dump();
+    self->settings = nlohmann::json{{"models", chosen}, {"threads", omp_get_max_threads()}}.dump();
     return self.release();
   } catch (const std::exception& e) {
     std::snprintf(error, error_size, "%s", e.what());

@@ -48,6 +48,10 @@ struct Load {
   double power = 0;              // the body's power into the fluid, -sum f.V (V relative to the current)
   double deformation_power = 0;  // the part through its deformation, -sum f.(V - V_rigid)
   void add(const Vec3& f, const Vec3& r_earth) { force += f, moment += r_earth.cross(f); }
+  Load& operator+=(const Load& o) {
+    force += o.force, moment += o.moment, power += o.power, deformation_power += o.deformation_power;
+    return *this;
+  }
 };
 
 struct PointForce {

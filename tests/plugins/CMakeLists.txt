@@ -8,4 +8,5 @@ fishkit_add_plugin(NAME nan SCHEMA ${CMAKE_CURRENT_SOURCE_DIR}/nan.schema.json
 target_link_libraries(fishkit_plugin_nan PRIVATE nlohmann_json::nlohmann_json)
 fishkit_add_plugin(NAME optimum SCHEMA ${CMAKE_CURRENT_SOURCE_DIR}/optimum.schema.json
                    SOURCES optimum.cpp OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/plugins NO_INSTALL)
-target_link_libraries(fishkit_plugin_optimum PRIVATE nlohmann_json::nlohmann_json)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(fishkit_plugin_optimum PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

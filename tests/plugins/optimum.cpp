@@ -2,11 +2,13 @@
 // reference body (case order 0) gets Fx = f(x, y) - x and every other body shares Fx = x, so that
 // the total force is F_T = f(x, y) = 1 - (x - 0.3)^2 - 2 (y + 0.2)^2 (largest, 1, at x = 0.3,
 // y = -0.2) and the propulsive force F_P = x. With x above fail_above the run fails
-// (FISH_UNSTABLE), as a blown-up evaluation of an optimisation would. fishopt's tests use it.
+// (FISH_UNSTABLE), as a blown-up evaluation of an optimisation would. Its settings entry says how
+// many OpenMP threads its run may use (fishopt's share per start). fishopt's tests use it.
 #include <cstdio>
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <omp.h>
 
 #include "fish/backend.h"
 #include "fishkit_plugin_schema.h"
@@ -15,7 +17,7 @@
 struct fish_backend {
   int bodies = 0;
   double x = 0, y = 0, fail_above = 0.9;
-  std::string error;
+  std::string error, settings;
 };
 
 namespace {
@@ -27,6 +29,7 @@ fish_backend* create(const char* config_json, const fish_model_desc* model, char
   self->x = config.value("x", 0.0);
   self->y = config.value("y", 0.0);
   self->fail_above = config.value("fail_above", 0.9);
+  self->settings = nlohmann::json{{"threads", omp_get_max_threads()}}.dump();
   return self;
 }
 
@@ -47,9 +50,15 @@ int solve(fish_backend* self, double, double, const fish_body_motion*, fish_wren
 
 int accept(fish_backend*) { return FISH_OK; }
 
-const fish_backend_api api = fish::test_plugin::table(
-    "optimum", "test: loads that are a known function of x and y (fishopt's tests)", fishkit_plugin_config_schema,
-    create, solve, accept);
+const char* settings(fish_backend* self) { return self->settings.c_str(); }
+
+const fish_backend_api api = [] {
+  fish_backend_api a = fish::test_plugin::table(
+      "optimum", "test: loads that are a known function of x and y (fishopt's tests)", fishkit_plugin_config_schema,
+      create, solve, accept);
+  a.settings = settings;
+  return a;
+}();
 
 }  // namespace
 

@@ -116,4 +116,38 @@ TEST(HydroBlade, PitchingAddsTheRotationalForce) {
   EXPECT_GT(std::abs(forces[1].dot(n)), std::abs(forces[0].dot(n)));
 }
 
+// A sheet of many panels (several of the model's blocks of 2,048, taken on threads): the loads are
+// the same bits on one thread as on two, and in steady translation they are Dickinson's on the
+// whole area (to the tables' 1e-6), so no block is lost or counted twice.
+TEST(HydroBlade, ABodyOfManyPanelsHasTheSameLoadsOnAnyNumberOfThreads) {
+  fish::geometry::Fin fin;
+  fin.root[0] = 0, fin.root[1] = 0.02;
+  fin.angles[0] = -0.5, fin.angles[1] = 0.5;
+  fin.length = [](double) { return 0.05; };
+  const auto mesh = fish::geometry::fin_surface(fin, 160);
+  ASSERT_GT(mesh.triangles.size(), 3u * 2048);
+  const double A = area(mesh), U = 0.3, alpha = 20 * degree;
+  const Vector3d V = U * Vector3d(-std::cos(alpha), std::sin(alpha), 0);
+  const Quaterniond q(Eigen::AngleAxisd(0.3, Vector3d(0, 1, 1).normalized()));
+  fish_wrench got[2][2];  // [threads - 1][translating, turning]
+  for (int threads : {1, 2}) {
+    auto backend = fish::test::hydro(fish::test::hydro_model(3, {{"F", -1, mesh, 1.0}}),
+                                     {{"threads", threads}, {"bodies", {{"F", {{"model", "blade"}}}}}});
+    std::vector<fish_wrench> loads;
+    backend->solve(0, 0, {fish::test::motion(Quaterniond::Identity(), Vector3d::Zero(), V, Vector3d::Zero())}, loads);
+    got[threads - 1][0] = loads[0];
+    backend->solve(0, 1e-3, {fish::test::motion(q, Vector3d(0.01, 0, 0), V, Vector3d(0.5, -1, 2))}, loads);
+    got[threads - 1][1] = loads[0];
+  }
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(got[0][k].force[i], got[1][k].force[i]) << k << " " << i;
+      EXPECT_EQ(got[0][k].moment[i], got[1][k].moment[i]) << k << " " << i;
+    }
+  const double a = 20, cl = 0.225 + 1.58 * std::sin((2.13 * a - 7.2) * degree), cd = 1.92 - 1.55 * std::cos((2.04 * a - 9.82) * degree);
+  const Vector3d across = (Vector3d::UnitY() - Vector3d::UnitY().dot(V) / (U * U) * V).normalized();
+  const Vector3d want = -0.5 * rho * A * cd * U * V - 0.5 * rho * A * cl * U * U * across;
+  EXPECT_LE((fish::test::force(got[1][0]) - want).norm(), 1e-6 * want.norm());
+}
+
 }  // namespace

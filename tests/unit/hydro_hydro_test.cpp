@@ -3,6 +3,7 @@
 // (Galilean invariance, to round-off: 1e-12 of the load); each shape gets its model; a checkpoint
 // restores the impulses exactly; bad sections are refused by name.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <filesystem>
@@ -92,7 +93,7 @@ TEST(Hydro, EachShapeGetsItsModel) {
     a->solve(0, 0, {m}, la), b->solve(0, 0, {m}, lb), c->solve(0, 0, {m}, lc);
     EXPECT_EQ(fish::test::force(la[0]), fish::test::force(lb[0])) << s.what << " is " << model;
     EXPECT_NE(fish::test::force(la[0]), fish::test::force(lc[0])) << s.what;
-    EXPECT_EQ(a->settings(), (nlohmann::json{{"models", {{"B", model}}}})) << s.what;
+    EXPECT_EQ(a->settings(), (nlohmann::json{{"models", {{"B", model}}}, {"threads", omp_get_max_threads()}})) << s.what;
     EXPECT_EQ(c->settings().at("models").at("B"), std::string(model) == "blade" ? "none" : "blade") << s.what;
   }
 }

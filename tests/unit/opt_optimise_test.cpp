@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include <omp.h>
+
 #include "fish/backend/loader.hpp"
 #include "fish/case/case.hpp"
 #include "fish/case/diagnostic.hpp"
@@ -254,6 +256,33 @@ TEST(Optimise, MultiStartInParallelAndAGlobalAlgorithm) {
   ASSERT_TRUE(d.best);
   EXPECT_NEAR(d.best->x[0], 0.3, 0.02);
   EXPECT_NEAR(d.best->x[1], -0.2, 0.02);
+}
+
+// The starts that run at once share the OpenMP threads (so that a backend that threads its work,
+// ib or hydro, does not oversubscribe the cores): with 4 available, each of 2 starts' runs gets 2
+// and a lone start's 4 (the optimum backend's settings entry reports what its run had).
+TEST(Optimise, TheStartsRunningAtOnceShareTheOpenMPThreads) {
+  EXPECT_EQ(openmp_threads_per_start(4, 2), 2);
+  EXPECT_EQ(openmp_threads_per_start(16, 3), 5);
+  EXPECT_EQ(openmp_threads_per_start(2, 3), 1);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(4);
+  for (const auto& [threads, each] : {std::pair{2, 2}, std::pair{1, 4}}) {
+    const Study s = load_study(study_file, {"algorithm.starts=2", "threads=" + std::to_string(threads),
+                                            "budget.evaluations=4", "keep_runs=true"});
+    const fs::path out = fresh("threads" + std::to_string(threads));
+    const OptimiseResult r = run(s, out);
+    ASSERT_EQ(r.evaluations.size(), 4u);
+    int runs = 0;
+    for (const auto& d : fs::directory_iterator(out / "runs")) {
+      std::ifstream in(d.path() / "meta.json");
+      const auto meta = nlohmann::json::parse(in);
+      EXPECT_EQ(meta["backend"]["settings"]["threads"], each) << threads << " starts at once: " << d.path();
+      ++runs;
+    }
+    EXPECT_EQ(runs, 4);
+  }
+  omp_set_num_threads(before);
 }
 
 // --verify-with: the best candidates and the initial point again on another backend (here vacuum:

@@ -1,6 +1,7 @@
 #include "fish/opt/optimise.hpp"
 
 #include <nlopt.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <atomic>
@@ -309,6 +310,10 @@ void convergence_plot(const Study& s, const std::vector<Evaluation>& all, const 
 
 }  // namespace
 
+int openmp_threads_per_start(int available, int starts_at_once) {
+  return std::max(1, available / std::max(1, starts_at_once));
+}
+
 OptimiseResult optimise(const Study& study, const backend::Registry& registry, const OptimiseOptions& options) {
   const auto t0 = Clock::now();
   const fs::path out = options.output;
@@ -347,8 +352,10 @@ OptimiseResult optimise(const Study& study, const backend::Registry& registry, c
   std::vector<std::string> algorithms(study.starts);
   std::atomic<int> next{0};
   std::vector<std::thread> pool;
+  const int inner = openmp_threads_per_start(omp_get_max_threads(), threads);
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&] {
+      omp_set_num_threads(inner);  // this thread's own (OpenMP's nthreads-var is per thread)
       for (int i = next++; i < study.starts && !shared.stop && !shared.interrupted; i = next++) {
         try {
           starts[i] = run_start(shared, i, algorithms[i]);

@@ -65,4 +65,10 @@ struct OptimiseResult {
 // does not fit its case, std::runtime_error when the output cannot be written.
 OptimiseResult optimise(const Study& study, const backend::Registry& registry, const OptimiseOptions& options);
 
+// The OpenMP threads each start's runs get (the backends that thread their work: ib, hydro's
+// blades): the threads available (OMP_NUM_THREADS or the cores) shared equally by the starts
+// that run at once, at least one, so that the starts do not oversubscribe the cores. A backend's
+// own `threads` key still overrides it for its runs.
+int openmp_threads_per_start(int available, int starts_at_once);
+
 }  // namespace fish::opt
