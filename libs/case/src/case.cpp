@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <regex>
 #include <set>
 #include <span>
@@ -154,12 +153,7 @@ class Converter {
 };
 
 // A sampled value in an error: %.6g, or "not a number (NaN)".
-std::string sample_text(double x) {
-  if (std::isnan(x)) return "not a number (NaN)";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string sample_text(double x) { return std::isnan(x) ? "not a number (NaN)" : shown(x); }
 
 // A time law written as a formula (a prescribed DOF, an actuated angle, a passive joint's torque)
 // must be finite over the run, with its rate and acceleration, which the motion takes at every
@@ -619,11 +613,7 @@ void absolute_shape_files(Document& doc) {
 // case, a shorter time.end) should not need them removed. A key at its default says nothing either
 // way (a resolved case writes them all).
 void note_keys_without_effect(Case& c, const json& schema) {
-  const auto seconds = [](double t) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g s", t);
-    return std::string(text);
-  };
+  const auto seconds = [](double t) { return shown(t) + " s"; };
   for (std::size_t d = 0; d < dof_names.size(); ++d)
     if (c.reference.dofs[d].held_until >= c.time.end)
       c.notices.push_back({c.document.value_mark(std::string("/reference/dofs/") + dof_names[d] + "/held_until"),

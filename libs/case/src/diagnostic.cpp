@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <numeric>
 
@@ -35,6 +36,12 @@ InputError::InputError(std::vector<Diagnostic> diagnostics)
 
 InputError::InputError(SourceMark mark, std::string key_path, std::string message)
     : InputError(std::vector<Diagnostic>{{std::move(mark), std::move(key_path), std::move(message)}}) {}
+
+std::string shown(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);

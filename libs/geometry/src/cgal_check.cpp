@@ -13,7 +13,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -21,17 +20,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fish/case/diagnostic.hpp"
 #include "fish/geometry/mass.hpp"
 
 namespace fish::geometry {
 
 namespace {
-
-std::string shown(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -168,7 +162,7 @@ Mesh read_mesh(const std::filesystem::path& file, double scale) {
   for (CPoint& p : points) {
     p = CPoint(scale * p.x(), scale * p.y(), scale * p.z());
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
-      throw std::runtime_error(file.string() + ": a vertex scaled by " + shown(scale) + " is not finite");
+      throw std::runtime_error(file.string() + ": a vertex scaled by " + fish::cases::shown(scale) + " is not finite");
   }
   return mesh_of(points, polygons, false);
 }

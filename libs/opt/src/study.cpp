@@ -1,7 +1,6 @@
 #include "fish/opt/study.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 #include <nlopt.hpp>
@@ -65,11 +64,6 @@ Study load_study(const std::filesystem::path& file, const std::vector<std::strin
   const auto error = [&](const std::string& pointer, const std::string& message) {
     errors.push_back({doc.value_mark(pointer), cases::key_path(pointer), message});
   };
-  const auto shown = [](double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", v);
-    return std::string(text);
-  };
   Study s;
   s.file = file;
   s.document = r;
@@ -114,10 +108,10 @@ Study load_study(const std::filesystem::path& file, const std::vector<std::strin
     q.name = p["name"], q.key = p["key"], q.lower = p["lower"], q.upper = p["upper"], q.log = p["log"];
     q.at = text_mark(at + "/key");
     if (p.contains("initial")) q.initial = p["initial"].get<double>();
-    if (!(q.upper > q.lower)) error(at + "/upper", "the upper bound must be above the lower bound (" + shown(q.lower) + ")");
+    if (!(q.upper > q.lower)) error(at + "/upper", "the upper bound must be above the lower bound (" + cases::shown(q.lower) + ")");
     if (q.log && !(q.lower > 0)) error(at + "/lower", "a log-scale parameter needs positive bounds");
     if (q.initial && (*q.initial < q.lower || *q.initial > q.upper))
-      error(at + "/initial", shown(*q.initial) + " is outside the bounds [" + shown(q.lower) + ", " + shown(q.upper) + "]");
+      error(at + "/initial", cases::shown(*q.initial) + " is outside the bounds [" + cases::shown(q.lower) + ", " + cases::shown(q.upper) + "]");
     if (!names.insert(q.name).second) error(at + "/name", "a second parameter named '" + q.name + "'");
     if (!keys.insert(q.key).second) error(at + "/key", "a second parameter sets '" + q.key + "'");
     s.parameters.push_back(q);

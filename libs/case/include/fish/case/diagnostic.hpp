@@ -45,6 +45,10 @@ struct WriteError : std::runtime_error {
 // stream was opened, so that any reason it holds is the stream's (a missing folder's too).
 WriteError write_error(const std::filesystem::path& file, bool errno_cleared = false);
 
+// A number as a message shows it, in printf's %g (six significant digits: "2", "0.3", "1e-05"),
+// not std::to_string's "2.000000".
+std::string shown(double v);
+
 // Levenshtein distance; used for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
