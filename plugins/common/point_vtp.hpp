@@ -1,12 +1,13 @@
 // What the backends write as fields: a VTK PolyData file of points (a vertex cell each) with named
-// 3-vector point data, and the per-body power file, each number in the fewest digits that read back
-// exactly (std::to_chars); and how a failed write is told.
+// 3-vector point data, as text (each number in the fewest digits that read back exactly,
+// std::to_chars) or as binary; the per-body power file; and how a failed write is told.
 #pragma once
 
 #include <array>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <utility>
@@ -74,32 +75,71 @@ inline bool write_power_csv(const std::string& path, const std::vector<std::stri
   return close_written(f) || failed_frame(path);
 }
 
+// How a point .vtp holds its numbers: text, which a golden file can show, or binary in an
+// appended section (raw, UInt64 byte counts), exact too. For the flexible pufferfish's 55,867
+// panel forces (2026-12-25, best of 5): text 8.06 MB in 35-40 ms, binary 3.58 MB in 6 ms.
+// Not compressed: zlib takes the file to 2.72 MB but in 86-97 ms, the doubles shrinking by 5 %.
+enum class VtpEncoding { text, binary };
+
 // Returns false when the file cannot be written (none is left).
 inline bool write_point_vtp(const std::string& path, const std::vector<Triple>& points,
-                            const std::vector<std::pair<const char*, std::vector<Triple>>>& arrays) {
-  errno = 0;
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return false;
+                            const std::vector<std::pair<const char*, std::vector<Triple>>>& arrays,
+                            VtpEncoding encoding = VtpEncoding::text) {
   const std::size_t n = points.size();
-  auto triples = [&](const std::vector<Triple>& v) {
-    for (const Triple& x : v) write_line(f, ' ', x[0], x[1], x[2]);
-  };
-  std::fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
-                  "<Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
-               n, n);
-  std::fprintf(f, "<PointData Vectors=\"%s\">\n", arrays.empty() ? "" : arrays[0].first);
-  for (const auto& [name, values] : arrays) {
-    std::fprintf(f, "<DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"3\" format=\"ascii\">\n", name);
-    triples(values);
-    std::fprintf(f, "</DataArray>\n");
+  std::vector<std::int64_t> connectivity(n), offsets(n);
+  for (std::size_t i = 0; i < n; ++i) connectivity[i] = static_cast<std::int64_t>(i), offsets[i] = static_cast<std::int64_t>(i + 1);
+  // Binary, each array's block (its byte count, then its bytes) goes into the appended section at
+  // the offset its XML tag names; in the file's order: the point data, the points, the cells.
+  const bool binary = encoding == VtpEncoding::binary;
+  std::vector<std::pair<const void*, std::uint64_t>> blocks;
+  if (binary) {
+    for (const auto& a : arrays) blocks.push_back({a.second.data(), a.second.size() * sizeof(Triple)});
+    blocks.push_back({points.data(), n * sizeof(Triple)});
+    blocks.push_back({connectivity.data(), n * sizeof(std::int64_t)});
+    blocks.push_back({offsets.data(), n * sizeof(std::int64_t)});
   }
-  std::fprintf(f, "</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-  triples(points);
-  std::fprintf(f, "</DataArray>\n</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
-  for (std::size_t i = 0; i < n; ++i) write_line(f, ' ', i);
-  std::fprintf(f, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-  for (std::size_t i = 1; i <= n; ++i) write_line(f, ' ', i);
-  std::fprintf(f, "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n");
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return false;
+  std::uint64_t offset = 0;  // the next array's block in the appended section
+  std::size_t next = 0;
+  // A DataArray's start tag (its Name and NumberOfComponents in attrs); true where its numbers
+  // follow as text, which the caller writes and closes.
+  const auto array = [&](const char* type, const std::string& attrs) {
+    std::fprintf(f, "<DataArray type=\"%s\"%s format=\"%s\"", type, attrs.c_str(), binary ? "appended" : "ascii");
+    if (!binary) return std::fprintf(f, ">\n"), true;
+    std::fprintf(f, " offset=\"%llu\"/>\n", static_cast<unsigned long long>(offset));
+    offset += sizeof(std::uint64_t) + blocks[next++].second;
+    return false;
+  };
+  const auto triples = [&](const std::vector<Triple>& v) {
+    for (const Triple& x : v) write_line(f, ' ', x[0], x[1], x[2]);
+    std::fprintf(f, "</DataArray>\n");
+  };
+  const auto integers = [&](const std::vector<std::int64_t>& v) {
+    for (std::int64_t i : v) write_line(f, ' ', i);
+    std::fprintf(f, "</DataArray>\n");
+  };
+  std::fprintf(f, binary ? "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                           "header_type=\"UInt64\">\n<PolyData>\n"
+                         : "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n");
+  std::fprintf(f,
+               "<Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n", n, n);
+  std::fprintf(f, "<PointData Vectors=\"%s\">\n", arrays.empty() ? "" : arrays[0].first);
+  for (const auto& [name, values] : arrays)
+    if (array("Float64", std::string(" Name=\"") + name + "\" NumberOfComponents=\"3\"")) triples(values);
+  std::fprintf(f, "</PointData>\n<Points>\n");
+  if (array("Float64", " NumberOfComponents=\"3\"")) triples(points);
+  std::fprintf(f, "</Points>\n<Verts>\n");
+  if (array("Int64", " Name=\"connectivity\"")) integers(connectivity);
+  if (array("Int64", " Name=\"offsets\"")) integers(offsets);
+  std::fprintf(f, "</Verts>\n</Piece>\n</PolyData>\n");
+  if (binary) {
+    std::fprintf(f, "<AppendedData encoding=\"raw\">\n_");
+    for (const auto& [data, bytes] : blocks) std::fwrite(&bytes, sizeof bytes, 1, f), std::fwrite(data, 1, bytes, f);
+    std::fprintf(f, "\n</AppendedData>\n");
+  }
+  std::fprintf(f, "</VTKFile>\n");
   return close_written(f) || failed_frame(path);
 }
 

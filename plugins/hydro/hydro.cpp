@@ -182,7 +182,9 @@ int write_fields(fish_backend* self, const char* dir, int64_t frame) {
   std::vector<fish::plugin::Triple> at, force;
   for (const auto& p : self->accepted_points)
     at.push_back({p.position.x(), p.position.y(), p.position.z()}), force.push_back({p.force.x(), p.force.y(), p.force.z()});
-  if (!fish::plugin::write_point_vtp(path, at, {{"force", force}})) return self->error = fish::plugin::cannot_write(path), FISH_ERROR;
+  // Binary: a panel-force frame is 55,867 points for the flexible pufferfish.
+  if (!fish::plugin::write_point_vtp(path, at, {{"force", force}}, fish::plugin::VtpEncoding::binary))
+    return self->error = fish::plugin::cannot_write(path), FISH_ERROR;
   return FISH_OK;
 }
 

@@ -9,9 +9,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
+#include "appended_vtk.hpp"
+#include "file_bytes.hpp"
 #include "fish/geometry/shapes.hpp"
 #include "hydro_fixture.hpp"
+#include "temp_path.hpp"
 
 namespace {
 
@@ -148,6 +153,49 @@ TEST(HydroBlade, ABodyOfManyPanelsHasTheSameLoadsOnAnyNumberOfThreads) {
   const Vector3d across = (Vector3d::UnitY() - Vector3d::UnitY().dot(V) / (U * U) * V).normalized();
   const Vector3d want = -0.5 * rho * A * cd * U * V - 0.5 * rho * A * cl * U * U * across;
   EXPECT_LE((fish::test::force(got[1][0]) - want).norm(), 1e-6 * want.norm());
+}
+
+// With panel_forces, a field frame holds each panel's force at its centre (binary .vtp, exact):
+// they sum to the body's force, and their moments about the body's origin to its moment, to
+// round-off (1e-12 of the largest term), and the per-body power file beside it is the series'.
+TEST(HydroBlade, APanelForceFrameHoldsEachPanelsForceAtItsCentre) {
+  const auto mesh = sheet();
+  auto backend = fish::test::hydro(fish::test::hydro_model(3, {{"F", -1, mesh, 1.0}}),
+                                   {{"panel_forces", true}, {"bodies", {{"F", {{"model", "blade"}}}}}});
+  const Quaterniond q(Eigen::AngleAxisd(0.3, Vector3d(0, 1, 1).normalized()));
+  const Vector3d origin(0.01, -0.02, 0.03);
+  std::vector<fish_wrench> loads;
+  backend->solve(0, 1e-3, {fish::test::motion(q, origin, Vector3d(-0.3, 0.1, 0.05), Vector3d(0.5, -1, 2))}, loads);
+  backend->accept();
+  const auto dir = fish::test::temp_path("hydro_panel_frame");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  backend->write_fields(dir, 0);
+  const std::string bytes = fish::test::file_bytes(dir / "hydro_000000.vtp");
+  const auto arrays = fish::test::appended_arrays(bytes);
+  ASSERT_EQ(arrays.size(), 4u);  // force, points, connectivity, offsets
+  EXPECT_NE(arrays[0].tag.find("Name=\"force\""), std::string::npos);
+  const auto force = fish::test::values_of<std::array<double, 3>>(arrays[0].bytes);
+  const auto at = fish::test::values_of<std::array<double, 3>>(arrays[1].bytes);
+  ASSERT_EQ(force.size(), mesh.triangles.size());
+  ASSERT_EQ(at.size(), force.size());
+  Vector3d F = Vector3d::Zero(), M = Vector3d::Zero();
+  double largest = 0;
+  for (std::size_t i = 0; i < force.size(); ++i) {
+    const Vector3d f(force[i].data()), r = Vector3d(at[i].data()) - origin;
+    F += f, M += r.cross(f), largest = std::max(largest, f.norm());
+  }
+  ASSERT_GT(largest, 0);
+  EXPECT_LE((F - fish::test::force(loads[0])).norm(), 1e-12 * largest * force.size());
+  EXPECT_LE((M - fish::test::moment(loads[0])).norm(), 1e-12 * largest * 0.1 * force.size());
+  const auto power = backend->power();
+  ASSERT_EQ(power.size(), 1u);
+  const std::string csv = fish::test::file_bytes(dir / "hydro_000000.csv"), head = "body,power,deformation_power\nF,";
+  ASSERT_EQ(csv.rfind(head, 0), 0u) << csv;
+  char* end = nullptr;
+  EXPECT_EQ(std::strtod(csv.c_str() + head.size(), &end), power[0][0]);
+  EXPECT_NE(power[0][0], 0);
+  EXPECT_EQ(std::strtod(end + 1, nullptr), power[0][1]);
 }
 
 }  // namespace
