@@ -157,7 +157,8 @@ TEST(HydroBlade, ABodyOfManyPanelsHasTheSameLoadsOnAnyNumberOfThreads) {
 
 // With panel_forces, a field frame holds each panel's force at its centre (binary .vtp, exact):
 // they sum to the body's force, and their moments about the body's origin to its moment, to
-// round-off (1e-12 of the largest term), and the per-body power file beside it is the series'.
+// round-off (1e-12 of the largest panel force, times the panel count; for the moment times 0.1 m,
+// above every lever arm here), and the per-body power file beside it holds the backend's power.
 TEST(HydroBlade, APanelForceFrameHoldsEachPanelsForceAtItsCentre) {
   const auto mesh = sheet();
   auto backend = fish::test::hydro(fish::test::hydro_model(3, {{"F", -1, mesh, 1.0}}),
