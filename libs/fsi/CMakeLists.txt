@@ -3,4 +3,4 @@ add_library(fishkit_fsi src/run.cpp src/series.cpp src/coupling.cpp src/checkpoi
             src/tree_added_mass.cpp src/jitter.cpp)
 add_library(fishkit::fsi ALIAS fishkit_fsi)
 target_include_directories(fishkit_fsi PUBLIC include)
-target_link_libraries(fishkit_fsi PUBLIC fishkit::mbd fishkit::backend fishkit::case PRIVATE fishkit::geometry fishkit::kinematics)
+target_link_libraries(fishkit_fsi PUBLIC fishkit::mbd fishkit::backend fishkit::case PRIVATE fishkit::geometry fishkit::kinematics PkgConfig::XXHASH)

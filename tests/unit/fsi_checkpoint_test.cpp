@@ -25,6 +25,7 @@
 #include "fish/fsi/model.hpp"
 #include "fish/fsi/run.hpp"
 #include "fsi_fixture.hpp"
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -152,6 +153,37 @@ TEST(FsiCheckpoint, ADamagedOneIsBadInputNamingItsFile) {
             prefix + "step-123.backend does not match the hash written with the record (it was changed or damaged after)");
   fs::remove_all(dir);
 }
+
+// The backend file's hash is XXH3 since 2026-12-25 (`backend_xxh3`); a checkpoint written before
+// carries its FNV-1a (`backend_hash`, the text_hash of the file's bytes) and still resumes, and a
+// damage to its backend file is still told.
+TEST(FsiCheckpoint, OneWrittenWithTheEarlierHashStillResumesAndIsStillChecked) {
+  const fs::path dir = fresh_dir("fnv");
+  fish::fsi::write_checkpoint(dir, awkward(), [](const fs::path& f) { std::ofstream(f) << "x"; });
+  const fs::path file = dir / "checkpoint" / "step-123.json";
+  nlohmann::json record = nlohmann::json::parse(read(file));
+  ASSERT_TRUE(record.contains("backend_xxh3"));
+  EXPECT_FALSE(record.contains("backend_hash"));
+  // As the code before 2026-12-25 wrote it: the file's FNV-1a, and the record's hash over the rest.
+  record.erase("backend_xxh3");
+  record.erase("record_hash");
+  record["backend_hash"] = std::to_string(fish::fsi::text_hash("x"));
+  record["record_hash"] = std::to_string(fish::fsi::text_hash(record.dump()));
+  std::ofstream(file, std::ios::binary) << record.dump(1) << "\n";
+  const auto stored = fish::fsi::latest_checkpoint(dir);
+  ASSERT_TRUE(stored);
+  EXPECT_EQ(stored->checkpoint.step, 123);
+  std::ofstream(dir / "checkpoint" / "step-123.backend", std::ios::binary) << "y";
+  try {
+    fish::fsi::latest_checkpoint(dir);
+    ADD_FAILURE() << "a damaged backend file resumed";
+  } catch (const fish::cases::InputError& e) {
+    EXPECT_NE(e.diagnostics().front().format().find("step-123.backend does not match the hash written with the record"), std::string::npos)
+        << e.diagnostics().front().format();
+  }
+  fs::remove_all(dir);
+}
+
 // A run driven through fish::fsi::run, interrupted (as by SIGINT) after `stop_after` steps when
 // given, or resumed from its folder.
 struct Driver {

@@ -3,11 +3,13 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <stdexcept>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <xxhash.h>
 
 #include "fish/case/diagnostic.hpp"
 #include "fish/case/run_files.hpp"
@@ -131,16 +133,34 @@ std::uint64_t fnv1a(std::uint64_t h, const char* bytes, std::size_t n) {
 }
 constexpr std::uint64_t fnv_start = 1469598103934665603ull;
 
-std::uint64_t file_hash(const fs::path& file) {
+// The file's bytes, a buffer at a time.
+template <class Update>
+void read_file(const fs::path& file, Update&& update) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + file.string());
   std::vector<char> buffer(1 << 20);
-  std::uint64_t h = fnv_start;
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    h = fnv1a(h, buffer.data(), static_cast<std::size_t>(in.gcount()));
+    update(buffer.data(), static_cast<std::size_t>(in.gcount()));
   }
+}
+
+// FNV-1a of a file: what the backend files of checkpoints written before 2026-12-25 carry
+// (`backend_hash`). One byte at a time, it took 2.8 ns a byte: 0.11 s for the 3D benchmark's
+// 39 MB checkpoint, 14 % of a one-step run.
+std::uint64_t file_hash(const fs::path& file) {
+  std::uint64_t h = fnv_start;
+  read_file(file, [&](const char* bytes, std::size_t n) { h = fnv1a(h, bytes, n); });
   return h;
+}
+
+// XXH3 (64 bits) of a file, libxxhash's streaming form: what checkpoints carry since 2026-12-25
+// (`backend_xxh3`), read at the speed of the page cache.
+std::uint64_t file_xxh3(const fs::path& file) {
+  const std::unique_ptr<XXH3_state_t, XXH_errorcode (*)(XXH3_state_t*)> state(XXH3_createState(), XXH3_freeState);
+  if (!state || XXH3_64bits_reset(state.get()) == XXH_ERROR) throw std::runtime_error("cannot start a hash of " + file.string());
+  read_file(file, [&](const char* bytes, std::size_t n) { XXH3_64bits_update(state.get(), bytes, n); });
+  return XXH3_64bits_digest(state.get());
 }
 
 // The record's own hash: of its text without the hash, as nlohmann::json writes it (keys sorted,
@@ -179,7 +199,7 @@ void write_checkpoint(const fs::path& run_folder, const Checkpoint& checkpoint,
   // Both files carry a hash, so that one damaged after it was written (a disk's error, a hand's
   // edit) is refused at --resume instead of going on from a state that was never the run's.
   json record = to_json(checkpoint);
-  record["backend_hash"] = std::to_string(file_hash(dir / (name + ".backend")));
+  record["backend_xxh3"] = std::to_string(file_xxh3(dir / (name + ".backend")));
   record["record_hash"] = std::to_string(record_hash(record));
   write_file_atomically(dir / (name + ".json"), record.dump(1) + "\n");
   // The new one is complete: drop the others (and any temporary a kill left behind).
@@ -209,10 +229,13 @@ std::optional<StoredCheckpoint> latest_checkpoint(const fs::path& run_folder) {
     const json record = json::parse(in);
     StoredCheckpoint stored{from_json(record), backend_file};
     // What reads as a checkpoint and is not the one written: a changed number, a damaged
-    // backend file. (Checkpoints written before 2026-12-24 have no hashes: read as they are.)
+    // backend file. (Checkpoints written before 2026-12-24 have no hashes: read as they are; those
+    // written before 2026-12-25 carry the backend file's FNV-1a.)
     if (record.contains("record_hash") && stored_hash(record, "record_hash") != record_hash(record))
       throw std::runtime_error("the record does not match the hash written with it (it was changed or damaged after)");
-    if (record.contains("backend_hash") && stored_hash(record, "backend_hash") != file_hash(backend_file))
+    const bool backend_changed = record.contains("backend_xxh3") ? stored_hash(record, "backend_xxh3") != file_xxh3(backend_file)
+                                 : record.contains("backend_hash") && stored_hash(record, "backend_hash") != file_hash(backend_file);
+    if (backend_changed)
       throw std::runtime_error(backend_file.filename().string() +
                                " does not match the hash written with the record (it was changed or damaged after)");
     return stored;
