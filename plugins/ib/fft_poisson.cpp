@@ -27,6 +27,13 @@ FftPoisson<D>::Scratch::~Scratch() {
 template <int D>
 FftPoisson<D>::FftPoisson(const Grid<D>& g, std::array<bool, D> periodic, FixedEnds<D> fixed)
     : g_(g), mirrors_(ghost_mirrors<D>(g, periodic, fixed)), w_(g.cells(), 0.0) {
+  for_each_sample(g, [&](const Cell<D>& c, std::size_t k) {
+    for (int d = 0; d < D; ++d)
+      if (c[d] < -1 || c[d] > g.n[d]) {
+        beyond_.push_back(k);
+        return;
+      }
+  });
   const std::ptrdiff_t cells = static_cast<std::ptrdiff_t>(g.cells());
   std::ptrdiff_t below = 1;  // the samples of the axes below (the dense layout's stride)
   tridiagonal_ = !periodic[D - 1];
@@ -215,6 +222,7 @@ int FftPoisson<D>::solve(Field& p, const Field& b) {
     for (int r = 0; r < rows; ++r) std::copy_n(w_.data() + static_cast<std::ptrdiff_t>(r) * n0, n0, p.data() + g.row_start(r));
   });
   for (const Mirror& m : mirrors_) p[m.ghost] = m.sign * p[m.source];
+  for (const std::size_t k : beyond_) p[k] = 0;
   // The residual of the answer, as the multigrid judges its own, and what it is judged against,
   // max|b - b's mean|, in one pass: each row's two maxima, then the rows'. A maximum is exact in
   // any order, so the row's is taken as an OpenMP simd reduction (in vector lanes, where a single

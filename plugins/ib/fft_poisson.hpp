@@ -42,7 +42,9 @@ class FftPoisson {
   FftPoisson& operator=(const FftPoisson&) = delete;
 
   bool fixed() const { return !singular_; }
-  // p = the solution (interior; ghosts filled by the boundary rule), whatever p held. Returns 1
+  // p = the solution (interior; the first ghost layer filled by the boundary rule; the samples
+  // beyond it, which nothing reads, 0), whatever p held: every sample is written, so the first
+  // guess is not needed (Flow does not make one) and p depends on b alone. Returns 1
   // (one direct solve). The residual b - L p is measured after (one pass), relative to max|b|
   // (b less its mean where the problem is singular), for last_relative_residual.
   int solve(Field& p, const Field& b);
@@ -84,6 +86,7 @@ class FftPoisson {
   std::array<Axis, D> axes_;
   std::vector<double> pivot_;
   std::vector<Mirror> mirrors_;
+  std::vector<std::size_t> beyond_;  // the samples past the first ghost layer, set to 0 by solve
   std::vector<double> w_;  // the dense interior (x fastest), transformed in place
   double norm_ = 1;        // the product of the transforms' scale factors
   double relative_ = 0;

@@ -12,7 +12,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <tuple>
+#include <type_traits>
 
 namespace fish::ib {
 namespace {
@@ -172,6 +175,31 @@ TEST(FftPoisson, TheSameAnswerOnAnyThreadCount) {
   const Field one3 = solved_on<3>(1, g3, {true, false, false}, {});
   EXPECT_EQ(one3, solved_on<3>(2, g3, {true, false, false}, {}));
   EXPECT_EQ(one3, solved_on<3>(3, g3, {true, false, false}, {}));
+}
+
+// Every sample of the answer is written, ghosts and the samples past the first ghost layer (0)
+// too, so what p held cannot show: Flow gives the transforms no first guess (flow.cpp,
+// start_potential), and a state saved and restored steps to the same bits. p filled with NaN and
+// with another solve's answer gives the answer of p = 0 bit for bit, in 2D and 3D, for an axis
+// periodic, one with a fixed end and one with none.
+TEST(FftPoisson, WritesEverySampleWhateverPHeld) {
+  const auto check = [](const auto& g, const auto& periodic, const auto& fixed) {
+    constexpr int D = std::tuple_size_v<std::decay_t<decltype(periodic)>>;
+    const Problem<D> pr = rough<D>(g, periodic, fixed), other = rough<D>(g, periodic, fixed);
+    FftPoisson<D> fft(g, periodic, fixed);
+    Field zero(g.size, 0.0), nan(g.size, std::nan("")), before(g.size, 0.0);
+    Field b2 = other.b;
+    for (double& v : b2) v *= -3;
+    fft.solve(before, b2);  // another answer, ghosts and all
+    fft.solve(zero, pr.b);
+    fft.solve(nan, pr.b);
+    fft.solve(before, pr.b);
+    EXPECT_EQ(0, std::memcmp(zero.data(), nan.data(), zero.size() * sizeof(double)));
+    EXPECT_EQ(0, std::memcmp(zero.data(), before.data(), zero.size() * sizeof(double)));
+  };
+  check(Grid<2>({45, 38}, 0.1), std::array<bool, 2>{true, false}, FixedEnds<2>{{{false, false}, {false, true}}});
+  check(Grid<2>({45, 38}, 0.1), std::array<bool, 2>{false, false}, FixedEnds<2>{});
+  check(Grid<3>({12, 10, 9}, 0.1), std::array<bool, 3>{false, true, false}, FixedEnds<3>{{{true, false}, {false, false}, {false, false}}});
 }
 
 TEST(FftPoisson, RefusesAPeriodicAxisWithAFixedEnd) {
