@@ -17,6 +17,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.hpp"
 #include "file_bytes.hpp"
 #include "file_size_limit.hpp"
@@ -25,7 +27,6 @@
 #include "fish/fsi/model.hpp"
 #include "fish/fsi/run.hpp"
 #include "fsi_fixture.hpp"
-#include <nlohmann/json.hpp>
 
 namespace {
 

@@ -185,12 +185,12 @@ TEST(FftPoisson, TheSameAnswerOnAnyThreadCount) {
 TEST(FftPoisson, WritesEverySampleWhateverPHeld) {
   const auto check = [](const auto& g, const auto& periodic, const auto& fixed) {
     constexpr int D = std::tuple_size_v<std::decay_t<decltype(periodic)>>;
-    const Problem<D> pr = rough<D>(g, periodic, fixed), other = rough<D>(g, periodic, fixed);
+    const Problem<D> pr = rough<D>(g, periodic, fixed);
     FftPoisson<D> fft(g, periodic, fixed);
     Field zero(g.size, 0.0), nan(g.size, std::nan("")), before(g.size, 0.0);
-    Field b2 = other.b;
-    for (double& v : b2) v *= -3;
-    fft.solve(before, b2);  // another answer, ghosts and all
+    Field other = pr.b;
+    for (double& v : other) v *= -3;
+    fft.solve(before, other);  // another answer, ghosts and all
     fft.solve(zero, pr.b);
     fft.solve(nan, pr.b);
     fft.solve(before, pr.b);
