@@ -137,8 +137,8 @@ function(fishkit_ib_validation name source)
 endfunction()
 set(vruns ${CMAKE_BINARY_DIR}/validation/runs)
 fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
-  mean cylinder.Fx 500 3.5 5.57 5.59 c_D
-  mean cylinder.Fy 500 3.5 0.0104 0.0110 c_L
+  mean cylinder.Fx 500 9 5.57 5.59 c_D
+  mean cylinder.Fy 500 9 0.0104 0.0110 c_L
   psurface "0.15,0.2,-1,0|0.25,0.2,1,0" 1 0 0.1172 0.1176 delta_p)
 # 2D-2 also at D / h = 15.6 (no checks of its own) for the first-order extrapolation of each
 # quantity from the two grids.
