@@ -13,8 +13,8 @@
 # interval, where the steady flow gives 0.01233, 12 % above it. The steady figures (weighted
 # projection, man fishkit-ib, 2026-12-25): c_D 5.5810, c_L 0.012325, delta p 0.11715 (at t = 4:
 # 5.5820, 0.010702, 0.117159). The weighted projection at t = 4, measured 2026-12-17: c_D 5.582,
-# c_L 0.01070, delta p 0.11716 (plain: 5.5874, 0.010498, 0.11714). delta p
-# misses by 0.03 %, and its measurement is uncertain by more than that: the surface pressure is
+# c_L 0.01070, delta p 0.11716 (plain: 5.5874, 0.010498, 0.11714). The steady delta p
+# misses by 0.04 %, and its measurement is uncertain by more than that: the surface pressure is
 # extrapolated along the normal from outside the smoothed band (ib_check psurface, linear from
 # 1.5 h and 2.5 h); from the same field a quadratic through 1.5, 2.5, 3.5 h gives 0.11760 and a
 # cubic through 1.5-4.5 h 0.11776 (the profile is curved on the scale of the interval's width).
