@@ -7,6 +7,11 @@
 # the plain projection 1.606. The domain matters more than the cell size at this Reynolds number
 # (plain): 36 x 16 D (blockage 6.3 %, 10 D upstream) gave 1.681 at D / h = 16 and 1.660 at
 # D / h = 32; 96 x 96 D (blockage 1 %, 24 D upstream) gives 1.590 at D / h = 16.
+# Not yet steady at t = 15-20 (2026-12-25, run to t = 80, five-unit means): 1.6093 over 10-15,
+# 1.5835 over 15-20, 1.5703, 1.5630, 1.5587, 1.5561, then 1.5545 over 40-45 and 1.5518 over 75-80,
+# still falling 1e-4 per five units; inside the interval either way, and nearer Dennis & Chang's
+# 1.522 once steady. The window stays t = 15-20 because the towed case (the Galilean check) moves
+# 1 D per unit through this domain and compares itself with this case at the same times.
 name: cylinder-re40-fixed
 dimension: 2
 fluid: {density: 1, viscosity: 0.025}
