@@ -140,6 +140,49 @@ fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
   mean cylinder.Fx 500 9 5.57 5.59 c_D
   mean cylinder.Fy 500 9 0.0104 0.0110 c_L
   psurface "0.15,0.2,-1,0|0.25,0.2,1,0" 1 0 0.1172 0.1176 delta_p)
+# 2D-1 at D / h = 31.2 with the cylinder moved by k h / 8, k = 0..8 (over one cell), along y, then
+# along x (its y, then its x: 0.2 + k h / 8, h = 0.41 / 128); the checks are on each axis's k = 0
+# run (dfg-2d-1-over-y, -over-x), which reads the other eight (ib_check subcell). A force or
+# pressure read at one position carries a grid error periodic in the cylinder's position within a
+# cell, which the mean over the positions cancels (the quantity's own change over the cell taken
+# out by the line through k = 0 and 8). Measured 2026-12-25: moved in y, c_L's periodic part is
+# +-0.012 at this grid (more than c_L itself) and c_D's +-0.006; moved in x, a tenth of those, but
+# delta p's is +-0.0005 (a swing 2.5 times the interval's width). So c_D and c_L are averaged
+# over the heights, delta p over the x positions (its points move with the cylinder). Figures at
+# D / h = 62.4 too: tests/validate/ib/dfg-2d-1.yaml.
+set(dfg1 ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/dfg-2d-1.yaml)
+function(dfg1_over_cell axis)  # axis, then the nine positions' x or y, then the checks
+  list(SUBLIST ARGN 0 9 positions)
+  list(SUBLIST ARGN 9 -1 checks)
+  set(runs "")
+  set(after "")
+  set(k 0)
+  foreach(v ${positions})
+    if(axis STREQUAL x)
+      set(at "${v}, 0.2")
+    else()
+      set(at "0.2, ${v}")
+    endif()
+    set(sets -s backends.ib.cell_size=0.003203125 -s "backends.ib.cells=[704, 128]" -s "reference.initial.position=[${at}, 0]"
+      -s output.fields_every=1000)
+    if(k EQUAL 0)
+      set(first_sets ${sets})
+    else()
+      fishkit_ib_validation(dfg-2d-1-${axis}-${k} "none" CASE ${dfg1} ${after} ${sets})
+      set(after AFTER dfg-2d-1-${axis}-${k})
+      string(APPEND runs "|${vruns}/dfg-2d-1-${axis}-${k}")
+    endif()
+    math(EXPR k "${k} + 1")
+  endforeach()
+  string(REPLACE "@RUNS@" "${runs}" checks "${checks}")
+  fishkit_ib_validation(dfg-2d-1-over-${axis} "Schaefer-Turek-1996-Table-4" CASE ${dfg1} ${after} ${first_sets} ${checks})
+endfunction()
+set(dfg1_offsets 0.2 0.200400390625 0.20080078125 0.201201171875 0.2016015625 0.202001953125 0.20240234375 0.202802734375 0.203203125)
+dfg1_over_cell(y ${dfg1_offsets}
+  subcell:mean "cylinder.Fx@RUNS@" 500 9 5.57 5.59 c_D_over_cell
+  subcell:mean "cylinder.Fy@RUNS@" 500 9 0.0104 0.0110 c_L_over_cell)
+dfg1_over_cell(x ${dfg1_offsets}
+  subcell:psurface "0.15,0.2,-1,0|0.25,0.2,1,0@RUNS@" 1 0 0.1172 0.1176 delta_p_over_cell)
 # 2D-2 also at D / h = 15.6 (no checks of its own) for the first-order extrapolation of each
 # quantity from the two grids.
 set(dfg2 ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/dfg-2d-2.yaml)

@@ -32,6 +32,18 @@
 //                the same from three grids with the order observed, not assumed: f(h) = f_0 +
 //                a h^p through the three values (p by bisection on 0.1..8), f_0 reported;
 //                COLUMN = "COLUMN|MEDIUM_RUN|COARSE_RUN|h|h_medium|h_coarse", h this run's.
+//     subcell:KIND
+//                KIND (mean, max, min, amplitude, final or psurface) averaged over the body's
+//                position within a cell: this run (offset 0) and runs of the same case with the
+//                body moved by k / N of a cell along one axis, k = 1..N (RUN_N a whole cell on),
+//                COLUMN = "COLUMN|RUN_1|...|RUN_N" (psurface: "A|B|RUN_1|...|RUN_N", each run's
+//                points moved with its body; the runs' offsets, from ref.x and ref.y at t = 0,
+//                must be k / N of RUN_N's). The value is
+//                the mean over k < N of f_k - (f_N - f_0) k / N: a grid's error that is periodic
+//                in the body's offset, with period one cell (its harmonics below N), cancels in
+//                the mean, and the line through f_0 and f_N, which share their alignment, takes
+//                out the quantity's own change with the offset. The detrended values' range is
+//                printed and written too: the error one position's reading carries.
 // The reference's source is the SOURCE argument (the case file names it in full). '|' separates
 // the parts of a COLUMN (CMake would split ';').
 #include <algorithm>
@@ -141,6 +153,24 @@ fs::path last_frame(const fs::path& run) {
   return best;
 }
 
+// SCALE x (p(a) - p(b)) in RUN's last field frame, the points A|B in COLUMN ("x,y,nx,ny" each)
+// moved by (dx, dy): each surface pressure extrapolated along the outward normal from 1.5 h and
+// 2.5 h, outside the smoothed band.
+double psurface(const fs::path& run, const std::string& column, double scale, double dx, double dy) {
+  double xa, ya, nxa, nya, xb, yb, nxb, nyb;
+  if (std::sscanf(column.c_str(), "%lf,%lf,%lf,%lf|%lf,%lf,%lf,%lf", &xa, &ya, &nxa, &nya, &xb, &yb, &nxb, &nyb) != 8)
+    throw std::invalid_argument("psurface points: " + column);
+  const auto fields = fish::post::read_vti(last_frame(run));
+  const auto& p = fields.at("pressure");
+  const double h = p.spacing[0];
+  const auto surface = [&](double x, double y, double nx, double ny) {
+    x += dx, y += dy;
+    const double p1 = pressure_at(p, x + 1.5 * h * nx, y + 1.5 * h * ny), p2 = pressure_at(p, x + 2.5 * h * nx, y + 2.5 * h * ny);
+    return p1 + 1.5 * (p1 - p2);
+  };
+  return scale * (surface(xa, ya, nxa, nya) - surface(xb, yb, nxb, nyb));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -159,18 +189,45 @@ int main(int argc, char** argv) {
       const double scale = std::atof(argv[a + 2]), from = std::atof(argv[a + 3]), low = std::atof(argv[a + 4]), high = std::atof(argv[a + 5]);
       const char* window = std::strchr(argv[a + 3], ':');
       double value = NAN, fine = NAN, coarse = NAN, medium = NAN, observed = NAN;
+      std::vector<double> spread;
       if (kind == "psurface") {
-        double xa, ya, nxa, nya, xb, yb, nxb, nyb;
-        if (std::sscanf(column.c_str(), "%lf,%lf,%lf,%lf|%lf,%lf,%lf,%lf", &xa, &ya, &nxa, &nya, &xb, &yb, &nxb, &nyb) != 8)
-          throw std::invalid_argument("psurface points: " + column);
-        const auto fields = fish::post::read_vti(last_frame(run));
-        const auto& p = fields.at("pressure");
-        const double h = p.spacing[0];
-        const auto surface = [&](double x, double y, double nx, double ny) {
-          const double p1 = pressure_at(p, x + 1.5 * h * nx, y + 1.5 * h * ny), p2 = pressure_at(p, x + 2.5 * h * nx, y + 2.5 * h * ny);
-          return p1 + 1.5 * (p1 - p2);
+        value = psurface(run, column, scale, 0, 0);
+      } else if (kind.rfind("subcell:", 0) == 0) {
+        const std::string inner = kind.substr(8);
+        const auto parts = split(column);
+        const std::size_t skip = inner == "psurface" ? 2 : 1;
+        if (parts.size() < skip + 2) throw std::invalid_argument("subcell: COLUMN is COLUMN|RUN_1|...|RUN_N, N >= 2");
+        const std::string what = skip == 2 ? parts[0] + "|" + parts[1] : parts[0];
+        const std::size_t n = parts.size() - skip;
+        std::vector<fish::post::Series> runs{series};
+        for (std::size_t k = 1; k <= n; ++k) runs.push_back(fish::post::read_series(fs::path(parts[skip + k - 1]) / "series.csv"));
+        // Each run's body moved from this run's by (dx, dy) at t = 0: k / N of RUN_N's, or the
+        // runs are not the sweep this check means.
+        const auto moved = [&](std::size_t k, const char* c) {
+          const std::string ref = std::string("ref.") + c;
+          return runs[k].column(ref).front() - series.column(ref).front();
         };
-        value = scale * (surface(xa, ya, nxa, nya) - surface(xb, yb, nxb, nyb));
+        const double whole = std::hypot(moved(n, "x"), moved(n, "y"));
+        for (std::size_t k = 1; k <= n; ++k) {
+          const double share = static_cast<double>(k) / static_cast<double>(n);
+          if (!(whole > 0) || std::hypot(moved(k, "x") - share * moved(n, "x"), moved(k, "y") - share * moved(n, "y")) > 1e-6 * whole)
+            throw std::invalid_argument("subcell: run " + std::to_string(k) + " (" + parts[skip + k - 1] +
+                                        ") is not moved by k / N of the last run's offset from this one");
+        }
+        std::vector<double> f;
+        for (std::size_t k = 0; k <= n; ++k)
+          f.push_back(skip == 2 ? psurface(k == 0 ? run : fs::path(parts[skip + k - 1]), what, scale, moved(k, "x"), moved(k, "y"))
+                                : statistic(inner, runs[k], what, scale, from, window));
+        double sum = 0, low_k = INFINITY, high_k = -INFINITY;
+        for (std::size_t k = 0; k < n; ++k) {
+          const double d = f[k] - (f[n] - f[0]) * static_cast<double>(k) / static_cast<double>(n);
+          sum += d, low_k = std::min(low_k, d), high_k = std::max(high_k, d);
+        }
+        value = sum / static_cast<double>(n);
+        spread = {low_k, high_k};
+        std::printf("%s: %s at %zu offsets of the body within a cell:", name.c_str(), quantity.c_str(), n + 1);
+        for (double v : f) std::printf(" %.5g", v);
+        std::printf("; less the line through the ends, %.5g to %.5g\n", low_k, high_k);
       } else if (kind == "ratio") {
         const auto first = column.find('|'), second = column.find('|', first + 1);
         if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("ratio: COLUMN is COLUMN|OTHER_RUN|OTHER_COLUMN");
@@ -219,6 +276,7 @@ int main(int argc, char** argv) {
       if (std::isfinite(fine)) out.back()["grids"] = {{"fine", fine}, {"coarse", coarse}};
       if (std::isfinite(medium)) out.back()["grids"]["medium"] = medium;
       if (std::isfinite(observed)) out.back()["observed_order"] = observed;
+      if (!spread.empty()) out.back()["subcell_range"] = spread;
     }
     std::ofstream(argv[4]) << out.dump(1) << "\n";
     return failed ? 1 : 0;
