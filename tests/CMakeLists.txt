@@ -140,48 +140,50 @@ fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
   mean cylinder.Fx 500 9 5.57 5.59 c_D
   mean cylinder.Fy 500 9 0.0104 0.0110 c_L
   psurface "0.15,0.2,-1,0|0.25,0.2,1,0" 1 0 0.1172 0.1176 delta_p)
-# 2D-1 at D / h = 31.2 with the cylinder moved by k h / 8, k = 0..8 (over one cell), along y, then
-# along x (its y, then its x: 0.2 + k h / 8, h = 0.41 / 128); the checks are on each axis's k = 0
-# run (dfg-2d-1-over-y, -over-x), which reads the other eight (ib_check subcell). A force or
-# pressure read at one position carries a grid error periodic in the cylinder's position within a
-# cell, which the mean over the positions cancels (the quantity's own change over the cell taken
-# out by the line through k = 0 and 8). Measured 2026-12-25: moved in y, c_L's periodic part is
-# +-0.012 at this grid (more than c_L itself) and c_D's +-0.006; moved in x, a tenth of those, but
-# delta p's is +-0.0005 (a swing 2.5 times the interval's width). So c_D and c_L are averaged
-# over the heights, delta p over the x positions (its points move with the cylinder). Figures at
-# D / h = 62.4 too: tests/validate/ib/dfg-2d-1.yaml.
-set(dfg1 ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/dfg-2d-1.yaml)
-function(dfg1_over_cell axis)  # axis, then the nine positions' x or y, then the checks
-  list(SUBLIST ARGN 0 9 positions)
-  list(SUBLIST ARGN 9 -1 checks)
+# A held body's forces read at one position carry a grid error periodic in the body's position
+# within a cell, which the mean over the positions cancels (ib_check subcell, the quantity's own
+# change over the cell taken out by the line through the first and last, a cell apart). So the
+# DFG cylinders also run at D / h = 31.2 moved over one cell in N steps along an axis: NAME-AXIS-k,
+# k = 1..N, no checks of their own, then NAME-over-AXIS at k = 0 reads them and checks the means.
+# AT: the cylinder's coordinate along AXIS at k = 0..N (the other one OTHER); SETS: fishrun -s
+# overrides for every run; CHECKS: ib_check checks, @RUNS@ standing for "|RUN_1|...|RUN_N".
+function(fishkit_over_cell name case axis other)
+  cmake_parse_arguments(O "" "" "AT;SETS;CHECKS" ${ARGN})
   set(runs "")
   set(after "")
   set(k 0)
-  foreach(v ${positions})
+  foreach(v ${O_AT})
     if(axis STREQUAL x)
-      set(at "${v}, 0.2")
+      set(at "${v}, ${other}")
     else()
-      set(at "0.2, ${v}")
+      set(at "${other}, ${v}")
     endif()
-    set(sets -s backends.ib.cell_size=0.003203125 -s "backends.ib.cells=[704, 128]" -s "reference.initial.position=[${at}, 0]"
-      -s output.fields_every=1000)
+    set(sets ${O_SETS} -s "reference.initial.position=[${at}, 0]")
     if(k EQUAL 0)
       set(first_sets ${sets})
     else()
-      fishkit_ib_validation(dfg-2d-1-${axis}-${k} "none" CASE ${dfg1} ${after} ${sets})
-      set(after AFTER dfg-2d-1-${axis}-${k})
-      string(APPEND runs "|${vruns}/dfg-2d-1-${axis}-${k}")
+      fishkit_ib_validation(${name}-${axis}-${k} "none" CASE ${case} ${after} ${sets})
+      set(after AFTER ${name}-${axis}-${k})
+      string(APPEND runs "|${vruns}/${name}-${axis}-${k}")
     endif()
     math(EXPR k "${k} + 1")
   endforeach()
-  string(REPLACE "@RUNS@" "${runs}" checks "${checks}")
-  fishkit_ib_validation(dfg-2d-1-over-${axis} "Schaefer-Turek-1996-Table-4" CASE ${dfg1} ${after} ${first_sets} ${checks})
+  string(REPLACE "@RUNS@" "${runs}" checks "${O_CHECKS}")
+  fishkit_ib_validation(${name}-over-${axis} "Schaefer-Turek-1996-Table-4" CASE ${case} ${after} ${first_sets} ${checks})
 endfunction()
-set(dfg1_offsets 0.2 0.200400390625 0.20080078125 0.201201171875 0.2016015625 0.202001953125 0.20240234375 0.202802734375 0.203203125)
-dfg1_over_cell(y ${dfg1_offsets}
+# 2D-1 in eighths of a cell (h = 0.41 / 128), along y, then along x. Measured 2026-12-25: moved in
+# y, c_L's periodic part is +-0.012 at this grid (more than c_L itself) and c_D's +-0.006; moved
+# in x, a tenth of those, but delta p's is +-0.0005 (a swing 2.5 times the interval's width). So
+# c_D and c_L are averaged over the heights, delta p over the x positions (its points move with
+# the cylinder). Figures at D / h = 62.4 too, and quarter cells against eighths:
+# tests/validate/ib/dfg-2d-1.yaml.
+set(dfg1 ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/dfg-2d-1.yaml)
+set(dfg1_at 0.2 0.200400390625 0.20080078125 0.201201171875 0.2016015625 0.202001953125 0.20240234375 0.202802734375 0.203203125)
+set(dfg1_sets -s backends.ib.cell_size=0.003203125 -s "backends.ib.cells=[704, 128]" -s output.fields_every=1000)
+fishkit_over_cell(dfg-2d-1 ${dfg1} y 0.2 AT ${dfg1_at} SETS ${dfg1_sets} CHECKS
   subcell:mean "cylinder.Fx@RUNS@" 500 9 5.57 5.59 c_D_over_cell
   subcell:mean "cylinder.Fy@RUNS@" 500 9 0.0104 0.0110 c_L_over_cell)
-dfg1_over_cell(x ${dfg1_offsets}
+fishkit_over_cell(dfg-2d-1 ${dfg1} x 0.2 AT ${dfg1_at} SETS ${dfg1_sets} CHECKS
   subcell:psurface "0.15,0.2,-1,0|0.25,0.2,1,0@RUNS@" 1 0 0.1172 0.1176 delta_p_over_cell)
 # 2D-2 also at D / h = 15.6 (no checks of its own) for the first-order extrapolation of each
 # quantity from the two grids.
@@ -194,6 +196,14 @@ fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4" AFTER dfg-2d-2-coar
   richardson:max "cylinder.Fx|${vruns}/dfg-2d-2-coarse|2|1" 20 5 3.22 3.24 c_D_max_extrapolated
   richardson:max "cylinder.Fy|${vruns}/dfg-2d-2-coarse|2|1" 20 5 0.99 1.01 c_L_max_extrapolated
   richardson:strouhal "cylinder.Fy|${vruns}/dfg-2d-2-coarse|2|1" 0.1 5 0.295 0.305 St_extrapolated)
+# 2D-2 (its own grid, D / h = 31.2) in quarter cells along y: measured 2026-12-25, c_L,max's
+# periodic part is +-0.034 (three times the interval's half width; the case as placed reads 1.0044,
+# its mean over the cell is 0.9736), c_D,max's +-0.022; quarters give the eighths' means to 0.05 %
+# (tests/validate/ib/dfg-2d-2.yaml).
+fishkit_over_cell(dfg-2d-2 ${dfg2} y 0.2 AT 0.2 0.20080078125 0.2016015625 0.20240234375 0.203203125 CHECKS
+  subcell:max "cylinder.Fx@RUNS@" 20 5 3.22 3.24 c_D_max_over_cell
+  subcell:max "cylinder.Fy@RUNS@" 20 5 0.99 1.01 c_L_max_over_cell
+  subcell:strouhal "cylinder.Fy@RUNS@" 0.1 5 0.295 0.305 St_over_cell)
 # The unconfined cylinder also at D / h = 8 and 12 (no checks of their own), for Richardson's
 # extrapolation of St and C_D with the order the three grids show (ib_check.cpp): an estimate of
 # the grid-converged value, reported beside the D / h = 16 figures, which stay checks of their own.

@@ -22,6 +22,16 @@
 # 0.846 / 0.825 / 0.796. So the CFL-0.5 figures checked here carry a time-step error of a few
 # hundredths in c_D,max that changes with the grid, and the three-grid Richardson value above
 # mixes it in.
+# The cylinder's place within its cell (2026-12-25, as for 2D-1: dfg-2d-1.yaml): moved up by
+# k h / 8, k = 0..8 (one cell), c_L,max reads 1.0044, 0.9934, 0.9659, 0.9423, 0.9457, 0.9713,
+# 0.9998, 1.0120, 1.0177, c_D,max 3.2333 to 3.2784, St 0.29984 to 0.30088. Less the line through
+# k = 0 and 8, c_L,max has a periodic part of +-0.034 (three times the interval's half width) about
+# a mean of 0.9736, 1.7 % below the interval, where this one position reads 1.0044 inside it;
+# c_D,max +-0.022 about 3.2568 (0.5 % above), St 0.3004. So c_L,max's pass at D / h = 31.2 is this
+# position's, and its non-monotone grid sequence above (0.846, 1.004, 0.987) is in part the
+# cylinder's place in its cell changing with the grid. Quarter cells (k = 0, 2, .., 8) give the
+# same means to 0.05 % (3.2574, 0.97396, 0.30040): make validate checks those
+# (tests/CMakeLists.txt, dfg-2d-2-over-y).
 name: dfg-2d-2
 dimension: 2
 fluid: {density: 1, viscosity: 1.0e-3}
