@@ -33,17 +33,17 @@
 //                a h^p through the three values (p by bisection on 0.1..8), f_0 reported;
 //                COLUMN = "COLUMN|MEDIUM_RUN|COARSE_RUN|h|h_medium|h_coarse", h this run's.
 //     subcell:KIND
-//                KIND (mean, max, min, amplitude, final or psurface) averaged over the body's
-//                position within a cell: this run (offset 0) and runs of the same case with the
-//                body moved by k / N of a cell along one axis, k = 1..N (RUN_N a whole cell on),
-//                COLUMN = "COLUMN|RUN_1|...|RUN_N" (psurface: "A|B|RUN_1|...|RUN_N", each run's
-//                points moved with its body; the runs' offsets, from ref.x and ref.y at t = 0,
-//                must be k / N of RUN_N's). The value is
-//                the mean over k < N of f_k - (f_N - f_0) k / N: a grid's error that is periodic
-//                in the body's offset, with period one cell (its harmonics below N), cancels in
-//                the mean, and the line through f_0 and f_N, which share their alignment, takes
-//                out the quantity's own change with the offset. The detrended values' range is
-//                printed and written too: the error one position's reading carries.
+//                KIND (mean, max, min, amplitude, strouhal, final or psurface) averaged over
+//                the body's position within a cell: this run (offset 0) and runs of the same
+//                case with the body moved by k / N of a cell along one axis, k = 1..N (RUN_N a
+//                whole cell on), COLUMN = "COLUMN|RUN_1|...|RUN_N" (psurface: "A|B|RUN_1|...",
+//                each run's points moved with its body); the runs' offsets, from ref.x and ref.y
+//                at t = 0, must be k / N of RUN_N's. The value is the mean over k < N of
+//                f_k - (f_N - f_0) k / N: a grid's error that is periodic in the body's offset,
+//                with period one cell (its harmonics below N), cancels in the mean, and the line
+//                through f_0 and f_N, which share their alignment, takes out the quantity's own
+//                change with the offset. The detrended values' range is printed and written too
+//                (subcell_range): the error one position's reading carries.
 // The reference's source is the SOURCE argument (the case file names it in full). '|' separates
 // the parts of a COLUMN (CMake would split ';').
 #include <algorithm>
