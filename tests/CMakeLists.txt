@@ -147,7 +147,7 @@ fishkit_ib_validation(dfg-2d-1 "Schaefer-Turek-1996-Table-4"
 # k = 1..N, no checks of their own, then NAME-over-AXIS at k = 0 reads them and checks the means.
 # AT: the cylinder's coordinate along AXIS at k = 0..N (the other one OTHER); SETS: fishrun -s
 # overrides for every run; CHECKS: ib_check checks, @RUNS@ standing for "|RUN_1|...|RUN_N".
-function(fishkit_over_cell name case axis other)
+function(fishkit_over_cell name source case axis other)
   cmake_parse_arguments(O "" "" "AT;SETS;CHECKS" ${ARGN})
   set(runs "")
   set(after "")
@@ -169,7 +169,7 @@ function(fishkit_over_cell name case axis other)
     math(EXPR k "${k} + 1")
   endforeach()
   string(REPLACE "@RUNS@" "${runs}" checks "${O_CHECKS}")
-  fishkit_ib_validation(${name}-over-${axis} "Schaefer-Turek-1996-Table-4" CASE ${case} ${after} ${first_sets} ${checks})
+  fishkit_ib_validation(${name}-over-${axis} ${source} CASE ${case} ${after} ${first_sets} ${checks})
 endfunction()
 # 2D-1 in eighths of a cell (h = 0.41 / 128), along y, then along x. Measured 2026-12-25: moved in
 # y, c_L's periodic part is +-0.012 at this grid (more than c_L itself) and c_D's +-0.006; moved
@@ -180,10 +180,10 @@ endfunction()
 set(dfg1 ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/dfg-2d-1.yaml)
 set(dfg1_at 0.2 0.200400390625 0.20080078125 0.201201171875 0.2016015625 0.202001953125 0.20240234375 0.202802734375 0.203203125)
 set(dfg1_sets -s backends.ib.cell_size=0.003203125 -s "backends.ib.cells=[704, 128]" -s output.fields_every=1000)
-fishkit_over_cell(dfg-2d-1 ${dfg1} y 0.2 AT ${dfg1_at} SETS ${dfg1_sets} CHECKS
+fishkit_over_cell(dfg-2d-1 "Schaefer-Turek-1996-Table-4" ${dfg1} y 0.2 AT ${dfg1_at} SETS ${dfg1_sets} CHECKS
   subcell:mean "cylinder.Fx@RUNS@" 500 9 5.57 5.59 c_D_over_cell
   subcell:mean "cylinder.Fy@RUNS@" 500 9 0.0104 0.0110 c_L_over_cell)
-fishkit_over_cell(dfg-2d-1 ${dfg1} x 0.2 AT ${dfg1_at} SETS ${dfg1_sets} CHECKS
+fishkit_over_cell(dfg-2d-1 "Schaefer-Turek-1996-Table-4" ${dfg1} x 0.2 AT ${dfg1_at} SETS ${dfg1_sets} CHECKS
   subcell:psurface "0.15,0.2,-1,0|0.25,0.2,1,0@RUNS@" 1 0 0.1172 0.1176 delta_p_over_cell)
 # 2D-2 also at D / h = 15.6 (no checks of its own) for the first-order extrapolation of each
 # quantity from the two grids.
@@ -200,7 +200,7 @@ fishkit_ib_validation(dfg-2d-2 "Schaefer-Turek-1996-Table-4" AFTER dfg-2d-2-coar
 # periodic part is +-0.034 (three times the interval's half width; the case as placed reads 1.0044,
 # its mean over the cell is 0.9736), c_D,max's +-0.022; quarters give the eighths' means to 0.05 %
 # (tests/validate/ib/dfg-2d-2.yaml).
-fishkit_over_cell(dfg-2d-2 ${dfg2} y 0.2 AT 0.2 0.20080078125 0.2016015625 0.20240234375 0.203203125 CHECKS
+fishkit_over_cell(dfg-2d-2 "Schaefer-Turek-1996-Table-4" ${dfg2} y 0.2 AT 0.2 0.20080078125 0.2016015625 0.20240234375 0.203203125 CHECKS
   subcell:max "cylinder.Fx@RUNS@" 20 5 3.22 3.24 c_D_max_over_cell
   subcell:max "cylinder.Fy@RUNS@" 20 5 0.99 1.01 c_L_max_over_cell
   subcell:strouhal "cylinder.Fy@RUNS@" 0.1 5 0.295 0.305 St_over_cell)
