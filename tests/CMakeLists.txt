@@ -289,3 +289,8 @@ set_tests_properties(man.fishcase_example PROPERTIES LABELS golden)
 # Every long option of a command's --help is in its man page (tests/man/check-options).
 add_test(NAME man.options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/man/check-options ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/man)
 set_tests_properties(man.options PROPERTIES LABELS golden)
+# fishkit-ib(7)'s VERIFICATION table and the README's count of misses are the recorded figures
+# (tests/man/check-verification).
+add_test(NAME man.verification COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/man/check-verification ${PROJECT_SOURCE_DIR}/man/fishkit-ib.7
+  ${CMAKE_CURRENT_SOURCE_DIR}/validate/recorded.json ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(man.verification PROPERTIES LABELS golden)
