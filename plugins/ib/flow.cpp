@@ -6,6 +6,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace fish::ib {
 
@@ -482,14 +483,28 @@ void Flow<D>::rewind() {
   rewindable_ = false;
 }
 
+// Each row's components in one pass, each row's maximum an OpenMP simd reduction (a maximum is
+// exact in any order: the same bits on any thread count or vector width), then the rows'.
 template <int D>
 double Flow<D>::max_speed() const {
+  const Grid<D>& g = grid_;
+  const int rows = g.rows(), n0 = g.n[0];
+  std::vector<double> partial(static_cast<std::size_t>(rows), 0.0);
+  parallel_region(g.cells() >= parallel_min_cells, [&] {
+#pragma omp for schedule(static) nowait
+    for (int r = 0; r < rows; ++r) {
+      double m = 0;
+      for (int d = 0; d < D; ++d) {
+        const double shift = d == 0 ? frame_velocity_ : 0;
+        const double* __restrict row = u_.u[d].data() + g.row_start(r);
+#pragma omp simd reduction(max : m)
+        for (int i = 0; i < n0; ++i) m = std::max(m, std::abs(row[i] - shift));
+      }
+      partial[static_cast<std::size_t>(r)] = m;
+    }
+  });
   double umax = 0;
-  for (int d = 0; d < D; ++d) {
-    const double shift = d == 0 ? frame_velocity_ : 0;
-    const double* ud = u_.u[d].data();
-    umax = std::max(umax, parallel_max(grid_, [&](const Cell<D>&, std::size_t k) { return std::abs(ud[k] - shift); }));
-  }
+  for (const double m : partial) umax = std::max(umax, m);
   return umax;
 }
 

@@ -101,6 +101,45 @@ TEST(Flow, KineticEnergyDecaysAtTheViscousRate) {
   EXPECT_NEAR(previous / e0, std::exp(-4 * nu * 1.0), 2e-3);
 }
 
+// The CFL limit's speed is the largest |u_d - frame_d| over the cells' faces (the ghosts not
+// counted), exactly: on grids large enough for the parallel loops, with the fastest face moved to
+// a row's last cell, the last row and the first cell, and faster ghosts around.
+template <int D>
+void check_max_speed(const Cell<D>& cells) {
+  Flow<D> f(Grid<D>(cells, 0.01), 1e-3);
+  const Grid<D>& g = f.grid();
+  ASSERT_GE(g.cells(), parallel_min_cells);
+  f.set_frame_velocity(0.25);
+  for (int d = 0; d < D; ++d)
+    for_each_sample(g, [&](const Cell<D>&, std::size_t k) { f.velocity().u[d][k] = 50.0 + d; });  // the ghosts' speed
+  const auto brute = [&] {
+    double m = 0;
+    for (int d = 0; d < D; ++d)
+      for_each_cell(g, [&](const Cell<D>&, std::size_t k) { m = std::max(m, std::abs(f.velocity().u[d][k] - (d == 0 ? 0.25 : 0.0))); });
+    return m;
+  };
+  for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
+    for (int d = 0; d < D; ++d) f.velocity().u[d][k] = std::sin(0.37 * (c[0] + 3 * c[1]) + 1.3 * d + (D == 3 ? 0.11 * c[D - 1] : 0.0));
+  });
+  EXPECT_EQ(f.max_speed(), brute());
+  Cell<D> last_in_row{}, last{};
+  last_in_row[0] = g.n[0] - 1, last_in_row[1] = 3;
+  for (int d = 0; d < D; ++d) last[d] = g.n[d] - 1;
+  const std::array<std::pair<Cell<D>, double>, 3> fastest{{{last_in_row, -2.5}, {last, 3.5}, {Cell<D>{}, -4.75}}};
+  int component = 0;
+  for (const auto& [c, speed] : fastest) {
+    const int d = component++ % D;
+    f.velocity().u[d][g.at(c)] = speed;
+    EXPECT_EQ(f.max_speed(), brute());
+    EXPECT_EQ(f.max_speed(), std::abs(speed - (d == 0 ? 0.25 : 0.0)));
+  }
+}
+
+TEST(Flow, MaxSpeedIsTheFastestFaceRelativeToTheGrid) {
+  check_max_speed<2>({256, 128});
+  check_max_speed<3>({32, 24, 24});
+}
+
 }  // namespace
 }  // namespace fish::ib
 
