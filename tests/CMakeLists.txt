@@ -219,6 +219,11 @@ fishkit_ib_validation(cylinder-re100 "Williamson-1996,Park-Kwon-Choi-1998,Hender
   richardson3:mean "cylinder.Fx|${re100_grids}" 2 80 1.30 1.40 C_D_extrapolated)
 fishkit_ib_validation(cylinder-re40-fixed "Tritton-1959,Dennis-Chang-1970,Fornberg-1980"
   mean cylinder.Fx 2 15 1.48 1.62 C_D)
+# The same case run on to t = 80, its drag settled (falling 1e-4 per five units by then): the
+# steady figure the references give, over t = 75-80.
+fishkit_ib_validation(cylinder-re40-steady "Tritton-1959,Dennis-Chang-1970,Fornberg-1980"
+  CASE ${CMAKE_CURRENT_SOURCE_DIR}/validate/ib/cylinder-re40-fixed.yaml -s time.end=80
+  mean cylinder.Fx 2 75 1.48 1.62 C_D)
 fishkit_ib_validation(cylinder-re40-towed "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed
   ratio "cylinder.Fx|${vruns}/cylinder-re40-fixed|cylinder.Fx" 1 15 0.97 1.03 drag_over_fixed)
 fishkit_ib_validation(cylinder-re40-following "Galilean:cylinder-re40-fixed" AFTER cylinder-re40-fixed

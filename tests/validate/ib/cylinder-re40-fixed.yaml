@@ -11,7 +11,9 @@
 # 1.5835 over 15-20, 1.5703, 1.5630, 1.5587, 1.5561, then 1.5545 over 40-45 and 1.5518 over 75-80,
 # still falling 1e-4 per five units; inside the interval either way, and nearer Dennis & Chang's
 # 1.522 once steady. The window stays t = 15-20 because the towed case (the Galilean check) moves
-# 1 D per unit through this domain and compares itself with this case at the same times.
+# 1 D per unit through this domain and compares itself with this case at the same times; make
+# validate also runs this file to t = 80 (cylinder-re40-steady) and checks the steady figure, the
+# mean over t = 75-80.
 name: cylinder-re40-fixed
 dimension: 2
 fluid: {density: 1, viscosity: 0.025}
