@@ -16,8 +16,9 @@
 //                cell centres), COLUMN = "xa,ya,nxa,nya|xb,yb,nxb,nyb"
 //     final      SCALE x COLUMN at the last row
 //   (mean to final: COLUMN "yaw:BODY" is that body's rotation angle about z, from its quaternion)
-//     ratio      the time mean of COLUMN over t >= FROM over that of another run's column,
-//                COLUMN = "COLUMN|OTHER_RUN|OTHER_COLUMN" (SCALE ignored)
+//     ratio      the time mean of COLUMN over t >= FROM (or the window) over that of another
+//                run's column over the same, COLUMN = "COLUMN|OTHER_RUN|OTHER_COLUMN" (SCALE
+//                cancels)
 //     morison_drag, morison_inertia
 //                the least-squares fit F = -(rho D / 2) C_d u|u| - rho (pi D^2 / 4) C_i du/dt over
 //                t >= FROM (Morison et al. 1950), COLUMN = "FORCE|VELOCITY|RHO", SCALE = D
@@ -232,10 +233,8 @@ int main(int argc, char** argv) {
         const auto first = column.find('|'), second = column.find('|', first + 1);
         if (first == std::string::npos || second == std::string::npos) throw std::invalid_argument("ratio: COLUMN is COLUMN|OTHER_RUN|OTHER_COLUMN");
         const fish::post::Series other = fish::post::read_series(fs::path(column.substr(first + 1, second - first - 1)) / "series.csv");
-        const auto mean = [&](const fish::post::Series& x, const std::string& c) {
-          return fish::post::time_mean(x.time(), x.column(c), std::max(from, x.time().front()), x.time().back());
-        };
-        value = mean(series, column.substr(0, first)) / mean(other, column.substr(second + 1));
+        value = statistic("mean", series, column.substr(0, first), scale, from, window) /
+                statistic("mean", other, column.substr(second + 1), scale, from, window);
       } else if (kind.rfind("morison", 0) == 0) {
         value = morison(series, column, scale, from, kind == "morison_drag");
       } else if (kind.rfind("richardson:", 0) == 0) {
