@@ -117,6 +117,10 @@ target_link_libraries(ib_cavity PRIVATE fishkit_ib_core nlohmann_json::nlohmann_
 add_test(NAME validate.ib.cavity_re100 COMMAND ib_cavity 100 64 0.02 ${CMAKE_BINARY_DIR}/validation/ib_cavity_re100.json)
 add_test(NAME validate.ib.cavity_re1000 COMMAND ib_cavity 1000 128 0.02 ${CMAKE_BINARY_DIR}/validation/ib_cavity_re1000.json)
 set_tests_properties(validate.ib.cavity_re100 validate.ib.cavity_re1000 PROPERTIES LABELS validate)
+add_executable(ib_taylor_green validate/ib_taylor_green.cpp)
+target_link_libraries(ib_taylor_green PRIVATE fishkit_ib_core nlohmann_json::nlohmann_json)
+add_test(NAME validate.ib.taylor_green COMMAND ib_taylor_green ${CMAKE_BINARY_DIR}/validation/ib_taylor_green.json)
+set_tests_properties(validate.ib.taylor_green PROPERTIES LABELS validate)
 
 # The ib cases run through fishrun (tests/validate/ib/<name>.yaml, the references in each file's
 # header), checked by ib_check: KIND COLUMN SCALE FROM LOW HIGH QUANTITY per check.
