@@ -277,6 +277,21 @@ fishkit_ib_validation(three-link "Eldredge-2008,thesis-Fig-4.3" CASE ${PROJECT_S
   max yaw:ref 1 0 0.1 0.3 alpha_max
   mean ref.vx 1 0 0 1e9 mean_U
   mean ref.vy 1 0 -1e9 0 mean_V)
+# Conservation (issue 8): the three-link swimmer in a 6.4 a box periodic on both axes (h = a/40,
+# 2 periods), nothing outside acting: the fluid's momentum outside the bodies and the swimmer's
+# must keep the swimmer's initial one (the fluid starts at rest, the hinges already turning).
+# Implicit coupling (momentum-consistent) and the example's own explicit coupling with the
+# added-mass stabilisation, whose lagged correction is not. The bound, 3 % of |P_s(0)|, is the unit
+# test's (IbCoupling.ASwimmerInAPeriodicBoxKeepsTheTotalMomentum).
+set(periodic_three_link -s "backends.ib.cells=[256, 256]" -s "backends.ib.origin=[-3.2, -3.2, 0]"
+    -s "backends.ib.boundaries={x: [periodic, periodic], y: [periodic, periodic]}" -s "backends.ib.fields=[velocity, mask]"
+    -s output.fields_every=50)
+fishkit_ib_validation(conservation-implicit "momentum-conservation,bound-ours-3%" CASE ${PROJECT_SOURCE_DIR}/examples/three-link/case.yaml
+  ${periodic_three_link} -s "coupling={scheme: implicit, tolerance: 1.0e-6}"
+  momentum velocity 1 0.1 0 0.03 momentum_departure)
+fishkit_ib_validation(conservation-explicit "momentum-conservation,bound-ours-3%" CASE ${PROJECT_SOURCE_DIR}/examples/three-link/case.yaml
+  ${periodic_three_link}
+  momentum velocity 1 0.1 0 0.03 momentum_departure)
 fishkit_ib_validation(passive-flapping "Toomey-Eldredge-2008,thesis-Sec-4.2" CASE ${PROJECT_SOURCE_DIR}/examples/passive-flapping/case.yaml
   min hinge.angle 57.29577951 0 -10 10 theta_min_deg
   max hinge.angle 57.29577951 0 -10 10 theta_max_deg)

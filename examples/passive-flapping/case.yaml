@@ -74,7 +74,8 @@ reference:
 # p = 0 where the flow leaves, the ambient's total pressure 0 where it comes in; man fishkit-ib).
 # An outlet there would act as a slip wall in a box closed everywhere else (no net flux through
 # it): measured 2026-12-22, the included angle -10.23 / 10.82 deg with an outlet, -10.31 / 10.80
-# with the ambient end.
+# with the ambient end (-10.32 / 10.78 since 2026-12-25, the loads held in the earth frame over a
+# step, man fishrun).
 backend: ib
 backends:
   ib:

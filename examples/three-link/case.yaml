@@ -78,7 +78,8 @@ reference:
 # where the flow leaves, the ambient's total pressure 0 where it comes in; man fishkit-ib). An
 # outlet there would act as a slip wall in a box closed everywhere else (no net flux through it):
 # measured 2026-12-22 (make validate's figures), alpha -0.8868 to 0.1226 rad, mean U 0.0855,
-# V -0.0377 with an outlet; -0.8872 to 0.1226, 0.0855, -0.0379 with the ambient end.
+# V -0.0377 with an outlet; -0.8872 to 0.1226, 0.0855, -0.0379 with the ambient end (2026-12-25,
+# the loads held in the earth frame over a step, man fishrun: -0.8860 to 0.1225, 0.0844, -0.0374).
 backend: ib
 backends:
   ib:

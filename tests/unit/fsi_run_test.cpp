@@ -151,6 +151,45 @@ TEST(FsiRun, AMultibodyStateThatIsNotFiniteStopsTheRunBeforeTheBackendSeesIt) {
   EXPECT_NE(meta["failure"].get<std::string>().find("is not finite"), std::string::npos) << meta["failure"];
 }
 
+// A backend's load is its mean over the step in the earth frame: a body spinning at 3 rad/s
+// under the optimum test backend's constant earth-frame force (tests/plugins/optimum.cpp, one
+// body: F = (0.83, 0, 0) N/m, no moment) gains the impulse F t, with either coupling, to RK4's
+// own error in the turning frame (fourth order: measured 1.1e-8 of F t at dt = 0.01, 6.6e-10 at
+// 0.005, 4.1e-11 at 0.0025; bound 1e-7). Until 2026-12-25 the loads were held over a step in the
+// body frames of its start, so the force turned with the body within each RK4 step (by
+// omega dt / 2 on average): the momentum after 1 s then missed F t by 1.5 % of it along y and
+// 0.015 % along x at dt = 0.01, at first order in dt (0.75 % and 0.004 % at 0.005; measured with
+// that code).
+TEST(FsiRun, ABodyTurningUnderAConstantEarthFrameLoadGainsExactlyItsImpulse) {
+  for (const char* scheme : {"explicit", "implicit"}) {
+    const fs::path dir = fish::test::temp_folder(std::string("fsi_run_turning_") + scheme);
+    std::ofstream(dir / "case.yaml") << "name: turning\ndimension: 2\ntime: {dt: 0.01, end: 1}\n"
+                                        "bodies:\n  - {name: B, mass: 2, inertia: [1, 1, 0.5, 0, 0, 0]}\n"
+                                        "reference: {body: B, initial: {angular_velocity: [0, 0, 3]}}\n"
+                                        "backend: optimum\ncoupling: {scheme: "
+                                     << scheme << ", added_mass: none}\n";
+    std::ostringstream out, err;
+    const int code = fish::apps::fishrun_main(
+        {(dir / "case.yaml").string(), "-q", "--plugin-path", FISHKIT_TEST_PLUGIN_DIR, "-o", (dir / "run").string()}, out, err);
+    ASSERT_EQ(code, 0) << err.str();
+    std::ifstream series(dir / "run" / "series.csv");
+    std::string header, units, line, last;
+    std::getline(series, header), std::getline(series, units);
+    while (std::getline(series, line)) last = line;
+    std::vector<std::string> names, values;
+    for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
+    for (std::stringstream v(last); std::getline(v, line, ',');) values.push_back(line);
+    const auto at = [&](const std::string& name) {
+      return std::stod(values.at(static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())));
+    };
+    const double force = 1 - 0.3 * 0.3 - 2 * 0.2 * 0.2, t = at("t");
+    EXPECT_NEAR(t, 1.0, 1e-12);
+    EXPECT_NEAR(at("sys.px"), force * t, 1e-7 * force) << scheme;
+    EXPECT_NEAR(at("sys.py"), 0.0, 1e-7 * force) << scheme;
+    EXPECT_NEAR(at("ref.wz"), 3.0, 1e-7 * 3) << scheme;  // no moment (and v along F): the spin is kept
+  }
+}
+
 TEST(FsiRun, ImplicitCouplingConvergesToTheAnalyticSolution) {
   for (const char* method : {"iqn-ils", "aitken"}) {
     double errors[2];

@@ -228,8 +228,11 @@ TEST(IbCoupling, TheTreesAddedMassHoldsTheEelWithTheWeightedProjection) {
 // (theta1' = 1 at t = 0), P_s(0) = (0, -0.047). The grid's velocity covers the fluid and, inside
 // the bodies, fluid moving with them, which for a neutrally buoyant swimmer is the swimmer's own
 // momentum; so the grid's total rho sum u h^2 (read from the fields, Float32) must stay P_s(0)
-// while the swimmer's own momentum swings. Bound: 3 % of |P_s(0)| (measured 2.0 %: the ellipses are
-// 2 cells thick here, so rho sum chi h^2 is not quite their mass). With the stabilised explicit
+// while the swimmer's own momentum swings. Bound: 3 % of |P_s(0)| (measured 1.1 %: the ellipses are
+// 2 cells thick here, so rho sum chi h^2 is not quite their mass; 2.0 % until 2026-12-25, when the
+// loads were held over a step in the body frames of its start and the exchange with the fluid
+// was first order in dt, a drift that over two periods reached 9 % at h = a/40, make validate's
+// conservation-implicit). With the stabilised explicit
 // coupling instead the total settles 23 % short of P_s(0) after the start, at h = a/40: the
 // lagged added-mass correction is not momentum-neutral over the impulsive start (the note of
 // issue 8).

@@ -15,6 +15,12 @@
 //                band (linear, from 1.5 h and 2.5 h along the outward normal n; bilinear between
 //                cell centres), COLUMN = "xa,ya,nxa,nya|xb,yb,nxb,nyb"
 //     final      SCALE x COLUMN at the last row
+//     momentum   the largest |SCALE h^D sum (1 - chi) u + P_s(t) - P_s(0)| / |P_s(0)| over the field
+//                frames at t >= FROM (fields.pvd), u the frame's vector field COLUMN and chi its
+//                mask (cell centres), SCALE the fluid's density, P_s the swimmer's momentum at the
+//                frame's time (series sys.px, sys.py, sys.pz in 3D): the fluid's momentum outside
+//                the bodies and the swimmer's, which in a box nothing outside acts on (periodic)
+//                keep what they start with
 //   (mean to final: COLUMN "yaw:BODY" is that body's rotation angle about z, from its quaternion)
 //     ratio      the time mean of COLUMN over t >= FROM (or the window) over that of another
 //                run's column over the same, COLUMN = "COLUMN|OTHER_RUN|OTHER_COLUMN" (SCALE
@@ -48,6 +54,7 @@
 // The reference's source is the SOURCE argument (the case file names it in full). '|' separates
 // the parts of a COLUMN (CMake would split ';').
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -61,6 +68,7 @@
 
 #include "fish/post/convergence.hpp"
 #include "fish/post/image_data.hpp"
+#include "fish/post/run_folder.hpp"
 #include "fish/post/series.hpp"
 
 namespace fs = std::filesystem;
@@ -172,6 +180,47 @@ double psurface(const fs::path& run, const std::string& column, double scale, do
   return scale * (surface(xa, ya, nxa, nya) - surface(xb, yb, nxb, nyb));
 }
 
+// The largest relative departure of the fluid's and the swimmer's momentum from what they had at
+// t = 0 over the frames at t >= from (the momentum kind above); each frame's figures printed.
+double momentum(const fs::path& run, const fish::post::Series& series, const std::string& column, double density, double from) {
+  const std::vector<double>& t = series.time();
+  const char* names[3] = {"sys.px", "sys.py", "sys.pz"};
+  const auto swimmer = [&](std::size_t row) {
+    std::array<double, 3> p{};
+    for (int d = 0; d < 3; ++d) p[static_cast<std::size_t>(d)] = series.column(names[d])[row];
+    return p;
+  };
+  const std::array<double, 3> start = swimmer(0);
+  const double size = std::hypot(start[0], start[1], start[2]);
+  if (!(size > 0)) throw std::invalid_argument("momentum: the swimmer's momentum at t = 0 is zero");
+  double worst = NAN;
+  for (const fish::post::Frame& frame : fish::post::read_collection(run / "fields.pvd")) {
+    if (frame.time < from || frame.file.extension() != ".vti") continue;
+    const auto fields = fish::post::read_vti(frame.file);
+    if (!fields.count(column) || !fields.count("mask")) throw std::invalid_argument("momentum: " + frame.file.string() + " lacks " + column + " or mask");
+    const fish::post::Field &u = fields.at(column), &chi = fields.at("mask");
+    // The series row at the frame's time (both are written at the same steps).
+    const auto row = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), frame.time - 1e-9 * std::max(1.0, std::abs(frame.time))) - t.begin());
+    if (row == t.size() || std::abs(t[row] - frame.time) > 1e-9 * std::max(1.0, std::abs(frame.time)))
+      throw std::invalid_argument("momentum: no series row at the frame's time " + std::to_string(frame.time));
+    double volume = density;
+    for (int d = 0; d < u.dimension(); ++d) volume *= u.spacing[static_cast<std::size_t>(d)];
+    std::array<double, 3> fluid{};
+    for (std::size_t k = 0; k < u.samples(); ++k)
+      for (int d = 0; d < u.dimension(); ++d)
+        fluid[static_cast<std::size_t>(d)] += (1 - chi.values[k]) * u.values[k * static_cast<std::size_t>(u.components) + static_cast<std::size_t>(d)];
+    const std::array<double, 3> body = swimmer(row);
+    std::array<double, 3> total;
+    for (std::size_t d = 0; d < 3; ++d) total[d] = fluid[d] * volume + body[d];
+    const double departure = std::hypot(total[0] - start[0], total[1] - start[1], total[2] - start[2]) / size;
+    std::printf("  t = %.5g: fluid outside the bodies (%+.4e, %+.4e, %+.4e) + swimmer (%+.4e, %+.4e, %+.4e): %.4f of |P_s(0)| from P_s(0)\n",
+                frame.time, fluid[0] * volume, fluid[1] * volume, fluid[2] * volume, body[0], body[1], body[2], departure);
+    worst = std::isnan(worst) ? departure : std::max(worst, departure);
+  }
+  if (std::isnan(worst)) throw std::invalid_argument("momentum: no field frame at t >= " + std::to_string(from));
+  return worst;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -193,6 +242,8 @@ int main(int argc, char** argv) {
       std::vector<double> spread;
       if (kind == "psurface") {
         value = psurface(run, column, scale, 0, 0);
+      } else if (kind == "momentum") {
+        value = momentum(run, series, column, scale, from);
       } else if (kind.rfind("subcell:", 0) == 0) {
         const std::string inner = kind.substr(8);
         const auto parts = split(column);

@@ -178,10 +178,8 @@ struct StepResult {
   double residual = 0;
 };
 
-// One coupled step from (state, loads) at t to t + dt; state and loads are replaced by the new
-// ones, the backend's trial is the accepted one's.
 // The loads held over a step as the multibody side gets them: body-frame wrenches (in the frames
-// of the state at t), flattened.
+// of the state at t, moments about the bodies' origins there), flattened.
 Eigen::VectorXd held(const mbd::Data& data) {
   Eigen::VectorXd y(6 * static_cast<Eigen::Index>(data.external.size()));
   for (std::size_t k = 0; k < data.external.size(); ++k) y.segment<6>(6 * static_cast<Eigen::Index>(k)) = data.external[k];
@@ -194,30 +192,60 @@ Eigen::VectorXd held(const mbd::Data& data) {
 // the step): y -> MBD step -> backend -> y', accelerated by IQN-ILS or Aitken, until the free
 // accelerations settle. At the fixed point M_a a meets M_a a on the multibody side, so the
 // converged step is that of the backend's loads alone (M a = F).
+// A backend's load is its mean over the step in the earth frame (the momentum it exchanged, over
+// dt), so each RK4 stage takes the backend's part of y as that earth-frame force, and its moment
+// about the earth point where it was measured, in the stage's own body frames and about the
+// stage's origins (the added-mass term stays a body-frame one). Held in the frames of t instead,
+// as until 2026-12-25, a body turning at omega felt its load turned by omega dt / 2 on average:
+// a first-order error in dt in the momentum the swimmer and the fluid exchange (the three-link
+// swimmer in a periodic box gained 9 % of its initial momentum over two periods at T/500).
 StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data& data, backend::Instance& backend,
                         const BackendOrder& order, std::vector<Surface>& surfaces, LoadAccelerator& accelerator,
                         AddedMass& added, mbd::State& state, std::vector<fish_wrench>& loads, double t, double dt) {
   const double next = t + dt;
+  const auto n = static_cast<std::size_t>(model.size());
+  // The bodies' frames at t, and their origins at t + dt in the last trial (where that trial's
+  // answer has its moments).
+  std::vector<mbd::Placement> start(n);
+  std::vector<mbd::Vec3> end_origin(n);
+  mbd::forward_kinematics(model, data, state, t);
+  for (std::size_t k = 0; k < n; ++k) start[k] = data.pose[k];
+  const auto added_load = [&](std::size_t k) -> mbd::Vec6 { return added.on ? mbd::Vec6(added.matrix[k] * added.last[k]) : mbd::Vec6::Zero(); };
   // MBD step with the held loads y, then the backend at the new state.
   auto trial = [&](const Eigen::VectorXd& y, mbd::State& out) {
     out = state;
-    for (int k = 0; k < model.size(); ++k) data.external[k] = y.segment<6>(6 * k);  // rk4_step does its own kinematics
-    mbd::rk4_step(model, data, out, t, dt);
+    const mbd::LoadFunction stage = [&](const mbd::Model&, mbd::Data& d, const mbd::State&, double) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const mbd::Vec6 a = added_load(k), fluid = y.segment<6>(6 * static_cast<Eigen::Index>(k)) - a;
+        const mbd::Vec3 force = start[k].rotation * mbd::linear(fluid);
+        const mbd::Vec3 moment = start[k].rotation * mbd::angular(fluid) + (start[k].translation - d.pose[k].translation).cross(force);
+        d.external[k] = mbd::earth_to_body_wrench(d, static_cast<int>(k), force, moment) + a;
+      }
+    };
+    mbd::rk4_step(model, data, out, t, dt, stage);
     if (std::string what = not_finite(out); !what.empty()) throw TrialNotFinite{std::move(what)};
     mbd::forward_kinematics(model, data, out, next);
+    for (std::size_t k = 0; k < n; ++k) end_origin[k] = data.pose[k].translation;
     std::vector<fish_body_motion> motion = body_motion(model, data);
     deform(surfaces, data, next, motion);
     return solve_in_model_order(backend, order, t, dt, motion);
   };
-  // The held loads of the backend's answer, in the body frames at t.
-  auto hold = [&](const std::vector<fish_wrench>& answer) {
+  // The held loads of the backend's answer, in the body frames at t, its moments moved to the
+  // origins at t (from those at t + dt of the last trial, for a trial's answer; the loads the step
+  // starts from were measured at t).
+  auto hold = [&](std::vector<fish_wrench> answer, bool of_trial) {
+    if (of_trial)
+      for (std::size_t k = 0; k < n; ++k) {
+        const mbd::Vec3 force(answer[k].force), shift = (end_origin[k] - start[k].translation).cross(force);
+        for (int i = 0; i < 3; ++i) answer[k].moment[i] += shift[i];
+      }
     mbd::forward_kinematics(model, data, state, t);
     set_loads(model, data, answer, added);
     return held(data);
   };
   StepResult result;
   mbd::State candidate;
-  Eigen::VectorXd y = hold(loads);
+  Eigen::VectorXd y = hold(loads, false);
   if (c.coupling.scheme != "implicit") {
     loads = trial(y, candidate);
     state = candidate;
@@ -245,7 +273,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
       }
     }
     previous = a;
-    y = accelerator.next(y, hold(answer));
+    y = accelerator.next(y, hold(answer, true));
   }
 }
 

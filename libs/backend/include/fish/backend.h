@@ -70,6 +70,10 @@ typedef struct fish_body_motion {
   const double* vertex_velocities;  /* deforming bodies: vertex_count * 3, earth frame; else NULL */
 } fish_body_motion;
 
+/* A body's load over the step solve was given (its mean, e.g. the momentum exchanged over dt):
+ * the loop holds the force fixed in the earth frame over the multibody step, and the moment
+ * about the earth point it is taken about, the body-frame origin of the motion solve was given
+ * (at t + dt). */
 typedef struct fish_wrench {
   double force[3];            /* N (2D: N per metre of depth), earth frame */
   double moment[3];           /* N m about the body-frame origin, earth frame */
