@@ -24,6 +24,7 @@
 #include "file_bytes.hpp"
 #include "fishrun_lib.hpp"
 #include "fsi_fixture.hpp"
+#include "last_series_row.hpp"
 #include "temp_path.hpp"
 
 namespace {
@@ -172,16 +173,8 @@ TEST(FsiRun, ABodyTurningUnderAConstantEarthFrameLoadGainsExactlyItsImpulse) {
     const int code = fish::apps::fishrun_main(
         {(dir / "case.yaml").string(), "-q", "--plugin-path", FISHKIT_TEST_PLUGIN_DIR, "-o", (dir / "run").string()}, out, err);
     ASSERT_EQ(code, 0) << err.str();
-    std::ifstream series(dir / "run" / "series.csv");
-    std::string header, units, line, last;
-    std::getline(series, header), std::getline(series, units);
-    while (std::getline(series, line)) last = line;
-    std::vector<std::string> names, values;
-    for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
-    for (std::stringstream v(last); std::getline(v, line, ',');) values.push_back(line);
-    const auto at = [&](const std::string& name) {
-      return std::stod(values.at(static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())));
-    };
+    const std::map<std::string, double> last = fish::test::last_series_row(dir / "run" / "series.csv");
+    const auto at = [&](const std::string& name) { return last.at(name); };
     const double force = 1 - 0.3 * 0.3 - 2 * 0.2 * 0.2, t = at("t");
     EXPECT_NEAR(t, 1.0, 1e-12);
     EXPECT_NEAR(at("sys.px"), force * t, 1e-7 * force) << scheme;

@@ -12,6 +12,7 @@
 #include "fish/geometry/shapes.hpp"
 #include "fishrun_lib.hpp"
 #include "hydro_fixture.hpp"
+#include "last_series_row.hpp"
 
 #include <unistd.h>
 
@@ -117,14 +118,8 @@ TEST(HydroEllipsoid, ASinkingSphereReachesItsTerminalSpeed) {
                                       "reference: {body: S}\nbackend: hydro\noutput: {series_every: 3000}\n";
   std::ostringstream out, err;
   ASSERT_EQ(fish::apps::fishrun_main({(dir / "case.yaml").string(), "-q", "-o", (dir / "run").string()}, out, err), 0) << err.str();
-  std::ifstream series(dir / "run" / "series.csv");
-  std::string header, units, line, last;
-  std::getline(series, header), std::getline(series, units);
-  while (std::getline(series, line)) last = line;
-  std::vector<std::string> names, values;
-  for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
-  for (std::stringstream v(last); std::getline(v, line, ',');) values.push_back(line);
-  const auto column = [&](const std::string& n) { return std::stod(values.at(std::find(names.begin(), names.end(), n) - names.begin())); };
+  const std::map<std::string, double> last = fish::test::last_series_row(dir / "run" / "series.csv");
+  const auto column = [&](const std::string& n) { return last.at(n); };
   const double R = 0.025, U = std::sqrt(8 * 1000.0 * 9.81 * R / (3 * 1000 * 0.5));
   std::printf("terminal speed %.6g m/s, quadratic-drag balance %.6g m/s\n", -column("ref.vz"), U);
   EXPECT_NEAR(-column("ref.vz"), U, 0.005 * U);
