@@ -10,6 +10,7 @@ target_link_libraries(unit_tests PRIVATE fishrun_lib fishmesh_lib fishpost_lib f
   ZLIB::ZLIB ${OPENCV_core_LIBRARY} ${OPENCV_imgcodecs_LIBRARY})
 target_include_directories(unit_tests SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_include_directories(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/common)  # plugin_point_vtp_test
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/validate)  # exact_flow.hpp (ib_flow_test)
 target_compile_definitions(unit_tests PRIVATE
   FISHKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FISHKIT_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
 add_dependencies(unit_tests fishkit_plugin_vacuum fishkit_plugin_analytic fishkit_plugin_hydro fishkit_plugin_ib fishkit_plugin_abi_mismatch fishkit_plugin_probe fishkit_plugin_nan fishkit_plugin_optimum)

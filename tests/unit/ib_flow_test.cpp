@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "exact_flow.hpp"
+
 #include <cmath>
 #include <memory>
 #include <cstdio>
@@ -15,35 +17,16 @@
 namespace fish::ib {
 namespace {
 
-// The Taylor-Green vortex at time t on the faces (uniform along z in 3D, w = 0).
-template <int D>
-void taylor_green(Flow<D>& f, double nu, double t, Staggered<D>* into = nullptr) {
-  const Grid<D>& g = f.grid();
-  Staggered<D>& u = into ? *into : f.velocity();
-  const double decay = std::exp(-2 * nu * t);
-  for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
-    const double x = c[0] * g.h, y = c[1] * g.h, xc = x + g.h / 2, yc = y + g.h / 2;
-    u.u[0][k] = std::sin(x) * std::cos(yc) * decay;
-    u.u[1][k] = -std::cos(xc) * std::sin(y) * decay;
-  });
-}
-
+// The Taylor-Green vortex (uniform along z in 3D, w = 0; tests/validate/exact_flow.hpp) run to
+// `end` at dt = 0.2 h: the largest face error, the field divergence-free.
 template <int D>
 double error_after(int n, double nu, double end, bool fft = false) {
   Cell<D> cells;
   cells[0] = cells[1] = n;
   if constexpr (D == 3) cells[2] = 4;
   Flow<D> f(Grid<D>(cells, 2 * M_PI / n), nu, {}, 1e-10, fft ? PressureSolver::fft : PressureSolver::multigrid);
-  taylor_green(f, nu, 0);
-  const int steps = static_cast<int>(std::ceil(end / (0.2 * f.grid().h)));
-  const double dt = end / steps;
-  for (int s = 0; s < steps; ++s) f.step(dt);
+  const double e = exact::largest_error_after<D>(f, exact::taylor_green<D>(nu), end, 1, 0.2);
   EXPECT_LT(f.max_divergence(), 1e-8) << n;
-  Staggered<D> exact(f.grid());
-  taylor_green(f, nu, end, &exact);
-  double e = 0;
-  for (int d = 0; d < 2; ++d)
-    for_each_cell(f.grid(), [&](const Cell<D>&, std::size_t k) { e = std::max(e, std::abs(f.velocity().u[d][k] - exact.u[d][k])); });
   return e;
 }
 
@@ -83,7 +66,7 @@ TEST(Flow, TaylorGreenSecondOrder3D) { check_order<3>({8, 16, 32}); }
 TEST(Flow, KineticEnergyDecaysAtTheViscousRate) {
   const double nu = 0.05;
   Flow<2> f(Grid<2>({48, 48}, 2 * M_PI / 48), nu);
-  taylor_green(f, nu, 0);
+  exact::sample<2>(f.grid(), exact::taylor_green<2>(nu), 0, f.velocity());
   const auto energy = [&] {
     double e = 0;
     for (int d = 0; d < 2; ++d)

@@ -17,7 +17,6 @@
 // largest over every face of every component. Prints one line a grid and a check (value,
 // interval, pass/fail) and writes the checks as JSON entries to the file given
 // (scripts/validation-report gathers them into report.json). Argument: that file (optional).
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "exact_flow.hpp"
 #include "flow.hpp"
 
 using namespace fish::ib;
@@ -37,44 +37,14 @@ namespace {
 constexpr double nu = 0.01, end = 1.0, cfl = 0.2;
 constexpr double A = 1, B = 1, C = 1;  // the ABC flow's amplitudes
 
-// The exact velocity's component d at the point x and time t.
+// The largest face error at `end` on n cells a side, the grid following at frame_velocity.
 template <int D>
-using Exact = std::function<double(int d, const std::array<double, D>& x, double t)>;
-
-// Each component sampled on its faces (component d at x_d = i h, the others at cell centres).
-template <int D>
-void sample(const Grid<D>& g, const Exact<D>& exact, double t, Staggered<D>& into) {
-  for (int d = 0; d < D; ++d)
-    for_each_cell(g, [&](const Cell<D>& c, std::size_t k) {
-      std::array<double, D> x;
-      for (int a = 0; a < D; ++a) x[a] = g.origin[a] + (c[a] + (a == d ? 0.0 : 0.5)) * g.h;
-      into.u[d][k] = exact(d, x, t);
-    });
-}
-
-// The largest error over the faces after the run to `end` on n cells a side (the grid following
-// at frame_velocity: its samples are then at x + frame_velocity t).
-template <int D>
-double error_after(int n, const Exact<D>& exact, double speed, double frame_velocity, PressureSolver solver) {
+double error_after(int n, const exact::Field<D>& field, double speed, double frame_velocity, PressureSolver solver) {
   Cell<D> cells;
   cells.fill(n);
   Flow<D> f(Grid<D>(cells, 2 * M_PI / n), nu, {}, 1e-10, solver);
   f.set_frame_velocity(frame_velocity);
-  sample<D>(f.grid(), exact, 0, f.velocity());
-  const int steps = static_cast<int>(std::ceil(end / (cfl * f.grid().h / speed)));
-  const double dt = end / steps;
-  for (int s = 0; s < steps; ++s) f.step(dt);
-  const Exact<D> moved = [&](int d, const std::array<double, D>& x, double t) {
-    std::array<double, D> earth = x;
-    earth[0] += frame_velocity * t;
-    return exact(d, earth, t);
-  };
-  Staggered<D> expected(f.grid());
-  sample<D>(f.grid(), moved, end, expected);
-  double e = 0;
-  for (int d = 0; d < D; ++d)
-    for_each_cell(f.grid(), [&](const Cell<D>&, std::size_t k) { e = std::max(e, std::abs(f.velocity().u[d][k] - expected.u[d][k])); });
-  return e;
+  return exact::largest_error_after<D>(f, field, end, speed, cfl);
 }
 
 struct Check {
@@ -87,13 +57,8 @@ struct Check {
 
 int main(int argc, char** argv) {
   const char* report = argc > 1 ? argv[1] : nullptr;
-  const auto taylor_green = [](double u0) {
-    return Exact<2>([u0](int d, const std::array<double, 2>& x, double t) {
-      const double decay = std::exp(-2 * nu * t), xi = x[0] - u0 * t;
-      return d == 0 ? u0 + std::sin(xi) * std::cos(x[1]) * decay : -std::cos(xi) * std::sin(x[1]) * decay;
-    });
-  };
-  const Exact<3> abc = [](int d, const std::array<double, 3>& x, double t) {
+  const auto taylor_green = [](double u0) { return exact::taylor_green<2>(nu, u0); };
+  const exact::Field<3> abc = [](int d, const std::array<double, 3>& x, double t) {
     const double decay = std::exp(-nu * t);
     if (d == 0) return (A * std::sin(x[2]) + C * std::cos(x[1])) * decay;
     if (d == 1) return (B * std::sin(x[0]) + A * std::cos(x[2])) * decay;
