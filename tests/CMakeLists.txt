@@ -281,9 +281,10 @@ fishkit_ib_validation(three-link "Eldredge-2008,thesis-Fig-4.3" CASE ${PROJECT_S
 # Conservation (issue 8): the three-link swimmer in a 6.4 a box periodic on both axes (h = a/40,
 # 2 periods), nothing outside acting: the fluid's momentum outside the bodies and the swimmer's
 # must keep the swimmer's initial one (the fluid starts at rest, the hinges already turning).
-# Implicit coupling (momentum-consistent) and the example's own explicit coupling with the
-# added-mass stabilisation, whose lagged correction is not. The bound, 3 % of |P_s(0)|, is the unit
-# test's (IbCoupling.ASwimmerInAPeriodicBoxKeepsTheTotalMomentum).
+# Implicit coupling and the example's own explicit coupling with the added-mass stabilisation,
+# which exchanges the same momentum a step late (so one step's impulse is in flight at any frame;
+# large over the impulsive start). The bound, 3 % of |P_s(0)|, is the unit test's
+# (IbCoupling.ASwimmerInAPeriodicBoxKeepsTheTotalMomentum).
 set(periodic_three_link -s "backends.ib.cells=[256, 256]" -s "backends.ib.origin=[-3.2, -3.2, 0]"
     -s "backends.ib.boundaries={x: [periodic, periodic], y: [periodic, periodic]}" -s "backends.ib.fields=[velocity, mask]"
     -s output.fields_every=50)

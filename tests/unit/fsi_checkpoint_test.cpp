@@ -53,7 +53,8 @@ Checkpoint awkward() {
   c.state.rate = Eigen::VectorXd::Constant(3, -1.0 / 7.0);
   fish_wrench w{{1.0 / 3.0, -0.0, 7e22}, {2.0 / 3.0, 1e-12, -5}};
   c.loads = {w, w};
-  c.added_last = {fish::mbd::Vec6::Constant(1.0 / 9.0)};
+  c.loads_dt = 1.0 / 7.0;
+  c.added_held = {fish::mbd::Vec6::Constant(1.0 / 9.0)};
   c.iterations = 777;
   c.capped = 3;
   c.series_bytes = 123456789;
@@ -76,7 +77,8 @@ TEST(FsiCheckpoint, ReadsBackBitForBit) {
   EXPECT_EQ(read(stored->backend_file), "backend state\n");
   EXPECT_EQ(r.step, c.step);
   EXPECT_EQ(r.stretch_step, c.stretch_step);
-  for (auto [a, b] : {std::pair{r.time, c.time}, {r.stretch_time, c.stretch_time}, {r.stretch_dt, c.stretch_dt}, {r.end, c.end}})
+  for (auto [a, b] : {std::pair{r.time, c.time}, {r.stretch_time, c.stretch_time}, {r.stretch_dt, c.stretch_dt}, {r.end, c.end},
+                        {r.loads_dt, c.loads_dt}})
     EXPECT_TRUE(same_bits(a, b)) << a << " vs " << b;
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(same_bits(r.state.position[i], c.state.position[i])) << i;
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(same_bits(r.state.orientation.coeffs()[i], c.state.orientation.coeffs()[i])) << i;
@@ -86,8 +88,8 @@ TEST(FsiCheckpoint, ReadsBackBitForBit) {
   ASSERT_EQ(r.loads.size(), 2u);
   for (int i = 0; i < 3; ++i)
     EXPECT_TRUE(same_bits(r.loads[1].force[i], c.loads[1].force[i]) && same_bits(r.loads[1].moment[i], c.loads[1].moment[i]));
-  ASSERT_EQ(r.added_last.size(), 1u);
-  EXPECT_TRUE(same_bits(r.added_last[0][5], c.added_last[0][5]));
+  ASSERT_EQ(r.added_held.size(), 1u);
+  EXPECT_TRUE(same_bits(r.added_held[0][5], c.added_held[0][5]));
   EXPECT_EQ(r.iterations, 777);
   EXPECT_EQ(r.capped, 3);
   EXPECT_EQ(r.series_bytes, 123456789u);
@@ -185,6 +187,40 @@ TEST(FsiCheckpoint, OneWrittenWithTheEarlierHashStillResumesAndIsStillChecked) {
   fs::remove_all(dir);
 }
 
+// Before 2026-12-25 the added-mass stabilisation held a body-frame acceleration (added_last),
+// which does not give the earth-frame impulse held now: such a checkpoint is refused, saying why;
+// one of a run without the stabilisation (added_last empty) resumes.
+TEST(FsiCheckpoint, OneWithTheEarlierAddedMassTermIsRefused) {
+  const fs::path dir = fresh_dir("added_last");
+  fish::fsi::write_checkpoint(dir, awkward(), [](const fs::path& f) { std::ofstream(f) << "x"; });
+  const fs::path file = dir / "checkpoint" / "step-123.json";
+  const nlohmann::json now = nlohmann::json::parse(read(file));
+  auto as_before = [&](const nlohmann::json& added_last) {
+    nlohmann::json record = now;
+    record.erase("added_held");
+    record.erase("loads_dt");
+    record.erase("record_hash");
+    record["added_last"] = added_last;
+    record["record_hash"] = std::to_string(fish::fsi::text_hash(record.dump()));
+    std::ofstream(file, std::ios::binary) << record.dump(1) << "\n";
+  };
+  as_before(nlohmann::json::array({{0.1, 0.2, 0.3, 0, 0, 0}}));
+  try {
+    fish::fsi::latest_checkpoint(dir);
+    ADD_FAILURE() << "a checkpoint with the earlier added-mass term resumed";
+  } catch (const fish::cases::InputError& e) {
+    EXPECT_EQ(e.diagnostics().front().format(),
+              file.string() + ": not a checkpoint fishrun can resume from: written by a fishkit before 2026-12-25, whose "
+                              "added-mass stabilisation held what this one does not: it cannot be resumed; run the case again");
+  }
+  as_before(nlohmann::json::array());
+  const auto stored = fish::fsi::latest_checkpoint(dir);
+  ASSERT_TRUE(stored);
+  EXPECT_TRUE(stored->checkpoint.added_held.empty());
+  EXPECT_EQ(stored->checkpoint.loads_dt, 0.0);  // held as they are, as before
+  fs::remove_all(dir);
+}
+
 // A run driven through fish::fsi::run, interrupted (as by SIGINT) after `stop_after` steps when
 // given, or resumed from its folder.
 struct Driver {
@@ -234,10 +270,16 @@ const char* const light_cylinder =
     "backend: analytic\nbackends: {analytic: {linear_drag: 2.0, quadratic_drag: 5.0}}\n"
     "output: {series_every: 7, fields_every: 25, surfaces_every: 40, checkpoint_every: 30}\n";
 
+// Explicit coupling with the backend's step limit too (cfl: the step changes every step, and
+// what it holds over the next is the last step's impulse over the new step, run.cpp).
 TEST(FsiCheckpoint, AnInterruptedRunResumesByteForByte) {
-  for (const char* coupling : {"{scheme: implicit, tolerance: 1e-9}", "{scheme: explicit, added_mass: backend}"}) {
+  for (const char* coupling : {"{scheme: implicit, tolerance: 1e-9}", "{scheme: explicit, added_mass: backend}",
+                               "{scheme: explicit, added_mass: backend}\n# cfl"}) {
     const fs::path dir = fresh_dir("resume");
-    std::ofstream(dir / "case.yaml") << light_cylinder << "coupling: " << coupling << "\n";
+    std::string text = light_cylinder;
+    if (std::string(coupling).find("cfl") != std::string::npos)
+      text.replace(text.find("quadratic_drag: 5.0}"), 20, "quadratic_drag: 5.0, cfl: 0.002}");
+    std::ofstream(dir / "case.yaml") << text << "coupling: " << coupling << "\n";
     Driver d;
     ASSERT_EQ(d.run(dir / "case.yaml", dir / "whole", false), 0);
     const auto whole = outputs(dir / "whole");

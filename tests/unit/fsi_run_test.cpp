@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -180,6 +181,54 @@ TEST(FsiRun, ABodyTurningUnderAConstantEarthFrameLoadGainsExactlyItsImpulse) {
     EXPECT_NEAR(at("sys.px"), force * t, 1e-7 * force) << scheme;
     EXPECT_NEAR(at("sys.py"), 0.0, 1e-7 * force) << scheme;
     EXPECT_NEAR(at("ref.wz"), 3.0, 1e-7 * 3) << scheme;  // no moment (and v along F): the spin is kept
+  }
+}
+
+// Explicit coupling books: the swimmer gains what the backend measured, the lag of one step
+// aside. An ellipse (0.2 x 0.1 m, density 500, in water) against the analytic backend's linear
+// drag and lagged added-mass force, with added-mass stabilisation and the backend's step limit
+// (cfl), so that the step changes every step (1.79 to 2.19 ms). Row n's load F_n is the backend's
+// mean over step n (dt_n; F_0 at t = 0, held over step 1 as it is), held over step n + 1, so at
+// row N the momentum P_N - P_0 is F_0 dt_1 + sum_{n=1}^{N-1} F_n dt_n less what the inertia's M_a
+// took over step N and gives back over the next: M_a (eta_N - eta_{N-1}) in the body frame, in the
+// earth frame at the step's middle angle. Bound 2e-5 of |P_0|: that estimate of the last step's
+// share (second order in omega dt, 4e-7 of it) and the exact ellipse's M_a standing in for the
+// 256-gon's (1e-4 of it, 2e-6); measured 2.0e-8 still and 2.1e-6 spinning at 3 rad/s. Until
+// 2026-12-25 the loads were held as forces over the next step and M_a a as a body-frame wrench:
+// 7.2e-5 still (F (dt_{n+1} - dt_n) a step) and 0.063 spinning (the held M_a a turned with the
+// body), growing with t.
+TEST(FsiRun, ExplicitCouplingGivesTheSwimmerWhatTheBackendMeasured) {
+  for (const double spin : {0.0, 3.0}) {
+    std::ostringstream text;
+    text << "name: books\ndimension: 2\nfluid: {density: 1000}\ntime: {dt: 2.5e-3, end: 2}\n"
+         << "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.2, width: 0.1}}}\n"
+         << "reference: {body: B, initial: {velocity: [0.1, 0.05, 0], angular_velocity: [0, 0, " << spin << "]}}\n"
+         << "backend: analytic\nbackends: {analytic: {linear_drag: 2.0, cfl: 0.004}}\n"
+         << "coupling: {scheme: explicit, added_mass: backend}\n";
+    const RunResult r = run_text(text.str(), "books_" + std::to_string(static_cast<int>(spin)));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const double pi = std::numbers::pi, ma[2] = {1000 * pi * 0.05 * 0.05, 1000 * pi * 0.1 * 0.1};
+    const auto angle = [&](std::size_t n) { return 2 * std::atan2(r.column(n, "ref.qz"), r.column(n, "ref.qw")); };
+    const auto body_velocity = [&](std::size_t n) {
+      const double a = angle(n), vx = r.column(n, "ref.vx"), vy = r.column(n, "ref.vy");
+      return std::array<double, 2>{std::cos(a) * vx + std::sin(a) * vy, -std::sin(a) * vx + std::cos(a) * vy};
+    };
+    const double p0 = std::hypot(r.column(0, "sys.px"), r.column(0, "sys.py"));
+    const auto dt = [&](std::size_t n) { return r.column(n, "t") - r.column(n - 1, "t"); };
+    double ix = r.column(0, "B.Fx") * dt(1), iy = r.column(0, "B.Fy") * dt(1), worst = 0, shortest = 1, longest = 0;
+    for (std::size_t n = 2; n < r.rows.size(); ++n) {
+      ix += r.column(n - 1, "B.Fx") * dt(n - 1), iy += r.column(n - 1, "B.Fy") * dt(n - 1);
+      shortest = std::min(shortest, dt(n)), longest = std::max(longest, dt(n));
+      const auto before = body_velocity(n - 1), now = body_velocity(n);
+      const double mid = (angle(n - 1) + angle(n)) / 2;
+      const double dx = ma[0] * (now[0] - before[0]), dy = ma[1] * (now[1] - before[1]);
+      const double ex = r.column(n, "sys.px") - r.column(0, "sys.px") - ix + std::cos(mid) * dx - std::sin(mid) * dy;
+      const double ey = r.column(n, "sys.py") - r.column(0, "sys.py") - iy + std::sin(mid) * dx + std::cos(mid) * dy;
+      worst = std::max({worst, std::abs(ex), std::abs(ey)});
+    }
+    std::printf("spin %g rad/s: steps %.4g to %.4g s, largest miss %.3e of |P_0|\n", spin, shortest, longest, worst / p0);
+    EXPECT_GT(longest - shortest, 0.1 * shortest) << spin;  // the step does change
+    EXPECT_LE(worst, 2e-5 * p0) << spin;
   }
 }
 

@@ -232,10 +232,11 @@ TEST(IbCoupling, TheTreesAddedMassHoldsTheEelWithTheWeightedProjection) {
 // 2 cells thick here, so rho sum chi h^2 is not quite their mass; 2.0 % until 2026-12-25, when the
 // loads were held over a step in the body frames of its start and the exchange with the fluid
 // was first order in dt, a drift that over two periods reached 9 % at h = a/40, make validate's
-// conservation-implicit). With the stabilised explicit
-// coupling instead the total settles 23 % short of P_s(0) after the start, at h = a/40: the
-// lagged added-mass correction is not momentum-neutral over the impulsive start (the note of
-// issue 8).
+// conservation-implicit). The stabilised explicit coupling exchanges the same momentum a step
+// late, so one step's impulse is in flight at any frame: at h = a/40 over two periods the largest
+// departure is 8.7 % (over the impulsive start), 4.6 % after t = 1 (make validate's
+// conservation-explicit; until 2026-12-25, when it held the added-mass term in the body frame and
+// the last load over the next step whatever its length, the total settled 35 % short).
 TEST(IbCoupling, ASwimmerInAPeriodicBoxKeepsTheTotalMomentum) {
   std::vector<std::array<double, 2>> grid;  // rho sum u h^2 per frame (fluid density 1)
   const Coast r = run_fishrun(

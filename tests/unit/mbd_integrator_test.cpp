@@ -39,6 +39,32 @@ TEST(MbdIntegrator, RungeKuttaIsFourthOrder) {
   EXPECT_LT(e1 / e2, 18.0);
 }
 
+// The stage observer sees each of the four stages once, with weights dt/6, dt/3, dt/3, dt/6, and
+// the weighted sum of the reference body's stage accelerations is the step's change of its twist
+// (the RK4 update itself): to round-off, 1e-14 relative, on a passive random tree.
+TEST(MbdIntegrator, TheStageObserverSumsAsTheStepIntegrates) {
+  RandomTree o;
+  o.bodies = 4;
+  o.seed = 7;
+  const Model model = build_model(random_tree(o));
+  Data data(model);
+  State s = initial_state(model);
+  rk4_step(model, data, s, 0.0, 0.05);  // away from the initial state's symmetries
+  const Vec6 before = s.twist;
+  std::vector<double> weights;
+  Vec6 sum = Vec6::Zero();
+  const double dt = 0.05;
+  rk4_step(model, data, s, 0.05, dt, {}, [&](const Model&, const Data& d, double w) {
+    weights.push_back(w);
+    sum += w * d.acceleration[0];
+  });
+  ASSERT_EQ(weights.size(), 4u);
+  const double expected[4] = {dt / 6, dt / 3, dt / 3, dt / 6};
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(weights[static_cast<std::size_t>(i)], expected[i]) << i;
+  EXPECT_GT((s.twist - before).norm(), 1e-6);
+  EXPECT_LE((sum - (s.twist - before)).norm(), 1e-14 * (1 + before.norm()));
+}
+
 // One free body under gravity falls at g: z = -g t^2 / 2 exactly for RK4 (a quadratic); with its
 // buoyancy equal to its weight it stays at rest. Tolerance: round-off, 1e-12 m.
 TEST(MbdIntegrator, FreeFallAndNeutralBuoyancy) {

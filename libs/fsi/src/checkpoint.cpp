@@ -52,7 +52,7 @@ json to_json(const Checkpoint& c) {
   for (const fish_wrench& w : c.loads)
     loads.push_back({w.force[0], w.force[1], w.force[2], w.moment[0], w.moment[1], w.moment[2]});
   json added = json::array();
-  for (const mbd::Vec6& a : c.added_last) added.push_back(numbers(a));
+  for (const mbd::Vec6& a : c.added_held) added.push_back(numbers(a));
   json j = {{"format", "fishkit checkpoint 1"},
             {"build", c.build},
             {"case_hash", std::to_string(c.case_hash)},
@@ -66,7 +66,8 @@ json to_json(const Checkpoint& c) {
               {"angle", numbers(c.state.angle)},
               {"rate", numbers(c.state.rate)}}},
             {"loads", loads},
-            {"added_last", added},
+            {"loads_dt", c.loads_dt},
+            {"added_held", added},
             {"iterations", c.iterations},
             {"capped", c.capped},
             {"series_bytes", c.series_bytes},
@@ -108,10 +109,19 @@ Checkpoint from_json(const json& j) {
     for (int i = 0; i < 3; ++i) f.force[i] = v[i], f.moment[i] = v[3 + i];
     c.loads.push_back(f);
   }
-  for (const auto& a : j.at("added_last")) {
+  // Absent before 2026-12-25 (the loads then held as forces): 0, which holds them so.
+  c.loads_dt = j.value("loads_dt", 0.0);
+  if (!(c.loads_dt >= 0) || !std::isfinite(c.loads_dt)) throw std::runtime_error("loads_dt: not a step");
+  // Before 2026-12-25 the stabilisation held a body-frame acceleration (added_last), which does
+  // not give the earth-frame wrench held now.
+  if (j.contains("added_last") && !j.at("added_last").empty())
+    throw std::runtime_error(
+        "written by a fishkit before 2026-12-25, whose added-mass stabilisation held what this one does not: it cannot "
+        "be resumed; run the case again");
+  for (const auto& a : j.value("added_held", json::array())) {
     mbd::Vec6 v;
     read_numbers(a, v);
-    c.added_last.push_back(v);
+    c.added_held.push_back(v);
   }
   c.iterations = j.at("iterations").get<long>();
   c.capped = j.at("capped").get<long>();

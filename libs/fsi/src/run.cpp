@@ -54,27 +54,44 @@ void prepare_folder(const fs::path& dir, bool force, std::optional<FolderLock>& 
 }
 
 // Added-mass stabilisation: M_a (the backend's estimate, body frame) sits in the multibody
-// inertia, and M_a times the acceleration of the last step, a_last = (eta(t) - eta(t - dt)) / dt
-// in the body frame, is added to the loads, so that (M + M_a) a = F + M_a a_last. Where the
-// backend's added-mass force is -M_a times that same acceleration (the lagged force explicit
-// coupling sees), the two cancel and the step is stable; where a = a_last nothing changes.
-// Implicit coupling updates a_last with each sub-iteration's acceleration over the step, so the
-// converged step is the backend's alone (M a = F). With coupling.added_mass: tree the reference
-// body's M_a also holds the whole tree's excess over the bodies' estimates (tree_added_mass.hpp),
-// fixed at the initial pose: any M_a leaves the answer where a = a_last (and an implicit step's
-// converged one), so it need not follow the shape.
+// inertia, so that each body's own equation is M a = F - M_a a + H, and H, held over a step, is
+// the impulse M_a a took from the body over the step before (the RK4 stages' sum, in the earth
+// frame: force, and moment about the earth origin), over that step. Where the backend's
+// added-mass force is -M_a times that same acceleration (the lagged force explicit coupling
+// sees), H meets it and the step is stable; and what M_a a takes over one step H gives back over
+// the next, so the stabilisation adds no momentum (held in the body frame as M_a (eta(t) - eta(t -
+// dt)) / dt, as until 2026-12-25, it turned with the body and missed by a first-order error in
+// dt: 11 % of the three-link swimmer's initial momentum over two periods at T/500, 5.5 % at
+// T/1000, in the periodic box of coupled_step's comment).
+// Implicit coupling sets H from each sub-iteration's step, so the converged step is the
+// backend's alone (M a = F). With coupling.added_mass: tree the reference body's M_a also holds
+// the whole tree's excess over the bodies' estimates (tree_added_mass.hpp), fixed at the initial
+// pose: any M_a leaves the answer where H meets M_a a (and an implicit step's converged one), so
+// it need not follow the shape.
 struct AddedMass {
   bool on = false;
   std::vector<mbd::Mat6> matrix;
-  std::vector<mbd::Vec6> last;    // body-frame acceleration over the last step
-  std::vector<mbd::Vec6> before;  // body twists at the start of the step
+  std::vector<mbd::Vec6> held;  // H per body: earth-frame force, moment about the earth origin
 };
+
+// A body-frame wrench of body k (moment about its origin) in the earth frame, its moment about
+// the earth origin.
+mbd::Vec6 earth_wrench(const mbd::Data& data, int k, const mbd::Vec6& w) {
+  const mbd::Placement& p = data.pose[static_cast<std::size_t>(k)];
+  const mbd::Vec3 force = p.rotation * mbd::linear(w);
+  return mbd::stack(force, p.rotation * mbd::angular(w) + p.translation.cross(force));
+}
 
 void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_wrench>& loads,
                const AddedMass& added) {
   for (int k = 0; k < model.size(); ++k) {
-    data.external[k] = mbd::earth_to_body_wrench(data, k, mbd::Vec3(loads[k].force), mbd::Vec3(loads[k].moment));
-    if (added.on) data.external[k] += added.matrix[k] * added.last[k];
+    mbd::Vec3 force(loads[k].force), moment(loads[k].moment);
+    if (added.on) {
+      const mbd::Vec6& h = added.held[static_cast<std::size_t>(k)];
+      force += mbd::linear(h);
+      moment += mbd::angular(h) - data.pose[k].translation.cross(mbd::Vec3(mbd::linear(h)));
+    }
+    data.external[k] = mbd::earth_to_body_wrench(data, k, force, moment);
   }
 }
 
@@ -187,21 +204,28 @@ Eigen::VectorXd held(const mbd::Data& data) {
 }
 
 // One coupled step from (state, loads) at t to t + dt; state and loads are replaced by the new
-// ones, the backend's trial is the accepted one's. Implicit coupling iterates on the held loads
-// y (the backend's, plus M_a a with added-mass stabilisation, a the iterate's acceleration over
-// the step): y -> MBD step -> backend -> y', accelerated by IQN-ILS or Aitken, until the free
-// accelerations settle. At the fixed point M_a a meets M_a a on the multibody side, so the
-// converged step is that of the backend's loads alone (M a = F).
+// ones, the backend's trial is the accepted one's, added.held the impulse of the accepted step's
+// M_a a over dt. Implicit coupling iterates on the held loads y (the backend's, plus H with
+// added-mass stabilisation, from the iterate's step): y -> MBD step -> backend -> y', accelerated
+// by IQN-ILS or Aitken, until the free accelerations settle. At the fixed point H meets M_a a on
+// the multibody side, so the converged step is that of the backend's loads alone (M a = F).
 // A backend's load is its mean over the step in the earth frame (the momentum it exchanged, over
-// dt), so each RK4 stage takes the backend's part of y as that earth-frame force, and its moment
-// about the earth point where it was measured, in the stage's own body frames and about the
-// stage's origins (the added-mass term stays a body-frame one). Held in the frames of t instead,
+// dt), so each RK4 stage takes y as that earth-frame force, and its moment about the earth point
+// where it was measured, in the stage's own body frames and about the stage's origins (H is an
+// earth-frame one too). Held in the frames of t instead,
 // as until 2026-12-25, a body turning at omega felt its load turned by omega dt / 2 on average:
 // a first-order error in dt in the momentum the swimmer and the fluid exchange (the three-link
 // swimmer in a periodic box gained 9 % of its initial momentum over two periods at T/500).
+// Explicit coupling holds the last step's answer, measured over measured_dt (0 for the loads at
+// t = 0: held as they are), over this step of dt: it delivers that step's impulse, y scaled by
+// measured_dt / dt, H with it (an impulse over the last step too). Held as a force where the step
+// changed, the swimmer got F (dt - measured_dt) more than the fluid gave: with the CFL limit
+// lengthening the step 8 % over the three-link swimmer's impulsive start, 30 % of its initial
+// momentum (the periodic box above). An implicit iterate is this step's own answer: scale 1.
 StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data& data, backend::Instance& backend,
                         const BackendOrder& order, std::vector<Surface>& surfaces, LoadAccelerator& accelerator,
-                        AddedMass& added, mbd::State& state, std::vector<fish_wrench>& loads, double t, double dt) {
+                        AddedMass& added, mbd::State& state, std::vector<fish_wrench>& loads, double measured_dt, double t,
+                        double dt) {
   const double next = t + dt;
   const auto n = static_cast<std::size_t>(model.size());
   // The bodies' frames at t, and their origins at t + dt in the last trial (where that trial's
@@ -210,19 +234,25 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
   std::vector<mbd::Vec3> end_origin(n);
   mbd::forward_kinematics(model, data, state, t);
   for (std::size_t k = 0; k < n; ++k) start[k] = data.pose[k];
-  const auto added_load = [&](std::size_t k) -> mbd::Vec6 { return added.on ? mbd::Vec6(added.matrix[k] * added.last[k]) : mbd::Vec6::Zero(); };
-  // MBD step with the held loads y, then the backend at the new state.
-  auto trial = [&](const Eigen::VectorXd& y, mbd::State& out) {
+  // The impulse M_a a takes from each body over a trial's step (earth frame, as H).
+  std::vector<mbd::Vec6> absorbed(n);
+  const mbd::StageObserver absorb = [&](const mbd::Model&, const mbd::Data& d, double weight) {
+    for (std::size_t k = 0; k < n; ++k)
+      absorbed[k] += weight * earth_wrench(d, static_cast<int>(k), added.matrix[k] * d.acceleration[k]);
+  };
+  // MBD step with the held loads y (times scale), then the backend at the new state.
+  auto trial = [&](const Eigen::VectorXd& y, double scale, mbd::State& out) {
     out = state;
     const mbd::LoadFunction stage = [&](const mbd::Model&, mbd::Data& d, const mbd::State&, double) {
       for (std::size_t k = 0; k < n; ++k) {
-        const mbd::Vec6 a = added_load(k), fluid = y.segment<6>(6 * static_cast<Eigen::Index>(k)) - a;
-        const mbd::Vec3 force = start[k].rotation * mbd::linear(fluid);
-        const mbd::Vec3 moment = start[k].rotation * mbd::angular(fluid) + (start[k].translation - d.pose[k].translation).cross(force);
-        d.external[k] = mbd::earth_to_body_wrench(d, static_cast<int>(k), force, moment) + a;
+        const mbd::Vec6 w = y.segment<6>(6 * static_cast<Eigen::Index>(k));
+        const mbd::Vec3 force = start[k].rotation * mbd::linear(w);
+        const mbd::Vec3 moment = start[k].rotation * mbd::angular(w) + (start[k].translation - d.pose[k].translation).cross(force);
+        d.external[k] = scale * mbd::earth_to_body_wrench(d, static_cast<int>(k), force, moment);
       }
     };
-    mbd::rk4_step(model, data, out, t, dt, stage);
+    absorbed.assign(n, mbd::Vec6::Zero());
+    mbd::rk4_step(model, data, out, t, dt, stage, added.on ? absorb : mbd::StageObserver{});
     if (std::string what = not_finite(out); !what.empty()) throw TrialNotFinite{std::move(what)};
     mbd::forward_kinematics(model, data, out, next);
     for (std::size_t k = 0; k < n; ++k) end_origin[k] = data.pose[k].translation;
@@ -247,17 +277,19 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
   mbd::State candidate;
   Eigen::VectorXd y = hold(loads, false);
   if (c.coupling.scheme != "implicit") {
-    loads = trial(y, candidate);
+    loads = trial(y, measured_dt > 0 ? measured_dt / dt : 1.0, candidate);
+    if (added.on)
+      for (std::size_t k = 0; k < n; ++k) added.held[k] = absorbed[k] / dt;
     state = candidate;
     return result;
   }
   accelerator.start_step();
   Eigen::VectorXd previous;
   for (int k = 1;; ++k) {
-    const std::vector<fish_wrench> answer = trial(y, candidate);
+    const std::vector<fish_wrench> answer = trial(y, 1.0, candidate);
+    if (added.on)  // this iterate's step
+      for (std::size_t b = 0; b < n; ++b) added.held[b] = absorbed[b] / dt;
     mbd::forward_kinematics(model, data, candidate, next);
-    if (added.on)  // this iterate's acceleration over the step
-      for (int b = 0; b < model.size(); ++b) added.last[b] = (data.twist[b] - added.before[b]) / dt;
     // Convergence on the free accelerations of the new state with the backend's answer.
     set_loads(model, data, answer, added);
     mbd::hybrid_dynamics(model, data, candidate, next);
@@ -392,7 +424,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       throw cases::InputError(c.document.value_mark("/coupling/added_mass"), "coupling.added_mass",
                               "backend '" + c.backend + "' gives no added-mass estimate (use none)");
     added.on = true;
-    added.last.assign(model.bodies.size(), mbd::Vec6::Zero());
+    added.held.assign(model.bodies.size(), mbd::Vec6::Zero());
     for (int k = 0; k < model.size(); ++k) {
       double m[36];
       backend.added_mass(order.of_model[static_cast<std::size_t>(k)], m);
@@ -432,13 +464,13 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       throw FolderError("the case in '" + dir.string() + "' is not the one the checkpoint of step " + std::to_string(cp.step) +
                         " was written for (case.resolved.yaml changed)");
     if (cp.state.angle.size() != model.size() || cp.state.rate.size() != model.size() || cp.loads.size() != model.bodies.size() ||
-        (added.on && cp.added_last.size() != model.bodies.size()))
+        (added.on && cp.added_held.size() != model.bodies.size()))
       throw FolderError("the checkpoint of step " + std::to_string(cp.step) + " does not fit the case's model");
     if (cp.build != build)
       warn("the checkpoint was written by fishkit " + cp.build + ", this is " + build +
            ": the resumed run is not guaranteed to match an uninterrupted one bit for bit");
     backend.load(stored->backend_file);
-    if (added.on) added.last = cp.added_last;
+    if (added.on) added.held = cp.added_held;
     rewind_folder(dir, cp, series_header());
     std::ifstream in(dir / run_files::meta);
     meta = nlohmann::json::parse(in, nullptr, false);
@@ -570,7 +602,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
     series_file.flush();
     if (!series_file) throw cases::write_error(dir / run_files::series);
     cp.series_bytes = static_cast<std::uintmax_t>(series_file.tellp());
-    if (added.on) cp.added_last = added.last;
+    if (added.on) cp.added_held = added.held;
     collections(true);
     write_checkpoint(dir, cp, [&](const fs::path& file) { backend.save(file); });
     checkpoint_step = cp.step;
@@ -698,13 +730,10 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       const double t = cp.time;
       const double next =
           lands_next ? c.time.end : cp.stretch_time + static_cast<double>(cp.step + 1 - cp.stretch_step) * cp.stretch_dt;
-      if (added.on) {
-        mbd::forward_kinematics(model, data, cp.state, t);
-        added.before = data.twist;
-      }
       StepResult r;
       try {
-        r = coupled_step(c, model, data, backend, order, surfaces, accelerator, added, cp.state, cp.loads, t, h);
+        r = coupled_step(c, model, data, backend, order, surfaces, accelerator, added, cp.state, cp.loads, cp.loads_dt, t, h);
+        cp.loads_dt = h;
         backend.accept();
         for (const std::string& w : backend.warnings()) warn("step " + std::to_string(cp.step + 1) + ": " + w);
       } catch (const backend::BackendError& e) {
@@ -712,10 +741,6 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
         throw fail(where(cp.step + 1, next) + ": the backend reports an instability: " + e.what() + failed());
       } catch (const TrialNotFinite& e) {
         throw fail(not_finite_failure(e.what, cp.step + 1, next) + failed());
-      }
-      if (added.on) {
-        mbd::forward_kinematics(model, data, cp.state, next);
-        for (int k = 0; k < model.size(); ++k) added.last[k] = (data.twist[k] - added.before[k]) / h;
       }
       cp.iterations += r.iterations;
       last_iterations = r.iterations, last_residual = r.residual;

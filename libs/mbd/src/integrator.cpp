@@ -44,23 +44,26 @@ StateRate state_rate(const Model& model, Data& data, const State& state, double 
   return r;
 }
 
-void rk4_step(const Model& model, Data& data, State& state, double t, double dt, const LoadFunction& loads) {
+void rk4_step(const Model& model, Data& data, State& state, double t, double dt, const LoadFunction& loads,
+              const StageObserver& observe) {
   check_sizes(model, data);
   check_sizes(model, state);
   // Eq. 3.33: R(t + dt) = R(t) + dt/6 (k1 + 2 k2 + 2 k3 + k4).
-  auto rate_at = [&](State s, double ts) {
+  auto rate_at = [&](State s, double ts, double weight) {
     enforce_reference_motion(model, s, ts);
     if (loads) {
       forward_kinematics(model, data, s, ts);
       loads(model, data, s, ts);
     }
-    return state_rate(model, data, s, ts);
+    StateRate r = state_rate(model, data, s, ts);
+    if (observe) observe(model, data, weight * dt);
+    return r;
   };
   enforce_reference_motion(model, state, t);
-  const StateRate k1 = rate_at(state, t);
-  const StateRate k2 = rate_at(advance(model, state, k1, dt / 2), t + dt / 2);
-  const StateRate k3 = rate_at(advance(model, state, k2, dt / 2), t + dt / 2);
-  const StateRate k4 = rate_at(advance(model, state, k3, dt), t + dt);
+  const StateRate k1 = rate_at(state, t, 1.0 / 6);
+  const StateRate k2 = rate_at(advance(model, state, k1, dt / 2), t + dt / 2, 1.0 / 3);
+  const StateRate k3 = rate_at(advance(model, state, k2, dt / 2), t + dt / 2, 1.0 / 3);
+  const StateRate k4 = rate_at(advance(model, state, k3, dt), t + dt, 1.0 / 6);
   StateRate sum = k1;
   sum.position += 2 * k2.position + 2 * k3.position + k4.position;
   sum.orientation += 2 * k2.orientation + 2 * k3.orientation + k4.orientation;

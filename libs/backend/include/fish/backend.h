@@ -73,7 +73,8 @@ typedef struct fish_body_motion {
 /* A body's load over the step solve was given (its mean, e.g. the momentum exchanged over dt):
  * the loop holds the force fixed in the earth frame over the multibody step, and the moment
  * about the earth point it is taken about, the body-frame origin of the motion solve was given
- * (at t + dt). */
+ * (at t + dt). Explicit coupling holds it over the next step, times the ratio of this step to
+ * that one (the impulse; the load of solve at dt = 0, as it is). */
 typedef struct fish_wrench {
   double force[3];            /* N (2D: N per metre of depth), earth frame */
   double moment[3];           /* N m about the body-frame origin, earth frame */

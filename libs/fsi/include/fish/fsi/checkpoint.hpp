@@ -38,7 +38,10 @@ struct Checkpoint {
   double stretch_dt = 0;
   mbd::State state;
   std::vector<fish_wrench> loads;      // the backend's loads at `time`, held over the next step
-  std::vector<mbd::Vec6> added_last;   // added-mass stabilisation: last step's accelerations
+  double loads_dt = 0;                 // the step they were measured over (0: the loads at t = 0)
+  // Added-mass stabilisation: the wrench held over the next step, per body (earth frame: force,
+  // moment about the earth origin; run.cpp's AddedMass).
+  std::vector<mbd::Vec6> added_held;
   long iterations = 0;                 // coupling sub-iterations so far
   long capped = 0;                     // implicit steps stopped by coupling.max_iterations
   std::uintmax_t series_bytes = 0;     // the length of series.csv at this step

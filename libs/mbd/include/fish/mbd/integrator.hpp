@@ -20,11 +20,17 @@ StateRate state_rate(const Model& model, Data& data, const State& state, double 
 // state and time; without it the loads in data are held over the step.
 using LoadFunction = std::function<void(const Model&, Data&, const State&, double t)>;
 
+// Called after each stage's hybrid_dynamics with the stage's share of the step, dt times its RK4
+// weight (dt/6, dt/3, dt/3, dt/6): the sum of weight times a quantity of the stages is that
+// quantity's integral over the step, as the step itself integrates it (the impulse of a load
+// that depends on the stages' accelerations, say).
+using StageObserver = std::function<void(const Model&, const Data&, double weight)>;
+
 // One RK4 step from t to t + dt. The quaternion is renormalised, and locked and prescribed
 // reference DOFs are set from their laws, at every stage and at the end. Four evaluations of
 // hybrid_dynamics; data is left holding the last stage's, so call hybrid_dynamics at
 // (state, t + dt) for outputs (torques, accelerations, poses) of the new state.
 void rk4_step(const Model& model, Data& data, State& state, double t, double dt,
-              const LoadFunction& loads = {});
+              const LoadFunction& loads = {}, const StageObserver& observe = {});
 
 }  // namespace fish::mbd
