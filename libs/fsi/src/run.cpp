@@ -74,14 +74,6 @@ struct AddedMass {
   std::vector<mbd::Vec6> held;  // H per body: earth-frame force, moment about the earth origin
 };
 
-// A body-frame wrench of body k (moment about its origin) in the earth frame, its moment about
-// the earth origin.
-mbd::Vec6 earth_wrench(const mbd::Data& data, int k, const mbd::Vec6& w) {
-  const mbd::Placement& p = data.pose[static_cast<std::size_t>(k)];
-  const mbd::Vec3 force = p.rotation * mbd::linear(w);
-  return mbd::stack(force, p.rotation * mbd::angular(w) + p.translation.cross(force));
-}
-
 void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_wrench>& loads,
                const AddedMass& added) {
   for (int k = 0; k < model.size(); ++k) {
@@ -238,7 +230,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
   std::vector<mbd::Vec6> absorbed(n);
   const mbd::StageObserver absorb = [&](const mbd::Model&, const mbd::Data& d, double weight) {
     for (std::size_t k = 0; k < n; ++k)
-      absorbed[k] += weight * earth_wrench(d, static_cast<int>(k), added.matrix[k] * d.acceleration[k]);
+      absorbed[k] += weight * mbd::force_to_parent(d.pose[k], added.matrix[k] * d.acceleration[k]);  // to the earth frame
   };
   // MBD step with the held loads y (times scale), then the backend at the new state.
   auto trial = [&](const Eigen::VectorXd& y, double scale, mbd::State& out) {
