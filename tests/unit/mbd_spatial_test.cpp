@@ -41,6 +41,19 @@ TEST(MbdSpatial, TransformsMatchTheDenseAdjoint) {
   }
 }
 
+TEST(MbdSpatial, MovingAMomentsPointIsTheParentMapWithoutTurning) {
+  // A wrench at C's origin moved to P's by force_to_parent with no rotation is the same force and
+  // its moment about the other point; moving it back returns it.
+  for (int seed = 1; seed < 10; ++seed) {
+    Placement p = random_placement(seed);
+    p.rotation.setIdentity();
+    const Vec6 f = Vec6::Random();
+    const Vec3 at_parent = moment_about(angular(f), linear(f), p.translation, Vec3::Zero());
+    EXPECT_LE((at_parent - angular(force_to_parent(p, f))).norm(), 1e-14);
+    EXPECT_LE((moment_about(at_parent, linear(f), Vec3::Zero(), p.translation) - angular(f)).norm(), 1e-14);
+  }
+}
+
 TEST(MbdSpatial, CrossProductsAreDual) {
   // crf(v) = -crm(v)^T: f . crm(v) m = -(crf(v) f) . m.
   const Vec6 v = Vec6::Random(), m = Vec6::Random(), f = Vec6::Random();

@@ -81,7 +81,7 @@ void set_loads(const mbd::Model& model, mbd::Data& data, const std::vector<fish_
     if (added.on) {
       const mbd::Vec6& h = added.held[static_cast<std::size_t>(k)];
       force += mbd::linear(h);
-      moment += mbd::angular(h) - data.pose[k].translation.cross(mbd::Vec3(mbd::linear(h)));
+      moment += mbd::moment_about(mbd::angular(h), mbd::linear(h), mbd::Vec3::Zero(), data.pose[k].translation);
     }
     data.external[k] = mbd::earth_to_body_wrench(data, k, force, moment);
   }
@@ -239,7 +239,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
       for (std::size_t k = 0; k < n; ++k) {
         const mbd::Vec6 w = y.segment<6>(6 * static_cast<Eigen::Index>(k));
         const mbd::Vec3 force = start[k].rotation * mbd::linear(w);
-        const mbd::Vec3 moment = start[k].rotation * mbd::angular(w) + (start[k].translation - d.pose[k].translation).cross(force);
+        const mbd::Vec3 moment = mbd::moment_about(start[k].rotation * mbd::angular(w), force, start[k].translation, d.pose[k].translation);
         d.external[k] = scale * mbd::earth_to_body_wrench(d, static_cast<int>(k), force, moment);
       }
     };
@@ -253,15 +253,17 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
     return solve_in_model_order(backend, order, t, dt, motion);
   };
   // The held loads of the backend's answer, in the body frames at t, its moments moved to the
-  // origins at t (from those at t + dt of the last trial, for a trial's answer; the loads the step
-  // starts from were measured at t).
+  // origins at t (from those at t + dt of the last trial, for a trial's answer, after which data
+  // is at t again; the loads the step starts from were measured at t, where data is).
   auto hold = [&](std::vector<fish_wrench> answer, bool of_trial) {
-    if (of_trial)
+    if (of_trial) {
       for (std::size_t k = 0; k < n; ++k) {
-        const mbd::Vec3 force(answer[k].force), shift = (end_origin[k] - start[k].translation).cross(force);
-        for (int i = 0; i < 3; ++i) answer[k].moment[i] += shift[i];
+        const mbd::Vec3 force(answer[k].force), moment(answer[k].moment);
+        const mbd::Vec3 moved = mbd::moment_about(moment, force, end_origin[k], start[k].translation);
+        for (int i = 0; i < 3; ++i) answer[k].moment[i] = moved[i];
       }
-    mbd::forward_kinematics(model, data, state, t);
+      mbd::forward_kinematics(model, data, state, t);
+    }
     set_loads(model, data, answer, added);
     return held(data);
   };

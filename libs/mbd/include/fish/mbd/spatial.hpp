@@ -70,6 +70,12 @@ inline Vec6 force_to_parent(const Placement& pc, const Vec6& wrench) {
   return stack(f, pc.rotation * angular(wrench) + pc.translation.cross(f));
 }
 
+// The moment about point `to` of a force whose moment about point `from` is `moment` (all in one
+// frame): M_to = M_from + (from - to) x F.
+inline Vec3 moment_about(const Vec3& moment, const Vec3& force, const Vec3& from, const Vec3& to) {
+  return moment + (from - to).cross(force);
+}
+
 // Ad^T I Ad: a symmetric spatial (or articulated) inertia in C to P (eqs. 3.20-3.21).
 Mat6 inertia_to_parent(const Placement& pc, const Mat6& inertia_child);
 
