@@ -121,16 +121,24 @@ TEST(Case, AnOverrideOfAParamNothingUsesIsRefused) {
 TEST(Case, ImplicitCouplingsKeysBesideExplicitCouplingAreToldNotRefused) {
   const std::string text = "name: m\ndimension: 2\ntime: {dt: 0.1, end: 1}\n"
                            "bodies: [{name: B0, mass: 1, inertia: [1, 1, 1, 0, 0, 0]}]\nreference: {body: B0}\n"
-                           "coupling:\n  tolerance: 1e-6\n  method: aitken\n  max_iterations: 50\n";
+                           "coupling:\n  implicit_start: 0\n  tolerance: 1e-6\n  method: aitken\n  max_iterations: 50\n";
   const Case c = load_case(parse_yaml_document(text, "t.yaml"), with_plugins());
   ASSERT_EQ(c.notices.size(), 2u);  // max_iterations is at its default: it says nothing either way
-  EXPECT_EQ(c.notices[0].format(), "t.yaml:7:3: coupling.tolerance: implicit coupling's key, unused: coupling.scheme is explicit (one exchange a step)");
+  EXPECT_EQ(c.notices[0].format(), "t.yaml:8:3: coupling.tolerance: implicit coupling's key, unused: coupling.scheme is explicit "
+                                   "with coupling.implicit_start: 0 (one exchange a step)");
   EXPECT_EQ(c.notices[1].key_path, "coupling.method");
   // The resolved case writes every key: only those off their defaults are told again.
   EXPECT_EQ(load_case(parse_yaml_document(resolved_yaml(c), "r.yaml"), with_plugins()).notices.size(), 2u);
   LoadOptions o = with_plugins();
-  o.overrides = {parse_override("coupling.scheme=implicit")};
+  // Explicit coupling's first coupling.implicit_start steps (default 10) use them: nothing to tell.
+  o.overrides = {parse_override("coupling.implicit_start=10")};
   EXPECT_TRUE(load_case(parse_yaml_document(text, "t.yaml"), o).notices.empty());
+  // Beside implicit coupling, implicit_start (off its default) is the unused one.
+  o.overrides = {parse_override("coupling.scheme=implicit")};
+  const std::vector<Diagnostic> implicit = load_case(parse_yaml_document(text, "t.yaml"), o).notices;
+  ASSERT_EQ(implicit.size(), 1u);
+  EXPECT_EQ(implicit[0].format(), "t.yaml:7:3: coupling.implicit_start: explicit coupling's key, unused: coupling.scheme is implicit "
+                                  "(every step sub-iterated)");
   EXPECT_TRUE(load_case(three_link, with_plugins()).notices.empty());
 }
 

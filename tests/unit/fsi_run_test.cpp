@@ -204,7 +204,7 @@ TEST(FsiRun, ExplicitCouplingGivesTheSwimmerWhatTheBackendMeasured) {
          << "bodies:\n  - {name: B, density: 500, shape: {ellipse: {length: 0.2, width: 0.1}}}\n"
          << "reference: {body: B, initial: {velocity: [0.1, 0.05, 0], angular_velocity: [0, 0, " << spin << "]}}\n"
          << "backend: analytic\nbackends: {analytic: {linear_drag: 2.0, cfl: 0.004}}\n"
-         << "coupling: {scheme: explicit, added_mass: backend}\n";
+         << "coupling: {scheme: explicit, added_mass: backend, implicit_start: 0}\n";  // explicit from step 1
     const RunResult r = run_text(text.str(), "books_" + std::to_string(static_cast<int>(spin)));
     ASSERT_EQ(r.code, 0) << r.err;
     const double pi = std::numbers::pi, ma[2] = {1000 * pi * 0.05 * 0.05, 1000 * pi * 0.1 * 0.1};

@@ -169,15 +169,16 @@ TEST(IbCoupling, AVeryLightBodyHoldsWithImplicitCouplingAndTheWeightedProjection
 }
 
 // The articulated swimmer: examples/three-link (h = a/20) at link densities 0.5 to 10 times the
-// fluid's, 50 steps (a tenth of a period). Plain explicit coupling blows up at 0.5 (measured:
-// the speed reaches 45 a per unit time by step 29 and the CFL step falls below time.min_dt); with
-// the backend's added-mass estimate every ratio runs and the reference body's speed stays of the
-// swimming's order (measured 0.26 to 0.39; bound 1 a per unit time, the links' tips move at 1.6).
+// fluid's, 50 steps (a tenth of a period), explicit from the first step (implicit_start: 0).
+// Plain explicit coupling blows up at 0.5 (measured: the speed reaches 45 a per unit time by step
+// 29 and the CFL step falls below time.min_dt); with the backend's added-mass estimate every ratio
+// runs and the reference body's speed stays of the swimming's order (measured 0.26 to 0.39; bound
+// 1 a per unit time, the links' tips move at 1.6).
 TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
   const auto run = [](double ratio, const std::string& added_mass, const std::string& name) {
     return run_fishrun(name, {three_link, "--steps", "50", "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s",
                               "backends.ib.threads=1", "-s", "params.rho_b=" + std::to_string(ratio), "-s",
-                              "coupling.added_mass=" + added_mass});
+                              "coupling.added_mass=" + added_mass, "-s", "coupling.implicit_start=0"});
   };
   const Coast plain = run(0.5, "none", "links-plain");
   EXPECT_EQ(plain.code, 1) << plain.err;
@@ -193,6 +194,42 @@ TEST(IbCoupling, AnArticulatedSwimmerHoldsFromHalfToTenTimesTheFluidsDensity) {
     EXPECT_LT(fastest, 1.0) << ratio;
     EXPECT_GT(fastest, 0.01) << ratio;
   }
+}
+
+// The three-link swimmer starts impulsively (its front hinge turning at 1 rad per unit time at
+// t = 0): the fluid's reaction comes in the first step or two, which explicit coupling takes a
+// step late, and the stabilisation's links' estimates (not the articulated swimmer's added mass)
+// ring it on for tens of steps. examples/three-link at h = a/20, 40 steps; the reference body's
+// lateral speed on the explicit steps after the start (rows 11 to 40) against implicit coupling's
+// (tolerance 1e-6), largest difference over the implicit answer's largest speed: explicit from the
+// first step (implicit_start: 0) off by a large part of it, the default start of 10 sub-iterated
+// steps within a few per cent (measured 2026-12-25: 0.63 and 0.016; the bounds 0.2 and 0.03, ours).
+TEST(IbCoupling, AnImpulsiveStartSubIteratedLeavesTheExplicitStepsOnTheImplicitAnswer) {
+  const auto run = [](const std::string& coupling, const std::string& name) {
+    return run_fishrun(name, {three_link, "--steps", "40", "-s", "backends.ib.cell_size=0.05", "-s", "backends.ib.cells=[200, 160]", "-s",
+                              "backends.ib.threads=1", "-s", "coupling=" + coupling});
+  };
+  const Coast implicit = run("{scheme: implicit, tolerance: 1.0e-6}", "start-implicit");
+  const Coast from_first = run("{implicit_start: 0}", "start-explicit");
+  const Coast started = run("{}", "start-default");
+  for (const Coast* r : {&implicit, &from_first, &started}) {
+    ASSERT_EQ(r->code, 0) << r->err;
+    ASSERT_EQ(r->rows(), 41u);
+  }
+  double largest = 0, off_first = 0, off_started = 0;
+  for (std::size_t i = 11; i < implicit.rows(); ++i) {
+    const double v = implicit.at(i, "ref.vy");
+    largest = std::max(largest, std::abs(v));
+    off_first = std::max(off_first, std::abs(from_first.at(i, "ref.vy") - v));
+    off_started = std::max(off_started, std::abs(started.at(i, "ref.vy") - v));
+  }
+  for (std::size_t i = 1; i <= 10; ++i) EXPECT_GT(started.at(i, "coupling.iterations"), 1) << i;  // sub-iterated
+  EXPECT_EQ(started.at(11, "coupling.iterations"), 1);                                            // then explicit
+  std::printf("three-link's lateral speed, rows 11-40, off the implicit answer by %.3f (explicit from step 1) and %.4f "
+              "(the first 10 steps sub-iterated) of its largest, %.3f\n",
+              off_first / largest, off_started / largest, largest);
+  EXPECT_GT(off_first, 0.2 * largest);
+  EXPECT_LT(off_started, 0.03 * largest);
 }
 
 // The weighted projection gives the fluid's reaction within the step, and the eel's links

@@ -381,7 +381,7 @@ TEST(Optimise, TheWallTimeBudgetStopsTheSearch) {
 // What the base case tells of keys it leaves unused (cases::Case::notices) is told once for the
 // study, not once an evaluation (each evaluation's meta.json keeps it too).
 TEST(Optimise, TheBaseCasesNoticesAreToldOnce) {
-  const Study s = load_study(study_file, {"case.coupling.tolerance=1e-6", "budget.evaluations=4"});
+  const Study s = load_study(study_file, {"case.coupling.tolerance=1e-6", "case.coupling.implicit_start=0", "budget.evaluations=4"});
   OptimiseOptions o;
   o.output = fresh("notices");
   std::vector<std::string> lines;

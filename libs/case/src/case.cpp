@@ -507,6 +507,7 @@ void convert(Case& c, const ParamTable& params) {
   c.backend_config = root["backends"].contains(c.backend) ? root["backends"][c.backend] : Json::object();
 
   c.coupling.scheme = root["coupling"]["scheme"];
+  c.coupling.implicit_start = root["coupling"]["implicit_start"];
   c.coupling.tolerance = root["coupling"]["tolerance"];
   c.coupling.max_iterations = root["coupling"]["max_iterations"];
   c.coupling.method = root["coupling"]["method"];
@@ -620,8 +621,14 @@ void note_keys_without_effect(Case& c, const json& schema) {
                            std::string("reference.dofs.") + dof_names[d] + ".held_until",
                            "held until " + seconds(c.reference.dofs[d].held_until) + ", not before time.end (" +
                                seconds(c.time.end) + "): the DOF is held through the whole run"});
-  if (c.coupling.scheme != "explicit") return;
   const json& keys = schema["properties"]["coupling"]["properties"];
+  if (c.coupling.scheme != "explicit") {
+    if (json(c.coupling.implicit_start) != keys["implicit_start"]["default"])
+      c.notices.push_back({c.document.key_mark("/coupling/implicit_start"), "coupling.implicit_start",
+                           "explicit coupling's key, unused: coupling.scheme is implicit (every step sub-iterated)"});
+    return;
+  }
+  if (c.coupling.implicit_start > 0) return;  // its first steps use the implicit keys
   const std::pair<const char*, json> written[] = {{"tolerance", c.coupling.tolerance},
                                                   {"max_iterations", c.coupling.max_iterations},
                                                   {"method", c.coupling.method},
@@ -629,7 +636,8 @@ void note_keys_without_effect(Case& c, const json& schema) {
   for (const auto& [key, value] : written)
     if (value != keys[key]["default"])
       c.notices.push_back({c.document.key_mark(std::string("/coupling/") + key), std::string("coupling.") + key,
-                           "implicit coupling's key, unused: coupling.scheme is explicit (one exchange a step)"});
+                           "implicit coupling's key, unused: coupling.scheme is explicit with coupling.implicit_start: 0 "
+                           "(one exchange a step)"});
 }
 
 }  // namespace

@@ -130,13 +130,17 @@ struct TrialNotFinite {
   std::string what;
 };
 
-void check_finite(const mbd::Model& model, const mbd::State& s, const std::vector<fish_wrench>& loads, long step, double t) {
-  auto fail = [&](const std::string& what) { throw RunFailure(not_finite_failure(what, step, t)); };
-  if (const std::string what = not_finite(s); !what.empty()) fail(what);
+// Which body's load is not finite ("" if none is).
+std::string not_finite(const mbd::Model& model, const std::vector<fish_wrench>& loads) {
   for (int k = 0; k < model.size(); ++k)
     for (int i = 0; i < 3; ++i)
-      if (!std::isfinite(loads[k].force[i]) || !std::isfinite(loads[k].moment[i]))
-        fail("the load on body " + model.bodies[k].name);
+      if (!std::isfinite(loads[k].force[i]) || !std::isfinite(loads[k].moment[i])) return "the load on body " + model.bodies[k].name;
+  return "";
+}
+
+void check_finite(const mbd::Model& model, const mbd::State& s, const std::vector<fish_wrench>& loads, long step, double t) {
+  for (const std::string& what : {not_finite(s), not_finite(model, loads)})
+    if (!what.empty()) throw RunFailure(not_finite_failure(what, step, t));
 }
 
 std::vector<fish_wrench> solve_in_model_order(backend::Instance& backend, const BackendOrder& order, double t, double dt,
@@ -214,10 +218,18 @@ Eigen::VectorXd held(const mbd::Data& data) {
 // changed, the swimmer got F (dt - measured_dt) more than the fluid gave: with the CFL limit
 // lengthening the step 8 % over the three-link swimmer's impulsive start, 30 % of its initial
 // momentum (the periodic box above). An implicit iterate is this step's own answer: scale 1.
+// `implicit`: this step is sub-iterated (coupling.scheme implicit, or one of explicit coupling's
+// first coupling.implicit_start steps). An impulsive start (joints turning at t = 0, the fluid's
+// reaction all in the first step or two) is what explicit coupling takes worst: the held loads
+// are the start's, the stabilisation's estimate is not the articulated swimmer's added mass, and
+// the difference rings on for tens of steps (the three-link swimmer's reference body: lateral
+// speed 0.26 a per unit time at t = 0.11 against the implicit answer's 0.146, 0.08 at t = 0.22
+// against 0.154; with 3 steps sub-iterated 4 % off at t = 0.17, with 10 within 0.7 % throughout,
+// measured 2026-12-25); explicit steps after a converged start follow the implicit answer.
 StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data& data, backend::Instance& backend,
                         const BackendOrder& order, std::vector<Surface>& surfaces, LoadAccelerator& accelerator,
                         AddedMass& added, mbd::State& state, std::vector<fish_wrench>& loads, double measured_dt, double t,
-                        double dt) {
+                        double dt, bool implicit) {
   const double next = t + dt;
   const auto n = static_cast<std::size_t>(model.size());
   // The bodies' frames at t, and their origins at t + dt in the last trial (where that trial's
@@ -250,7 +262,10 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
     for (std::size_t k = 0; k < n; ++k) end_origin[k] = data.pose[k].translation;
     std::vector<fish_body_motion> motion = body_motion(model, data);
     deform(surfaces, data, next, motion);
-    return solve_in_model_order(backend, order, t, dt, motion);
+    std::vector<fish_wrench> answer = solve_in_model_order(backend, order, t, dt, motion);
+    // Told as the load's, before an implicit iterate would carry it into the next trial's state.
+    if (std::string what = not_finite(model, answer); !what.empty()) throw TrialNotFinite{std::move(what)};
+    return answer;
   };
   // The held loads of the backend's answer, in the body frames at t, its moments moved to the
   // origins at t (from those at t + dt of the last trial, for a trial's answer, after which data
@@ -270,7 +285,7 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
   StepResult result;
   mbd::State candidate;
   Eigen::VectorXd y = hold(loads, false);
-  if (c.coupling.scheme != "implicit") {
+  if (!implicit) {
     loads = trial(y, measured_dt > 0 ? measured_dt / dt : 1.0, candidate);
     if (added.on)
       for (std::size_t k = 0; k < n; ++k) added.held[k] = absorbed[k] / dt;
@@ -725,8 +740,10 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       const double next =
           lands_next ? c.time.end : cp.stretch_time + static_cast<double>(cp.step + 1 - cp.stretch_step) * cp.stretch_dt;
       StepResult r;
+      // Explicit coupling's first coupling.implicit_start steps are sub-iterated (coupled_step).
+      const bool implicit = c.coupling.scheme == "implicit" || cp.step < c.coupling.implicit_start;
       try {
-        r = coupled_step(c, model, data, backend, order, surfaces, accelerator, added, cp.state, cp.loads, cp.loads_dt, t, h);
+        r = coupled_step(c, model, data, backend, order, surfaces, accelerator, added, cp.state, cp.loads, cp.loads_dt, t, h, implicit);
         cp.loads_dt = h;
         backend.accept();
         for (const std::string& w : backend.warnings()) warn("step " + std::to_string(cp.step + 1) + ": " + w);
@@ -740,7 +757,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
       last_iterations = r.iterations, last_residual = r.residual;
       ++cp.step;
       cp.time = next;
-      if (r.iterations >= c.coupling.max_iterations && c.coupling.scheme == "implicit" && r.residual > c.coupling.tolerance) {
+      if (r.iterations >= c.coupling.max_iterations && implicit && r.residual > c.coupling.tolerance) {
         ++cp.capped;
         capped_steps.push_back(cp.step);
         while (capped_steps.front() <= cp.step - jitter.steps()) capped_steps.pop_front();
@@ -819,6 +836,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
   meta["ended"] = utc_now();
   meta["wall_seconds"] = previous_wall + summary.wall_seconds;
   meta["coupling"] = {{"scheme", c.coupling.scheme}, {"mean_iterations", summary.mean_iterations}, {"capped_steps", cp.capped}};
+  if (c.coupling.scheme == "explicit") meta["coupling"]["implicit_start"] = c.coupling.implicit_start;
   write_meta();
   return summary;
 }

@@ -118,6 +118,7 @@ struct Reference {
 
 struct Coupling {
   std::string scheme = "explicit";
+  int implicit_start = 10;  // explicit: the first steps sub-iterated as implicit ones
   double tolerance = 1e-8;
   int max_iterations = 50;
   std::string method = "iqn-ils";  // or "aitken"
