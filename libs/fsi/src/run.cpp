@@ -258,6 +258,8 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
     absorbed.assign(n, mbd::Vec6::Zero());
     mbd::rk4_step(model, data, out, t, dt, stage, added.on ? absorb : mbd::StageObserver{});
     if (std::string what = not_finite(out); !what.empty()) throw TrialNotFinite{std::move(what)};
+    if (added.on)  // H of this trial's step, for the next (or the next iterate's)
+      for (std::size_t k = 0; k < n; ++k) added.held[k] = absorbed[k] / dt;
     mbd::forward_kinematics(model, data, out, next);
     for (std::size_t k = 0; k < n; ++k) end_origin[k] = data.pose[k].translation;
     std::vector<fish_body_motion> motion = body_motion(model, data);
@@ -287,18 +289,13 @@ StepResult coupled_step(const cases::Case& c, const mbd::Model& model, mbd::Data
   Eigen::VectorXd y = hold(loads, false);
   if (!implicit) {
     loads = trial(y, measured_dt > 0 ? measured_dt / dt : 1.0, candidate);
-    if (added.on)
-      for (std::size_t k = 0; k < n; ++k) added.held[k] = absorbed[k] / dt;
     state = candidate;
     return result;
   }
   accelerator.start_step();
   Eigen::VectorXd previous;
   for (int k = 1;; ++k) {
-    const std::vector<fish_wrench> answer = trial(y, 1.0, candidate);
-    if (added.on)  // this iterate's step
-      for (std::size_t b = 0; b < n; ++b) added.held[b] = absorbed[b] / dt;
-    mbd::forward_kinematics(model, data, candidate, next);
+    const std::vector<fish_wrench> answer = trial(y, 1.0, candidate);  // data is at (candidate, next)
     // Convergence on the free accelerations of the new state with the backend's answer.
     set_loads(model, data, answer, added);
     mbd::hybrid_dynamics(model, data, candidate, next);
@@ -767,7 +764,7 @@ RunSummary run(const cases::Case& c, const backend::Plugin& plugin, const backen
                " (relative; tolerance " + format_number(c.coupling.tolerance) + "); the series marks every such step by its coupling.iterations");
         warned_cap = true;
       }
-      check_finite(model, cp.state, cp.loads, cp.step, cp.time);
+      // (The step's state and loads were checked in coupled_step's trial: TrialNotFinite above.)
       if (const auto j = jitter.add(cp.loads)) {
         unstable_since = cp.step;
         while (!capped_steps.empty() && capped_steps.front() <= cp.step - j->steps) capped_steps.pop_front();  // the growth's steps
