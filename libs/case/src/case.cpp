@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <regex>
 #include <set>
 #include <span>
@@ -466,6 +468,21 @@ void convert(Case& c, const ParamTable& params) {
         if (d.hinge >= d.segments)
           cv.error(m + "/hinge", "a body of " + std::to_string(d.segments) + " segments has hinges 1 to " +
                                      std::to_string(d.segments - 1));
+        if (d.offset == -1) cv.error(m + "/offset", "-1 makes the envelope (s/l + offset)/(1 + offset) undefined");
+        d.fit = cv.at(m + "/fit").get<std::string>() == "arc_length" ? MidlineFit::arc_length : MidlineFit::slope;
+        if (d.fit == MidlineFit::arc_length && d.offset != -1) {
+          // A link spans (y_(n+1) - y_n) across the body, the mean of dy/ds over it, which is at
+          // most amplitude sqrt(e'^2 + (2 pi e / wavelength)^2) with e = (s/l + c)/(1 + c) (largest
+          // at the head or the tail, e being linear): below 1, every link reaches.
+          const double de = 1 / (1 + d.offset), e = std::max(std::fabs(d.offset), std::fabs(1 + d.offset)) * std::fabs(de);
+          const double k = 2 * std::numbers::pi / d.wavelength, slope = std::fabs(d.amplitude) * std::sqrt(de * de + e * e * k * k);
+          if (!(slope < 1)) {
+            char text[32];
+            std::snprintf(text, sizeof text, "%.3g", slope);
+            cv.error(m + "/fit", std::string("arc_length needs the wave's slope below 1, and amplitude, offset and wavelength give it up to ") +
+                                     text + " (a link could not reach across): lower the amplitude or lengthen the wave");
+          }
+        }
         j.midline = d;
       }
     } else {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace fish::kinematics {
 
@@ -32,25 +33,35 @@ double Ramp::acceleration(double t) const {
 
 namespace {
 
-// theta_hat_n of eq. 4.5 at time t.
-std::vector<double> raw_angles(const CarlingMidline& m, int segments, double t) {
+// theta_hat_n at time t: the differences of the segments' directions (eq. 4.5 for slope).
+std::vector<double> raw_angles(const CarlingMidline& m, int segments, double t, ChainFit fit) {
   const double ds = m.length / segments;
-  std::vector<double> y(segments + 1);
-  for (int n = 0; n <= segments; ++n) y[n] = m.y(n * ds, t);
+  std::vector<double> phi(segments);
+  for (int n = 0; n < segments; ++n) {
+    const double rise = (m.y((n + 1) * ds, t) - m.y(n * ds, t)) / ds;
+    if (fit == ChainFit::slope) {
+      phi[n] = std::atan(rise);
+    } else {
+      if (!(std::abs(rise) < 1))
+        throw std::domain_error("midline: segment " + std::to_string(n + 1) + "'s ends are " + std::to_string(std::abs(rise)) +
+                                " of its length apart across the body at t = " + std::to_string(t) +
+                                " s: a segment cannot follow the wave by arc length there");
+      phi[n] = std::asin(rise);
+    }
+  }
   std::vector<double> theta(segments - 1);
-  for (int n = 1; n < segments; ++n)
-    theta[n - 1] = std::atan((y[n + 1] - y[n]) / ds) - std::atan((y[n] - y[n - 1]) / ds);
+  for (int n = 1; n < segments; ++n) theta[n - 1] = phi[n] - phi[n - 1];
   return theta;
 }
 
 }  // namespace
 
-HingeMotion hinge_angles(const CarlingMidline& m, int segments, const Ramp& ramp, double t) {
+HingeMotion hinge_angles(const CarlingMidline& m, int segments, const Ramp& ramp, double t, ChainFit fit) {
   if (segments < 2) throw std::invalid_argument("hinge_angles: at least two segments");
   const double h = m.period * 1e-4;
-  const auto a = raw_angles(m, segments, t);
-  const auto am2 = raw_angles(m, segments, t - 2 * h), am1 = raw_angles(m, segments, t - h);
-  const auto ap1 = raw_angles(m, segments, t + h), ap2 = raw_angles(m, segments, t + 2 * h);
+  const auto a = raw_angles(m, segments, t, fit);
+  const auto am2 = raw_angles(m, segments, t - 2 * h, fit), am1 = raw_angles(m, segments, t - h, fit);
+  const auto ap1 = raw_angles(m, segments, t + h, fit), ap2 = raw_angles(m, segments, t + 2 * h, fit);
   const double b = ramp.value(t), bd = ramp.rate(t), bdd = ramp.acceleration(t);
   HingeMotion out;
   for (std::size_t n = 0; n < a.size(); ++n) {

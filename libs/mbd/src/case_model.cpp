@@ -14,8 +14,9 @@ MotionLaw midline_law(const cases::MidlineDrive& d) {
   m.length = d.length, m.period = d.period, m.amplitude = d.amplitude, m.offset = d.offset, m.wavelength = d.wavelength;
   const kinematics::Ramp ramp{d.ramp};
   const int segments = d.segments, hinge = d.hinge;
-  return [m, ramp, segments, hinge](double t) {
-    const kinematics::HingeMotion h = kinematics::hinge_angles(m, segments, ramp, t);
+  const kinematics::ChainFit fit = d.fit == cases::MidlineFit::arc_length ? kinematics::ChainFit::arc_length : kinematics::ChainFit::slope;
+  return [m, ramp, segments, hinge, fit](double t) {
+    const kinematics::HingeMotion h = kinematics::hinge_angles(m, segments, ramp, t, fit);
     return Motion{h.angle[hinge - 1], h.rate[hinge - 1], h.acceleration[hinge - 1]};
   };
 }

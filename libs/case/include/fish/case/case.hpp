@@ -74,10 +74,13 @@ enum class JointType { revolute, fixed };
 enum class JointDrive { actuated, passive, none };
 
 // A hinge angle following a travelling midline wave (thesis eqs. 4.4-4.6, Carling et al. 1998).
+// fit: how the links follow the wave, eq. 4.5's chord slopes or by arc length (fishcase(5)).
+enum class MidlineFit { slope, arc_length };
 struct MidlineDrive {
   double length = 0, period = 0;
   int segments = 0, hinge = 0;
   double amplitude = 0.125, offset = 0.03125, wavelength = 1, ramp = 0;
+  MidlineFit fit = MidlineFit::slope;
 };
 
 struct Joint {
