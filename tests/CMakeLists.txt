@@ -101,13 +101,15 @@ foreach(f ${example_cases})
     ENVIRONMENT "PATH=${CMAKE_BINARY_DIR}/bin:$ENV{PATH}")
 endforeach()
 
-# Every study is a test too: a few evaluations of 2 cycles each, on 2 starts, to best.yaml.
+# Every study is a test too: a few evaluations of 2 cycles each, on 2 starts, to best.yaml; its
+# constraints dropped (their bounds are the study's own window's, e.g. a speed over periods 8-10,
+# which 2 cycles from rest cannot meet, and fishopt fails a study with no feasible evaluation).
 file(GLOB example_studies CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*/study.yaml)
 foreach(f ${example_studies})
   get_filename_component(d ${f} DIRECTORY)
   get_filename_component(n ${d} NAME)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/example-runs/${n}-study)
-  add_test(NAME example.${n}.study COMMAND sh -c "fishopt -q \"$1\" -o \"$2\" --force -s budget.evaluations=4 -s algorithm.starts=2 -s run.cycles=2 -s run.average=1 >/dev/null && fishrun --check \"$2/best.yaml\"" sh ${f} ${out})
+  add_test(NAME example.${n}.study COMMAND sh -c "fishopt -q \"$1\" -o \"$2\" --force -s budget.evaluations=4 -s algorithm.starts=2 -s run.cycles=2 -s run.average=1 -s \"constraints=[]\" >/dev/null && fishrun --check \"$2/best.yaml\"" sh ${f} ${out})
   set_tests_properties(example.${n}.study PROPERTIES LABELS golden ENVIRONMENT "PATH=${CMAKE_BINARY_DIR}/bin:$ENV{PATH}")
 endforeach()
 
