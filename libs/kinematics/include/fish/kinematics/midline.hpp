@@ -31,8 +31,8 @@ struct Ramp {
 // How a chain of rigid segments of length ds follows the midline, from y_n = y(n ds, t):
 // - slope (eq. 4.5): segment n turned to atan((y_{n+1} - y_n)/ds), the direction of the chord
 //   between the midline's points at s = n ds and (n + 1) ds. A segment then spans only
-//   ds cos(atan(...)) along the body and the chain falls short of the wave's amplitude (the Carling
-//   eel's tail 0.108 l across instead of 0.125 l).
+//   ds sin(atan(...)), less than y_{n+1} - y_n, across the body, and the chain falls short of the
+//   wave's amplitude (the Carling eel's tail by up to 0.17 of it over a period, in the wave's frame).
 // - arc_length: segment n turned to asin((y_{n+1} - y_n)/ds), so that with s the length along the
 //   chain its joints lie at exactly y(n ds, t) across the body (an inextensible midline). Needs
 //   |y_{n+1} - y_n| < ds (the case checks a bound on the wave's slope when it is read).
