@@ -36,9 +36,10 @@ namespace {
 // theta_hat_n at time t: the differences of the segments' directions (eq. 4.5 for slope).
 std::vector<double> raw_angles(const CarlingMidline& m, int segments, double t, ChainFit fit) {
   const double ds = m.length / segments;
-  std::vector<double> phi(segments);
+  std::vector<double> y(segments + 1), phi(segments);
+  for (int n = 0; n <= segments; ++n) y[n] = m.y(n * ds, t);
   for (int n = 0; n < segments; ++n) {
-    const double rise = (m.y((n + 1) * ds, t) - m.y(n * ds, t)) / ds;
+    const double rise = (y[n + 1] - y[n]) / ds;
     if (fit == ChainFit::slope) {
       phi[n] = std::atan(rise);
     } else {
